@@ -1,0 +1,1 @@
+# Benchmarks: programs that print figures (never timed unit tests).

@@ -1,0 +1,14 @@
+# dem: the DEM core. Needs nothing from shape/ or clump/ and no third-party library but OpenMP.
+add_library(dem
+  material.cpp
+  walls.cpp
+  inertia.cpp
+  system.cpp
+)
+add_library(gangue::dem ALIAS dem)
+target_include_directories(dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(dem PUBLIC cxx_std_20)
+target_link_libraries(dem PRIVATE gangue_warnings)
+if(GANGUE_WITH_OPENMP)
+  target_link_libraries(dem PUBLIC OpenMP::OpenMP_CXX)
+endif()

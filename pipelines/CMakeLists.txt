@@ -1,0 +1,16 @@
+# pipelines: command-line tools that join the libraries. Everything but main.cpp is in the
+# gangue_pipelines library so that tests can call it.
+add_library(gangue_pipelines
+  config.cpp
+  output.cpp
+  scenario.cpp
+  dem_output.cpp
+  dem_main.cpp
+)
+target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gangue_pipelines
+  PUBLIC gangue::shape gangue::clump gangue::dem CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus)
+
+add_executable(gangue main.cpp)
+target_link_libraries(gangue PRIVATE gangue_pipelines gangue_warnings)

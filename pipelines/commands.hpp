@@ -1,0 +1,29 @@
+#pragma once
+/// \file Subcommands of the `gangue` executable. Each lives in pipelines/<name>_main.cpp and
+/// registers itself on the CLI11 app; main.cpp only lists them.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipelines {
+
+/// Options every subcommand that writes results accepts.
+struct CommonOptions {
+  std::filesystem::path out;         ///< --out DIR: results folder
+  bool force = false;                ///< --force: replace files in an existing results folder
+  std::uint64_t seed = 20240611;     ///< --seed N: random seed
+  std::vector<std::string> set;      ///< --set key=value overrides of the config
+  int threads = 0;                   ///< --threads N (0 = OpenMP default)
+};
+
+/// Adds --out (default `default_out`), --force, --seed, --set and --threads to cmd.
+void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& default_out);
+/// Applies --threads to OpenMP.
+void apply_threads(int threads);
+
+void register_dem_command(CLI::App& app);
+
+}  // namespace pipelines

@@ -1,0 +1,1 @@
+# test_clump: added with the first clump sources.

@@ -1,0 +1,1 @@
+# test_shape: added with the first shape sources.
