@@ -19,6 +19,9 @@ namespace {
 /// Bodies per reduction block: wall forces are summed per block, then over blocks in order,
 /// so the sum does not depend on how blocks are shared among threads.
 constexpr int kBlock = 256;
+/// Below this many items a loop runs serially: a parallel region costs microseconds, more
+/// than the work of a few hundred bodies.
+constexpr long kParallelMin = 512;
 
 std::string vec_str(const Vec3& v) {
   std::ostringstream s;
@@ -241,7 +244,7 @@ Vec3 System::omega_from_angmom(int b) const {
 void System::kick_drift() {
   const double dt = dt_, h = 0.5 * dt_;
   const int nb = n_bodies();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     body_vel_[b] += (h * body_inv_mass_[b]) * body_force_[b];
     body_pos_[b] += dt * body_vel_[b];
@@ -273,7 +276,7 @@ void System::kick_drift() {
 void System::update_sphere_positions() {
   const int nb = n_bodies();
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     const int first = body_first_[b];
     if (body_template_[b] < 0) {
@@ -415,7 +418,7 @@ void System::compute_pair_forces() {
   const long np = static_cast<long>(pair_i_.size());
   const double dt = dt_;
   const bool liggghts_rolling = settings_.rolling == RollingModel::kLiggghtsCdt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (long k = 0; k < np; ++k) {
     const int i = pair_i_[k], j = pair_j_[k];
     const Vec3 d = sph_pos_[i] - sph_pos_[j];
@@ -466,7 +469,7 @@ void System::gather_and_kick(bool kick) {
   std::vector<Vec3> block_wall(static_cast<std::size_t>(n_blocks) * nw, Vec3{});
   const double dt = dt_, h = 0.5 * dt_;
   const Vec3 g = settings_.gravity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
   for (int blk = 0; blk < n_blocks; ++blk) {
     const int b_end = std::min(nb, (blk + 1) * kBlock);
     for (int b = blk * kBlock; b < b_end; ++b) {
