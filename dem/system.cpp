@@ -226,8 +226,6 @@ void System::initialize() {
     dt_ = settings_.dt_fraction * rayleigh_min_;
   }
   skin_ = settings_.skin > 0.0 ? settings_.skin : 0.25 * r_sum / n_spheres();
-  wall_spring_.assign(static_cast<std::size_t>(n_spheres()) * walls_.size(), Vec3{});
-  wall_contact_force_.assign(wall_spring_.size(), Vec3{});
   wall_force_.assign(walls_.size(), Vec3{});
   initialized_ = true;
   update_sphere_positions();
@@ -292,7 +290,11 @@ void System::update_sphere_positions() {
         max_d2 = std::max(max_d2, norm2(sph_pos_[s] - sph_pos_at_build_[s]));
     }
   }
-  if (!sph_pos_at_build_.empty() && max_d2 > 0.25 * skin_ * skin_) build_neighbours();
+  double wall_d2 = 0.0;
+  for (std::size_t w = 0; w < walls_.size() && !wall_point_at_build_.empty(); ++w)
+    wall_d2 = std::max(wall_d2, norm2(walls_[w].point - wall_point_at_build_[w]));
+  if (!sph_pos_at_build_.empty() && std::max(max_d2, wall_d2) > 0.25 * skin_ * skin_)
+    build_neighbours();
 }
 
 void System::build_neighbours() {
@@ -388,9 +390,6 @@ void System::build_neighbours() {
   pair_start_ = std::move(new_start);
   pair_j_ = std::move(new_j);
   pair_spring_ = std::move(new_spring);
-  pair_i_.resize(np);
-  for (int i = 0; i < n; ++i)
-    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) pair_i_[k] = i;
   pair_force_.assign(np, Vec3{});
   pair_torque_i_.assign(np, Vec3{});
   pair_torque_j_.assign(np, Vec3{});
@@ -398,67 +397,122 @@ void System::build_neighbours() {
   // Per-body references into the pair table, in ascending pair order (fixed gather order).
   const int nb = n_bodies();
   body_ref_start_.assign(nb + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++body_ref_start_[sph_body_[pair_i_[k]] + 1];
-    ++body_ref_start_[sph_body_[pair_j_[k]] + 1];
-  }
+  for (int i = 0; i < n; ++i)
+    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      ++body_ref_start_[sph_body_[i] + 1];
+      ++body_ref_start_[sph_body_[pair_j_[k]] + 1];
+    }
   for (int b = 0; b < nb; ++b) body_ref_start_[b + 1] += body_ref_start_[b];
   body_ref_.resize(2 * np);
   {
     std::vector<int32_t> fill(body_ref_start_.begin(), body_ref_start_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) {
-      body_ref_[fill[sph_body_[pair_i_[k]]]++] = static_cast<int32_t>(2 * k);
-      body_ref_[fill[sph_body_[pair_j_[k]]]++] = static_cast<int32_t>(2 * k + 1);
+    for (int i = 0; i < n; ++i)
+      for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+        body_ref_[fill[sph_body_[i]]++] = 2 * k;
+        body_ref_[fill[sph_body_[pair_j_[k]]]++] = 2 * k + 1;
+      }
+  }
+  build_wall_candidates();
+  sph_pos_at_build_ = sph_pos_;
+  // The cell list is scratch: give its memory back until the next build.
+  std::vector<int32_t>().swap(cell_start_);
+  std::vector<int32_t>().swap(cell_sorted_);
+  std::vector<int32_t>().swap(sph_cell_);
+}
+
+void System::build_wall_candidates() {
+  const int n = n_spheres();
+  // Walls widened by the skin, so that a sphere that may reach a wall before the next build
+  // is a candidate (disk edges and cylinder ends included).
+  std::vector<Wall> wide = walls_;
+  for (Wall& w : wide) {
+    if (w.kind == WallKind::kPlane) {
+      if (w.radius > 0.0) w.radius += skin_;
+    } else if (w.length > 0.0) {
+      w.point -= skin_ * w.normal;
+      w.length += 2.0 * skin_;
     }
   }
-  sph_pos_at_build_ = sph_pos_;
+  std::vector<int32_t> start(n + 1, 0), ids;
+  ids.reserve(wall_id_.size() + 16);
+  for (int s = 0; s < n; ++s) {
+    for (int w = 0; w < n_walls(); ++w)
+      if (wall_gap(wide[w], sph_pos_[s], sph_radius_[s] + skin_).overlap > 0.0) ids.push_back(w);
+    start[s + 1] = static_cast<int32_t>(ids.size());
+  }
+  std::vector<Vec3> spring(ids.size(), Vec3{});
+  if (!wall_start_.empty()) {
+    for (int s = 0; s < n; ++s) {
+      int a = wall_start_[s];
+      for (int k = start[s]; k < start[s + 1]; ++k) {
+        while (a < wall_start_[s + 1] && wall_id_[a] < ids[k]) ++a;
+        if (a < wall_start_[s + 1] && wall_id_[a] == ids[k]) spring[k] = wall_spring_[a];
+      }
+    }
+  }
+  wall_start_ = std::move(start);
+  wall_id_ = std::move(ids);
+  wall_spring_ = std::move(spring);
+  wall_contact_force_.assign(wall_id_.size(), Vec3{});
+  wall_point_at_build_.clear();
+  for (const Wall& w : walls_) wall_point_at_build_.push_back(w.point);
 }
 
 void System::compute_pair_forces() {
-  const long np = static_cast<long>(pair_i_.size());
+  const int n = n_spheres();
   const double dt = dt_;
   const bool liggghts_rolling = settings_.rolling == RollingModel::kLiggghtsCdt;
-#pragma omp parallel for schedule(static) if (np >= kParallelMin)
-  for (long k = 0; k < np; ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
-    const Vec3 d = sph_pos_[i] - sph_pos_[j];
-    const double ri = sph_radius_[i], rj = sph_radius_[j];
-    const double sum = ri + rj;
-    const double dist2 = norm2(d);
-    if (dist2 >= sum * sum) {
-      pair_spring_[k] = {};
-      pair_force_[k] = {};
-      pair_torque_i_[k] = {};
-      pair_torque_j_[k] = {};
-      continue;
-    }
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = (1.0 / dist) * d;
-    const double overlap = sum - dist;
-    const int bi = sph_body_[i], bj = sph_body_[j];
-    const Vec3 c = sph_pos_[j] + (rj - 0.5 * overlap) * n;  // middle of the overlap
-    const Vec3 lever_i = c - body_pos_[bi];
-    const Vec3 lever_j = c - body_pos_[bj];
-    const Vec3 wi = body_omega_[bi], wj = body_omega_[bj];
-    const Vec3 v_rel = (body_vel_[bi] + cross(wi, lever_i)) - (body_vel_[bj] + cross(wj, lever_j));
-    const double mi = body_mass_[bi], mj = body_mass_[bj];
-    const ContactKinematics kin{n, overlap, v_rel, ri * rj / sum, mi * mj / (mi + mj)};
-    const PairParams& p = materials_.pair(sph_mat_[i], sph_mat_[j]);
-    const ContactForce f = hertz_mindlin(kin, p, dt, pair_spring_[k]);
-    pair_force_[k] = f.force;
-    Vec3 ti = cross(lever_i, f.force), tj = cross(lever_j, -f.force);
-    if (p.mu_r > 0.0) {
-      if (liggghts_rolling) {
-        const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
-        ti += roll;
-        tj -= roll;
-      } else {
-        ti += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_i), wi);
-        tj += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_j), wj);
+  // Rows of the half list: each row's pairs are written only by the thread that owns i.
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (int i = 0; i < n; ++i) {
+    const int k_end = pair_start_[i + 1];
+    if (pair_start_[i] == k_end) continue;
+    const Vec3 xi = sph_pos_[i];
+    const double ri = sph_radius_[i];
+    const int bi = sph_body_[i];
+    const int mat_i = sph_mat_[i];
+    for (int k = pair_start_[i]; k < k_end; ++k) {
+      const int j = pair_j_[k];
+      const Vec3 d = xi - sph_pos_[j];
+      const double rj = sph_radius_[j];
+      const double sum = ri + rj;
+      const double dist2 = norm2(d);
+      if (dist2 >= sum * sum) {
+        pair_spring_[k] = {};
+        pair_force_[k] = {};
+        pair_torque_i_[k] = {};
+        pair_torque_j_[k] = {};
+        continue;
       }
+      const double dist = std::sqrt(dist2);
+      const Vec3 nrm = (1.0 / dist) * d;
+      const double overlap = sum - dist;
+      const int bj = sph_body_[j];
+      const Vec3 c = sph_pos_[j] + (rj - 0.5 * overlap) * nrm;  // middle of the overlap
+      const Vec3 lever_i = c - body_pos_[bi];
+      const Vec3 lever_j = c - body_pos_[bj];
+      const Vec3 wi = body_omega_[bi], wj = body_omega_[bj];
+      const Vec3 v_rel =
+          (body_vel_[bi] + cross(wi, lever_i)) - (body_vel_[bj] + cross(wj, lever_j));
+      const double mi = body_mass_[bi], mj = body_mass_[bj];
+      const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum, mi * mj / (mi + mj)};
+      const PairParams& p = materials_.pair(mat_i, sph_mat_[j]);
+      const ContactForce f = hertz_mindlin(kin, p, dt, pair_spring_[k]);
+      pair_force_[k] = f.force;
+      Vec3 ti = cross(lever_i, f.force), tj = cross(lever_j, -f.force);
+      if (p.mu_r > 0.0) {
+        if (liggghts_rolling) {
+          const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
+          ti += roll;
+          tj -= roll;
+        } else {
+          ti += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_i), wi);
+          tj += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_j), wj);
+        }
+      }
+      pair_torque_i_[k] = ti;
+      pair_torque_j_[k] = tj;
     }
-    pair_torque_i_[k] = ti;
-    pair_torque_j_[k] = tj;
   }
 }
 
@@ -491,9 +545,9 @@ void System::gather_and_kick(bool kick) {
       for (int s = body_first_[b]; s < body_first_[b] + body_nsph_[b]; ++s) {
         const Vec3 x = sph_pos_[s];
         const double r = sph_radius_[s];
-        for (int wi = 0; wi < nw; ++wi) {
+        for (int slot = wall_start_[s]; slot < wall_start_[s + 1]; ++slot) {
+          const int wi = wall_id_[slot];
           const Wall& wall = walls_[wi];
-          const std::size_t slot = static_cast<std::size_t>(s) * nw + wi;
           const WallGap gap = wall_gap(wall, x, r);
           if (gap.overlap <= 0.0) {
             wall_spring_[slot] = {};
@@ -562,8 +616,9 @@ void System::step(int n) {
 
 std::vector<ContactRecord> System::contacts() const {
   std::vector<ContactRecord> out;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
+  for (int i = 0; i < n_spheres(); ++i)
+    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+    const int j = pair_j_[k];
     const Vec3 d = sph_pos_[i] - sph_pos_[j];
     const double sum = sph_radius_[i] + sph_radius_[j];
     const double dist = norm(d);
@@ -580,10 +635,10 @@ std::vector<ContactRecord> System::contacts() const {
     c.normal_force = dot(c.force, c.normal);
     c.tangential_force = norm(c.force - c.normal_force * c.normal);
     out.push_back(c);
-  }
-  const int nw = n_walls();
+    }
   for (int s = 0; s < n_spheres(); ++s)
-    for (int w = 0; w < nw; ++w) {
+    for (int slot = wall_start_[s]; slot < wall_start_[s + 1]; ++slot) {
+      const int w = wall_id_[slot];
       const WallGap gap = wall_gap(walls_[w], sph_pos_[s], sph_radius_[s]);
       if (gap.overlap <= 0.0) continue;
       ContactRecord c;
@@ -593,7 +648,7 @@ std::vector<ContactRecord> System::contacts() const {
       c.normal = gap.normal;
       c.overlap = gap.overlap;
       c.point = sph_pos_[s] - (sph_radius_[s] - 0.5 * gap.overlap) * gap.normal;
-      c.force = wall_contact_force_[static_cast<std::size_t>(s) * nw + w];
+      c.force = wall_contact_force_[slot];
       c.normal_force = dot(c.force, c.normal);
       c.tangential_force = norm(c.force - c.normal_force * c.normal);
       out.push_back(c);
@@ -603,11 +658,12 @@ std::vector<ContactRecord> System::contacts() const {
 
 long System::n_pair_contacts() const {
   long n = 0;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
-    const double sum = sph_radius_[i] + sph_radius_[j];
-    if (norm2(sph_pos_[i] - sph_pos_[j]) < sum * sum) ++n;
-  }
+  for (int i = 0; i < n_spheres(); ++i)
+    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const int j = pair_j_[k];
+      const double sum = sph_radius_[i] + sph_radius_[j];
+      if (norm2(sph_pos_[i] - sph_pos_[j]) < sum * sum) ++n;
+    }
   return n;
 }
 
@@ -619,26 +675,27 @@ Energy System::energy() const {
     e.kinetic_rotational += 0.5 * dot(wb, hadamard(body_inertia_[b], wb));
     e.potential -= body_mass_[b] * dot(settings_.gravity, body_pos_[b]);
   }
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
-    const double sum = sph_radius_[i] + sph_radius_[j];
-    const double dist = norm(sph_pos_[i] - sph_pos_[j]);
-    if (dist >= sum) continue;
-    const PairParams& p = materials_.pair(sph_mat_[i], sph_mat_[j]);
-    const double r_star = sph_radius_[i] * sph_radius_[j] / sum;
-    const double overlap = sum - dist;
-    e.elastic += hertz_normal_energy(overlap, r_star, p.e_star);
-    e.elastic += 0.5 * 8.0 * p.g_star * std::sqrt(r_star * overlap) * norm2(pair_spring_[k]);
-  }
-  const int nw = n_walls();
+  for (int i = 0; i < n_spheres(); ++i)
+    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const int j = pair_j_[k];
+      const double sum = sph_radius_[i] + sph_radius_[j];
+      const double dist = norm(sph_pos_[i] - sph_pos_[j]);
+      if (dist >= sum) continue;
+      const PairParams& p = materials_.pair(sph_mat_[i], sph_mat_[j]);
+      const double r_star = sph_radius_[i] * sph_radius_[j] / sum;
+      const double overlap = sum - dist;
+      e.elastic += hertz_normal_energy(overlap, r_star, p.e_star);
+      e.elastic += 0.5 * 8.0 * p.g_star * std::sqrt(r_star * overlap) * norm2(pair_spring_[k]);
+    }
   for (int s = 0; s < n_spheres(); ++s)
-    for (int w = 0; w < nw; ++w) {
-      const WallGap gap = wall_gap(walls_[w], sph_pos_[s], sph_radius_[s]);
+    for (int slot = wall_start_[s]; slot < wall_start_[s + 1]; ++slot) {
+      const Wall& w = walls_[wall_id_[slot]];
+      const WallGap gap = wall_gap(w, sph_pos_[s], sph_radius_[s]);
       if (gap.overlap <= 0.0) continue;
-      const PairParams& p = materials_.pair(sph_mat_[s], walls_[w].material);
+      const PairParams& p = materials_.pair(sph_mat_[s], w.material);
       e.elastic += hertz_normal_energy(gap.overlap, sph_radius_[s], p.e_star);
       e.elastic += 0.5 * 8.0 * p.g_star * std::sqrt(sph_radius_[s] * gap.overlap) *
-                   norm2(wall_spring_[static_cast<std::size_t>(s) * nw + w]);
+                   norm2(wall_spring_[slot]);
     }
   return e;
 }
@@ -653,10 +710,11 @@ std::size_t System::memory_bytes() const {
   total += bytes(sph_pos_) + bytes(sph_offset_) + bytes(sph_pos_at_build_) + bytes(sph_radius_) +
            bytes(sph_body_) + bytes(sph_mat_) + bytes(sph_cell_) + bytes(cell_sorted_) +
            bytes(cell_start_);
-  total += bytes(pair_start_) + bytes(pair_i_) + bytes(pair_j_) + bytes(pair_spring_) +
+  total += bytes(pair_start_) + bytes(pair_j_) + bytes(pair_spring_) +
            bytes(pair_force_) + bytes(pair_torque_i_) + bytes(pair_torque_j_) +
            bytes(body_ref_start_) + bytes(body_ref_);
-  total += bytes(wall_spring_) + bytes(wall_contact_force_);
+  total += bytes(wall_start_) + bytes(wall_id_) + bytes(wall_spring_) + bytes(wall_contact_force_) +
+           bytes(wall_point_at_build_);
   return total;
 }
 
@@ -672,9 +730,16 @@ System::RawState System::raw_state() const {
   s.torque = body_torque_;
   s.quat = body_quat_;
   for (const Wall& w : walls_) s.wall_points.push_back(w.point);
-  s.pair_i = pair_i_;
+  s.pair_i.reserve(pair_j_.size());
+  for (int i = 0; i < n_spheres(); ++i)
+    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) s.pair_i.push_back(i);
   s.pair_j = pair_j_;
   s.pair_spring = pair_spring_;
+  for (int sp = 0; sp < n_spheres(); ++sp)
+    for (int slot = wall_start_[sp]; slot < wall_start_[sp + 1]; ++slot) {
+      s.wall_sphere.push_back(sp);
+      s.wall_index.push_back(wall_id_[slot]);
+    }
   s.wall_spring = wall_spring_;
   return s;
 }
@@ -683,7 +748,8 @@ void System::restore(const RawState& s) {
   if (!initialized_) throw std::logic_error("restore() before initialize()");
   const std::size_t nb = body_pos_.size();
   if (s.pos.size() != nb || s.vel.size() != nb || s.quat.size() != nb ||
-      s.wall_points.size() != walls_.size() || s.wall_spring.size() != wall_spring_.size() ||
+      s.wall_points.size() != walls_.size() || s.wall_spring.size() != s.wall_sphere.size() ||
+      s.wall_index.size() != s.wall_sphere.size() ||
       s.pair_i.size() != s.pair_j.size() || s.pair_i.size() != s.pair_spring.size())
     throw std::invalid_argument("checkpoint does not match this system (body or wall count)");
   time_ = s.time;
@@ -696,12 +762,24 @@ void System::restore(const RawState& s) {
   body_torque_ = s.torque;
   body_quat_ = s.quat;
   for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].point = s.wall_points[w];
-  wall_spring_ = s.wall_spring;
   // Rebuild the pair table at the restored positions, then put the saved springs back by pair.
   sph_pos_at_build_.clear();
   update_sphere_positions();
   pair_start_.clear();
+  wall_start_.clear();
   build_neighbours();
+  // Saved wall springs back by (sphere, wall); both lists are sorted by sphere then wall.
+  {
+    std::size_t a = 0;
+    for (int sp = 0; sp < n_spheres(); ++sp)
+      for (int slot = wall_start_[sp]; slot < wall_start_[sp + 1]; ++slot) {
+        while (a < s.wall_sphere.size() &&
+               (s.wall_sphere[a] < sp || (s.wall_sphere[a] == sp && s.wall_index[a] < wall_id_[slot])))
+          ++a;
+        if (a < s.wall_sphere.size() && s.wall_sphere[a] == sp && s.wall_index[a] == wall_id_[slot])
+          wall_spring_[slot] = s.wall_spring[a];
+      }
+  }
   const int n = n_spheres();
   std::vector<int32_t> saved_start(n + 1, 0);
   for (std::size_t k = 0; k < s.pair_i.size(); ++k) ++saved_start[s.pair_i[k] + 1];

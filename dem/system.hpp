@@ -163,6 +163,7 @@ class System {
     std::vector<Vec3> wall_points;
     std::vector<int32_t> pair_i, pair_j;
     std::vector<Vec3> pair_spring;
+    std::vector<int32_t> wall_sphere, wall_index;  ///< keys of wall_spring
     std::vector<Vec3> wall_spring;
   };
   RawState raw_state() const;
@@ -172,6 +173,7 @@ class System {
  private:
   void update_sphere_positions();
   void build_neighbours();
+  void build_wall_candidates();
   void compute_pair_forces();
   void gather_and_kick(bool kick);
   void kick_drift();
@@ -201,15 +203,17 @@ class System {
 
   // Pair table (half neighbour list, CSR by first sphere): i < j, different bodies.
   std::vector<int32_t> pair_start_;  // n_spheres + 1
-  std::vector<int32_t> pair_i_, pair_j_;
+  std::vector<int32_t> pair_j_;
   std::vector<Vec3> pair_spring_, pair_force_, pair_torque_i_, pair_torque_j_;
   // Per body: references into the pair table (2 k + side), CSR.
   std::vector<int32_t> body_ref_start_, body_ref_;
 
-  // Sphere-wall contacts: spring and last force per (sphere, wall).
+  // Sphere-wall candidates (within the skin at the last build), CSR by sphere, wall index
+  // ascending: tangential spring and last force per entry.
+  std::vector<int32_t> wall_start_, wall_id_;
   std::vector<Vec3> wall_spring_, wall_contact_force_;
+  std::vector<Vec3> wall_point_at_build_;
   std::vector<Vec3> wall_force_;
-  std::vector<double> wall_energy_scratch_;
 
   // Cell list scratch.
   std::vector<int32_t> cell_start_, cell_sorted_, sph_cell_;

@@ -1,0 +1,190 @@
+// gangue_dem_bench: runs the reference benchmark of shared/bench/peers (BENCHMARK.md) with the
+// gangue DEM core and prints its figures as key=value lines.
+//
+//   gangue_dem_bench b1 PARTICLES.txt [--steps 20000] [--threads N] [--rolling 0|1]
+//   gangue_dem_bench b2 SPHERES.txt   [--steps 5000]  [--threads N]
+//
+// B1: 10,000 spheres (id x y z r) settled in a 120 mm steel cylinder; B2: 10,000 rigid
+// four-sphere clumps (clump_id sphere_id x y z r). Contact parameters of BENCHMARK.md section 1.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/system.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+struct Row {
+  int id;
+  int sub;
+  dem::Vec3 x;
+  double r;
+};
+
+std::vector<Row> read_rows(const std::string& path, bool clumps) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<Row> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    Row r{};
+    if (clumps)
+      s >> r.id >> r.sub >> r.x.x >> r.x.y >> r.x.z >> r.r;
+    else
+      s >> r.id >> r.x.x >> r.x.y >> r.x.z >> r.r;
+    if (!s) throw std::runtime_error(path + ": bad line: " + line);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+dem::MaterialTable benchmark_materials(double rolling) {
+  dem::MaterialTable m;
+  const int rock = m.add({"rock", 2700.0, 15e9, 0.0, 0.19});
+  const int steel = m.add({"steel", 7850.0, 193e9, 0.0, 0.28});
+  m.set_interaction(rock, rock, {0.16, 0.44, rolling});
+  m.set_interaction(rock, steel, {0.23, 0.27, rolling});
+  return m;
+}
+
+void add_drum(dem::System& sys) {
+  dem::Wall floor;
+  floor.name = "floor";
+  floor.material = 1;
+  sys.add_wall(floor);
+  dem::Wall cyl;
+  cyl.name = "drum";
+  cyl.kind = dem::WallKind::kCylinder;
+  cyl.material = 1;
+  cyl.radius = 0.060;
+  cyl.length = 0.0;  // infinite, as LIGGGHTS/LAMMPS zcylinder
+  sys.add_wall(cyl);
+}
+
+/// Order of items by a coarse z-y-x cell key (cells of `h`), so neighbours sit close in memory.
+std::vector<int> spatial_order(const std::vector<dem::Vec3>& p, double h) {
+  std::vector<long long> key(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const long long cx = static_cast<long long>((p[i].x + 1.0) / h);
+    const long long cy = static_cast<long long>((p[i].y + 1.0) / h);
+    const long long cz = static_cast<long long>((p[i].z + 1.0) / h);
+    key[i] = (cz * 4096 + cy) * 4096 + cx;
+  }
+  std::vector<int> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  return order;
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 3) {
+      std::cerr << "usage: gangue_dem_bench b1|b2 INPUT [--steps N] [--threads N] [--rolling 0|1]\n";
+      return 2;
+    }
+    const std::string which = argv[1], input = argv[2];
+    long steps = which == "b1" ? 20000 : 5000;
+    int threads = 0;
+    double rolling = 0.0;
+    for (int a = 3; a + 1 < argc; a += 2) {
+      const std::string k = argv[a];
+      if (k == "--steps") steps = std::atol(argv[a + 1]);
+      else if (k == "--threads") threads = std::atoi(argv[a + 1]);
+      else if (k == "--rolling") rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
+      else throw std::invalid_argument("unknown option " + k);
+    }
+#ifdef _OPENMP
+    if (threads > 0) omp_set_num_threads(threads);
+    threads = omp_get_max_threads();
+#else
+    threads = 1;
+#endif
+    dem::Settings s;
+    s.dt = 1.0e-6;
+    s.skin = 1.0e-3;
+    s.rolling = dem::RollingModel::kLiggghtsCdt;  // parity with LIGGGHTS `rolling_friction cdt`
+    s.finite_check_interval = 1000;
+    dem::System sys(s, benchmark_materials(rolling));
+    add_drum(sys);
+    const bool clumps = which == "b2";
+    const std::vector<Row> rows = read_rows(input, clumps);
+    if (!clumps) {
+      std::vector<dem::Vec3> p;
+      for (const Row& r : rows) p.push_back(r.x);
+      for (int i : spatial_order(p, 0.009))
+        sys.add_sphere(rows[i].r, 0, {rows[i].x, {}, {}, {}});
+    } else {
+      std::map<int, std::vector<Row>> by_clump;
+      for (const Row& r : rows) by_clump[r.id].push_back(r);
+      std::vector<std::vector<Row>> bodies;
+      std::vector<dem::Vec3> centres;
+      for (auto& [id, members] : by_clump) {
+        dem::Vec3 c{};
+        for (const Row& m : members) c += m.x;
+        centres.push_back((1.0 / members.size()) * c);
+        bodies.push_back(members);
+      }
+      for (int b : spatial_order(centres, 0.009)) {
+        dem::BodyTemplate t;
+        for (const Row& m : bodies[b]) {
+          t.centers.push_back(m.x);
+          t.radii.push_back(m.r);
+        }
+        // The peers' convention (LAMMPS rigid/small, YADE clumps): member masses summed.
+        t.mass = dem::sphere_sum_mass_properties(t.centers, t.radii, 2700.0);
+        t.has_mass_properties = true;
+        t.mass_density = 2700.0;
+        sys.add_clump(sys.add_template(t), 0, {{0, 0, 0}, {}, {}, {}});
+      }
+    }
+    const auto t_setup = std::chrono::steady_clock::now();
+    sys.initialize();
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.step(static_cast<int>(steps));
+    const auto t1 = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(t1 - t0).count();
+    const double setup = std::chrono::duration<double>(t0 - t_setup).count();
+    const dem::Energy e = sys.energy();
+    double zsum = 0;
+    for (const dem::Vec3& p : sys.body_position()) zsum += p.z;
+    const int n = sys.n_bodies();
+    std::printf("code=gangue\nbench=%s\nthreads=%d\nrolling=%g\nsteps=%ld\nbodies=%d\nspheres=%d\n",
+                which.c_str(), threads, rolling, steps, n, sys.n_spheres());
+    std::printf("wall_s=%.4f\nsetup_s=%.4f\nparticle_steps_per_s=%.6g\nsphere_steps_per_s=%.6g\n", wall,
+                setup, n * double(steps) / wall, sys.n_spheres() * double(steps) / wall);
+    std::printf("Z_pp=%.4f\nke_J=%.6g\nerot_J=%.6g\nzave_m=%.6f\nrebuilds=%ld\n",
+                2.0 * sys.n_pair_contacts() / n, e.kinetic_translational, e.kinetic_rotational,
+                zsum / n, sys.n_rebuilds());
+    std::printf("memory_bytes_per_sphere=%.1f\npeak_rss_MiB=%.1f\n",
+                double(sys.memory_bytes()) / sys.n_spheres(), peak_rss_mib());
+    return 0;
+  } catch (const std::exception& ex) {
+    std::cerr << "gangue_dem_bench: error: " << ex.what() << "\n";
+    return 1;
+  }
+}
