@@ -9,6 +9,9 @@ add_library(gangue::dem ALIAS dem)
 target_include_directories(dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(dem PUBLIC cxx_std_20)
 target_link_libraries(dem PRIVATE gangue_warnings)
+# sqrt() without the errno branch: the core never reads errno, and every contact takes
+# several square roots. IEEE results are unchanged.
+target_compile_options(dem PRIVATE -fno-math-errno)
 if(GANGUE_WITH_OPENMP)
   target_link_libraries(dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -88,6 +88,7 @@ inline ContactForce hertz_mindlin(const ContactKinematics& k, const PairParams& 
 
   const double f_elastic = (4.0 / 3.0) * p.e_star * a * k.overlap;
   const double damp_n = -kTwoSqrtFiveSixths * p.beta * std::sqrt(s_n * k.m_star);
+  const double damp_t = damp_n * p.stiffness_ratio_sqrt;  // sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t/S_n)
   const double f_n = f_elastic - damp_n * v_n;
 
   // Rotate the stored spring into the current tangent plane, keeping its length.
@@ -99,7 +100,6 @@ inline ContactForce hertz_mindlin(const ContactKinematics& k, const PairParams& 
   }
   spring += dt * v_t;
 
-  const double damp_t = -kTwoSqrtFiveSixths * p.beta * std::sqrt(s_t * k.m_star);
   Vec3 f_t = -s_t * spring - damp_t * v_t;
   const double cap = p.mu_s * (f_n > 0.0 ? f_n : 0.0);
   const double f_t2 = norm2(f_t);

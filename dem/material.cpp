@@ -72,6 +72,18 @@ double damping_beta(double restitution) {
   return ln_e / std::sqrt(ln_e * ln_e + std::numbers::pi * std::numbers::pi);
 }
 
+PairParams make_pair_params(double e_star, double g_star, double restitution, double mu_s,
+                            double mu_r) {
+  PairParams p;
+  p.e_star = e_star;
+  p.g_star = g_star;
+  p.beta = damping_beta(restitution);
+  p.mu_s = mu_s;
+  p.mu_r = mu_r;
+  p.stiffness_ratio_sqrt = 2.0 * std::sqrt(g_star / e_star);
+  return p;
+}
+
 void MaterialTable::grow() {
   const int n = size();
   std::vector<Interaction> inter(n * n);
@@ -126,12 +138,9 @@ void MaterialTable::mix() {
     for (int b = 0; b < n; ++b) {
       if (!has_[a * n + b]) continue;  // checked where a contact between them can occur
       const Interaction& c = interactions_[a * n + b];
-      PairParams& p = pairs_[a * n + b];
-      p.e_star = effective_youngs_modulus(materials_[a], materials_[b]);
-      p.g_star = effective_shear_modulus(materials_[a], materials_[b]);
-      p.beta = damping_beta(c.restitution);
-      p.mu_s = c.static_friction;
-      p.mu_r = c.rolling_friction;
+      pairs_[a * n + b] = make_pair_params(effective_youngs_modulus(materials_[a], materials_[b]),
+                                           effective_shear_modulus(materials_[a], materials_[b]),
+                                           c.restitution, c.static_friction, c.rolling_friction);
     }
 }
 

@@ -38,7 +38,14 @@ struct PairParams {
   double beta = 0.0;    ///< damping ratio ln e / sqrt(ln^2 e + pi^2) [-], <= 0
   double mu_s = 0.0;    ///< static (Coulomb) friction [-]
   double mu_r = 0.0;    ///< rolling friction [-]
+  /// sqrt(S_t / S_n) = 2 sqrt(G* / E*): turns the normal damping factor into the tangential
+  /// one without a second square root per contact.
+  double stiffness_ratio_sqrt = 0.0;
 };
+
+/// Mixed parameters from effective moduli and the pair's coefficients.
+PairParams make_pair_params(double e_star, double g_star, double restitution, double mu_s,
+                            double mu_r);
 
 /// E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2)  (Johnson 1985, eq. 4.22).
 double effective_youngs_modulus(const Material& a, const Material& b);

@@ -108,6 +108,7 @@ int System::add_sphere(double radius, int material, const BodyState& s) {
   sph_radius_.push_back(radius);
   sph_body_.push_back(b);
   sph_mat_.push_back(material);
+  sph_single_.push_back(1);
   return b;
 }
 
@@ -156,6 +157,7 @@ int System::add_clump(int tmpl, int material, const BodyState& s) {
     sph_radius_.push_back(t.radii[k]);
     sph_body_.push_back(b);
     sph_mat_.push_back(material);
+    sph_single_.push_back(0);
   }
   return b;
 }
@@ -390,28 +392,25 @@ void System::build_neighbours() {
   pair_start_ = std::move(new_start);
   pair_j_ = std::move(new_j);
   pair_spring_ = std::move(new_spring);
-  pair_force_.assign(np, Vec3{});
-  pair_torque_i_.assign(np, Vec3{});
-  pair_torque_j_.assign(np, Vec3{});
+  // New springs are zero; a pair is active once its spheres overlap.
+  pair_active_.assign(np, 0);
+  for (std::size_t k = 0; k < np; ++k) pair_active_[k] = norm2(pair_spring_[k]) > 0.0;
 
-  // Per-body references into the pair table, in ascending pair order (fixed gather order).
+  // The i side of each pair is summed per row in the force kernel; the j side is gathered
+  // per body through these references, in ascending pair order (a fixed order).
   const int nb = n_bodies();
   body_ref_start_.assign(nb + 1, 0);
-  for (int i = 0; i < n; ++i)
-    for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
-      ++body_ref_start_[sph_body_[i] + 1];
-      ++body_ref_start_[sph_body_[pair_j_[k]] + 1];
-    }
+  for (std::size_t k = 0; k < np; ++k) ++body_ref_start_[sph_body_[pair_j_[k]] + 1];
   for (int b = 0; b < nb; ++b) body_ref_start_[b + 1] += body_ref_start_[b];
-  body_ref_.resize(2 * np);
+  pair_slot_.resize(np);
   {
     std::vector<int32_t> fill(body_ref_start_.begin(), body_ref_start_.end() - 1);
-    for (int i = 0; i < n; ++i)
-      for (int k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
-        body_ref_[fill[sph_body_[i]]++] = 2 * k;
-        body_ref_[fill[sph_body_[pair_j_[k]]]++] = 2 * k + 1;
-      }
+    for (std::size_t k = 0; k < np; ++k) pair_slot_[k] = fill[sph_body_[pair_j_[k]]]++;
   }
+  jside_force_.assign(np, Vec3{});
+  jside_torque_.assign(np, Vec3{});
+  row_force_.assign(n, Vec3{});
+  row_torque_.assign(n, Vec3{});
   build_wall_candidates();
   sph_pos_at_build_ = sph_pos_;
   // The cell list is scratch: give its memory back until the next build.
@@ -462,57 +461,104 @@ void System::compute_pair_forces() {
   const int n = n_spheres();
   const double dt = dt_;
   const bool liggghts_rolling = settings_.rolling == RollingModel::kLiggghtsCdt;
+  // Raw pointers, marked non-aliasing, so the compiler keeps them in registers across the
+  // stores of the loop instead of reloading every vector's data pointer.
+  const int32_t* __restrict start = pair_start_.data();
+  const int32_t* __restrict pj = pair_j_.data();
+  uint8_t* __restrict active = pair_active_.data();
+  Vec3* __restrict spring = pair_spring_.data();
+  const int32_t* __restrict slot = pair_slot_.data();
+  Vec3* __restrict jside_force = jside_force_.data();
+  Vec3* __restrict jside_torque = jside_torque_.data();
+  Vec3* __restrict row_force = row_force_.data();
+  Vec3* __restrict row_torque = row_torque_.data();
+  const Vec3* __restrict x = sph_pos_.data();
+  const double* __restrict rad = sph_radius_.data();
+  const int32_t* __restrict body = sph_body_.data();
+  const int32_t* __restrict mat = sph_mat_.data();
+  const Vec3* __restrict com = body_pos_.data();
+  const Vec3* __restrict vel = body_vel_.data();
+  const Vec3* __restrict omega = body_omega_.data();
+  const double* __restrict mass = body_mass_.data();
+  const uint8_t* __restrict single = sph_single_.data();
+  const MaterialTable& materials = materials_;
   // Rows of the half list: each row's pairs are written only by the thread that owns i.
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
-    const int k_end = pair_start_[i + 1];
-    if (pair_start_[i] == k_end) continue;
-    const Vec3 xi = sph_pos_[i];
-    const double ri = sph_radius_[i];
-    const int bi = sph_body_[i];
-    const int mat_i = sph_mat_[i];
-    for (int k = pair_start_[i]; k < k_end; ++k) {
-      const int j = pair_j_[k];
-      const Vec3 d = xi - sph_pos_[j];
-      const double rj = sph_radius_[j];
+    const int k_end = start[i + 1];
+    Vec3 row_f{}, row_t{};
+    const Vec3 xi = x[i];
+    const double ri = rad[i];
+    const int bi = body[i];
+    const int mat_i = mat[i];
+    for (int k = start[i]; k < k_end; ++k) {
+      const int j = pj[k];
+      const Vec3 d = xi - x[j];
+      const double rj = rad[j];
       const double sum = ri + rj;
       const double dist2 = norm2(d);
       if (dist2 >= sum * sum) {
-        pair_spring_[k] = {};
-        pair_force_[k] = {};
-        pair_torque_i_[k] = {};
-        pair_torque_j_[k] = {};
+        // Most list entries are near misses inside the skin: touch their data only when
+        // the contact just ended.
+        if (active[k]) {
+          active[k] = 0;
+          spring[k] = {};
+          jside_force[slot[k]] = {};
+          jside_torque[slot[k]] = {};
+        }
         continue;
       }
+      active[k] = 1;
       const double dist = std::sqrt(dist2);
       const Vec3 nrm = (1.0 / dist) * d;
       const double overlap = sum - dist;
-      const int bj = sph_body_[j];
-      const Vec3 c = sph_pos_[j] + (rj - 0.5 * overlap) * nrm;  // middle of the overlap
-      const Vec3 lever_i = c - body_pos_[bi];
-      const Vec3 lever_j = c - body_pos_[bj];
-      const Vec3 wi = body_omega_[bi], wj = body_omega_[bj];
-      const Vec3 v_rel =
-          (body_vel_[bi] + cross(wi, lever_i)) - (body_vel_[bj] + cross(wj, lever_j));
-      const double mi = body_mass_[bi], mj = body_mass_[bj];
+      const int bj = body[j];
+      const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
+      const Vec3 wi = omega[bi], wj = omega[bj];
+      const double mi = mass[bi], mj = mass[bj];
+      const PairParams& p = materials.pair(mat_i, mat[j]);
+      Vec3 v_rel, lever_i, lever_j;
+      const bool spheres = single[i] & single[j];
+      if (spheres) {
+        // Both bodies are plain spheres: levers lie along the normal, lever_i = -arm_i n and
+        // lever_j = arm_j n, so w x lever needs one cross product for both.
+        v_rel = (vel[bi] - vel[bj]) - cross(arm_i * wi + arm_j * wj, nrm);
+      } else {
+        const Vec3 c = x[j] + arm_j * nrm;  // middle of the overlap
+        lever_i = c - com[bi];
+        lever_j = c - com[bj];
+        v_rel = (vel[bi] + cross(wi, lever_i)) - (vel[bj] + cross(wj, lever_j));
+      }
       const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum, mi * mj / (mi + mj)};
-      const PairParams& p = materials_.pair(mat_i, sph_mat_[j]);
-      const ContactForce f = hertz_mindlin(kin, p, dt, pair_spring_[k]);
-      pair_force_[k] = f.force;
-      Vec3 ti = cross(lever_i, f.force), tj = cross(lever_j, -f.force);
+      const ContactForce f = hertz_mindlin(kin, p, dt, spring[k]);
+      Vec3 ti, tj;
+      if (spheres) {
+        const Vec3 nf = cross(nrm, f.force);  // lever_i x F = -arm_i n x F; lever_j x -F = -arm_j n x F
+        ti = -arm_i * nf;
+        tj = -arm_j * nf;
+      } else {
+        ti = cross(lever_i, f.force);
+        tj = cross(lever_j, -f.force);
+      }
       if (p.mu_r > 0.0) {
         if (liggghts_rolling) {
           const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
           ti += roll;
           tj -= roll;
         } else {
-          ti += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_i), wi);
-          tj += rolling_torque_cdt(p.mu_r, f.normal_force, norm(lever_j), wj);
+          const double li = spheres ? arm_i : norm(lever_i), lj = spheres ? arm_j : norm(lever_j);
+          ti += rolling_torque_cdt(p.mu_r, f.normal_force, li, wi);
+          tj += rolling_torque_cdt(p.mu_r, f.normal_force, lj, wj);
         }
       }
-      pair_torque_i_[k] = ti;
-      pair_torque_j_[k] = tj;
+      row_f += f.force;
+      row_t += ti;
+      // The j side goes to the slot its body reads in order; zero when not in contact.
+      jside_force[slot[k]] = -f.force;
+      jside_torque[slot[k]] = tj;
     }
+    row_force[i] = row_f;
+    row_torque[i] = row_t;
   }
 }
 
@@ -529,16 +575,13 @@ void System::gather_and_kick(bool kick) {
     for (int b = blk * kBlock; b < b_end; ++b) {
       Vec3 f = body_mass_[b] * g;
       Vec3 t{};
+      for (int s = body_first_[b]; s < body_first_[b] + body_nsph_[b]; ++s) {
+        f += row_force_[s];
+        t += row_torque_[s];
+      }
       for (int r = body_ref_start_[b]; r < body_ref_start_[b + 1]; ++r) {
-        const int ref = body_ref_[r];
-        const int k = ref >> 1;
-        if (ref & 1) {
-          f -= pair_force_[k];
-          t += pair_torque_j_[k];
-        } else {
-          f += pair_force_[k];
-          t += pair_torque_i_[k];
-        }
+        f += jside_force_[r];
+        t += jside_torque_[r];
       }
       const Vec3 com = body_pos_[b], v = body_vel_[b], w = body_omega_[b];
       const double m = body_mass_[b];
@@ -631,7 +674,7 @@ std::vector<ContactRecord> System::contacts() const {
     c.normal = (1.0 / dist) * d;
     c.overlap = sum - dist;
     c.point = sph_pos_[j] + (sph_radius_[j] - 0.5 * c.overlap) * c.normal;
-    c.force = pair_force_[k];
+    c.force = -jside_force_[pair_slot_[k]];
     c.normal_force = dot(c.force, c.normal);
     c.tangential_force = norm(c.force - c.normal_force * c.normal);
     out.push_back(c);
@@ -708,11 +751,11 @@ std::size_t System::memory_bytes() const {
            bytes(body_inv_mass_) + bytes(body_inertia_) + bytes(body_inv_inertia_) +
            bytes(body_first_) + bytes(body_nsph_) + bytes(body_template_);
   total += bytes(sph_pos_) + bytes(sph_offset_) + bytes(sph_pos_at_build_) + bytes(sph_radius_) +
-           bytes(sph_body_) + bytes(sph_mat_) + bytes(sph_cell_) + bytes(cell_sorted_) +
+           bytes(sph_body_) + bytes(sph_mat_) + bytes(sph_single_) + bytes(sph_cell_) + bytes(cell_sorted_) +
            bytes(cell_start_);
-  total += bytes(pair_start_) + bytes(pair_j_) + bytes(pair_spring_) +
-           bytes(pair_force_) + bytes(pair_torque_i_) + bytes(pair_torque_j_) +
-           bytes(body_ref_start_) + bytes(body_ref_);
+  total += bytes(pair_start_) + bytes(pair_j_) + bytes(pair_active_) + bytes(pair_spring_) +
+           bytes(jside_force_) + bytes(jside_torque_) + bytes(pair_slot_) + bytes(row_force_) +
+           bytes(row_torque_) + bytes(body_ref_start_);
   total += bytes(wall_start_) + bytes(wall_id_) + bytes(wall_spring_) + bytes(wall_contact_force_) +
            bytes(wall_point_at_build_);
   return total;

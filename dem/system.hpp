@@ -200,13 +200,20 @@ class System {
   std::vector<Vec3> sph_pos_, sph_offset_, sph_pos_at_build_;
   std::vector<double> sph_radius_;
   std::vector<int32_t> sph_body_, sph_mat_;
+  std::vector<uint8_t> sph_single_;  // 1: the sphere is a whole body (lever along the normal)
 
   // Pair table (half neighbour list, CSR by first sphere): i < j, different bodies.
   std::vector<int32_t> pair_start_;  // n_spheres + 1
   std::vector<int32_t> pair_j_;
-  std::vector<Vec3> pair_spring_, pair_force_, pair_torque_i_, pair_torque_j_;
-  // Per body: references into the pair table (2 k + side), CSR.
-  std::vector<int32_t> body_ref_start_, body_ref_;
+  std::vector<uint8_t> pair_active_;  // overlapping at the last force evaluation
+  std::vector<Vec3> pair_spring_;
+  // Per sphere: force and torque of the pairs of its own row (the i side), summed in the kernel.
+  std::vector<Vec3> row_force_, row_torque_;
+  // The j side of every pair, stored in body order (CSR by body_ref_start_): pair k writes
+  // its force on j and torque on j's body to slot pair_slot_[k], so each body then reads one
+  // contiguous range in a fixed order. Zero for pairs not in contact.
+  std::vector<int32_t> pair_slot_, body_ref_start_;
+  std::vector<Vec3> jside_force_, jside_torque_;
 
   // Sphere-wall candidates (within the skin at the last build), CSR by sphere, wall index
   // ascending: tangential spring and last force per entry.

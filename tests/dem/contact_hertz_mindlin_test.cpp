@@ -8,12 +8,7 @@ namespace dem {
 namespace {
 
 PairParams params(double e = 0.5, double mu = 0.4) {
-  PairParams p;
-  p.e_star = 7.7809e9;
-  p.g_star = 1.7410e9;
-  p.beta = damping_beta(e);
-  p.mu_s = mu;
-  return p;
+  return make_pair_params(7.7809e9, 1.7410e9, e, mu, 0.0);
 }
 
 TEST(HertzMindlin, ElasticNormalForceAtKnownOverlap) {
@@ -50,6 +45,18 @@ TEST(HertzMindlin, TangentialSpringIsIncrementalWithStiffnessEightGStarA) {
   const ContactForce f = hertz_mindlin(k, p, dt, spring);
   EXPECT_NEAR(spring.x, 0.01 * dt, 1e-20);
   EXPECT_NEAR(f.force.x, -8.0 * p.g_star * std::sqrt(r * d) * spring.x, 1e-12);
+}
+
+TEST(HertzMindlin, TangentialDampingUsesTheTangentialStiffness) {
+  // F_t = -S_t xi - 2 sqrt(5/6) beta sqrt(S_t m*) v_t with a fresh spring (xi = v_t dt).
+  Vec3 spring{};
+  const double d = 2e-6, r = 1e-3, m = 1e-3, dt = 1e-8, vt = 1e-3;
+  const PairParams p = params(0.5, 10.0);
+  const ContactKinematics k{{0, 0, 1}, d, {vt, 0, 0}, r, m};
+  const ContactForce f = hertz_mindlin(k, p, dt, spring);
+  const double s_t = 8.0 * p.g_star * std::sqrt(r * d);
+  const double expected = -s_t * vt * dt + kTwoSqrtFiveSixths * p.beta * std::sqrt(s_t * m) * vt;
+  EXPECT_NEAR(f.force.x / expected, 1.0, 1e-12);
 }
 
 TEST(HertzMindlin, CoulombCapHoldsAndTheSpringStaysOnTheLimit) {
