@@ -11,6 +11,11 @@ packages=(
   python3 python3-vtk9
 )
 
+# --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(liggghts lammps yade openmpi-bin time)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
