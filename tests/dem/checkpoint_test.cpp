@@ -1,0 +1,95 @@
+// Raw state save/restore: a run of 2N steps equals N steps, a saved state restored into a
+// freshly built system, and N more steps, bit for bit.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "dem/system.hpp"
+#include "test_util.hpp"
+
+namespace dem {
+namespace {
+
+using testing::study_materials;
+
+System make_pile(unsigned seed) {
+  Settings s;
+  System sys(s, study_materials());
+  Wall floor = testing::floor_plane();
+  sys.add_wall(floor);
+  Wall drum;
+  drum.name = "drum";
+  drum.kind = WallKind::kCylinder;
+  drum.material = 1;
+  drum.radius = 0.02;
+  sys.add_wall(drum);
+  Wall platen;
+  platen.name = "platen";
+  platen.material = 1;
+  platen.point = {0, 0, 0.05};
+  platen.normal = {0, 0, -1};
+  platen.radius = 0.02;
+  platen.velocity = {0, 0, -0.2};
+  sys.add_wall(platen);
+  BodyTemplate pair;
+  pair.centers = {{-1e-3, 0, 0}, {1e-3, 0, 0}};
+  pair.radii = {1.5e-3, 1.5e-3};
+  const int t = sys.add_template(pair);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 120; ++k) {
+    const Vec3 p{0.009 * u(rng), 0.009 * u(rng), 0.0025 + 0.00012 * k};
+    if (k % 2)
+      sys.add_sphere(1.5e-3 + 0.5e-3 * u(rng), 0, {p, {}, {0, 0, -0.5}, {}});
+    else
+      sys.add_clump(t, 0, {p, quat_from_rotation_vector({u(rng), u(rng), u(rng)}), {0, 0, -0.5}, {}});
+  }
+  sys.initialize();
+  return sys;
+}
+
+void expect_same(const System& a, const System& b) {
+  ASSERT_EQ(a.n_bodies(), b.n_bodies());
+  EXPECT_EQ(a.step_count(), b.step_count());
+  for (int k = 0; k < a.n_bodies(); ++k) {
+    EXPECT_EQ(a.body_position()[k].x, b.body_position()[k].x) << k;
+    EXPECT_EQ(a.body_position()[k].z, b.body_position()[k].z) << k;
+    EXPECT_EQ(a.body_velocity()[k].y, b.body_velocity()[k].y) << k;
+    EXPECT_EQ(a.body_angular_velocity()[k].x, b.body_angular_velocity()[k].x) << k;
+    EXPECT_EQ(a.body_orientation()[k].w, b.body_orientation()[k].w) << k;
+  }
+  for (int w = 0; w < a.n_walls(); ++w) {
+    EXPECT_EQ(a.wall_force(w).z, b.wall_force(w).z);
+    EXPECT_EQ(a.walls()[w].point.z, b.walls()[w].point.z);
+  }
+}
+
+TEST(Checkpoint, RestoredRunIsBitwiseTheUninterruptedRun) {
+  const int n = 10000;
+  System straight = make_pile(3);
+  straight.step(2 * n);
+
+  System first = make_pile(3);
+  first.step(n);
+  const System::RawState saved = first.raw_state();
+  System resumed = make_pile(3);
+  resumed.restore(saved);
+  resumed.step(n);
+  expect_same(straight, resumed);
+  // The pile really interacts, and tangential springs (contact history) were carried over.
+  EXPECT_GT(straight.contacts().size(), 10u);
+  int springs = 0;
+  for (const Vec3& v : saved.pair_spring) springs += norm2(v) > 0;
+  for (const Vec3& v : saved.wall_spring) springs += norm2(v) > 0;
+  EXPECT_GT(springs, 5);
+}
+
+TEST(Checkpoint, RestoreRefusesAStateOfAnotherSystem) {
+  System a = make_pile(3);
+  System::RawState s = a.raw_state();
+  s.pos.pop_back();
+  EXPECT_THROW(a.restore(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dem
