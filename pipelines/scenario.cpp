@@ -292,7 +292,7 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
   for (std::size_t f = 0; f < n_fill; ++f) {
     const std::string k = "fill." + std::to_string(f);
     const long count = cfg.integer(k + ".count");
-    if (count <= 0) cfg.fail(k + ".count", "must be > 0");
+    if (count <= 0 || count > 2000000) cfg.fail(k + ".count", "expected 1 to 2,000,000 spheres");
     const double r_min = cfg.number(k + ".radius_min", Unit::kLength);
     const double r_max = cfg.number_or(k + ".radius_max", Unit::kLength, r_min);
     if (!(r_min > 0)) cfg.fail(k + ".radius_min", "a radius must be > 0 m");
