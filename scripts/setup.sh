@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgmp-dev libmpfr-dev libboost-dev
   python3 python3-vtk9
+  clang libclang-rt-14-dev
 )
 
 # --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).
