@@ -241,62 +241,77 @@ Vec3 System::omega_from_angmom(int b) const {
   return rotate(q, hadamard(body_inv_inertia_[b], rotate_inverse(q, body_angmom_[b])));
 }
 
+double System::place_spheres(int b) {
+  // Sphere centres follow the body pose; returns the largest squared displacement of the
+  // body's spheres since the last neighbour build (0 before the first build).
+  const int first = body_first_[b];
+  const bool tracked = !sph_pos_at_build_.empty();
+  double max_d2 = 0.0;
+  if (body_template_[b] < 0) {
+    sph_pos_[first] = body_pos_[b];
+    if (tracked) max_d2 = norm2(sph_pos_[first] - sph_pos_at_build_[first]);
+    return max_d2;
+  }
+  const Quat& q = body_quat_[b];
+  for (int s = first; s < first + body_nsph_[b]; ++s) {
+    sph_pos_[s] = body_pos_[b] + rotate(q, sph_offset_[s]);
+    if (tracked) max_d2 = std::max(max_d2, norm2(sph_pos_[s] - sph_pos_at_build_[s]));
+  }
+  return max_d2;
+}
+
 void System::kick_drift() {
   const double dt = dt_, h = 0.5 * dt_;
   const int nb = n_bodies();
-#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
+  double max_d2 = 0.0;
+  // Half kick, drift, rotation and sphere placement in one pass over the bodies.
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     body_vel_[b] += (h * body_inv_mass_[b]) * body_force_[b];
     body_pos_[b] += dt * body_vel_[b];
     if (body_template_[b] < 0) {
       body_omega_[b] += (h * body_inv_inertia_[b].x) * body_torque_[b];
-      continue;
+    } else {
+      // Rigid rotation with the full inertia: the world angular momentum takes the torque
+      // half-kick; the orientation advances by the midpoint angular velocity (implicit
+      // midpoint, two fixed-point passes), which keeps |L| exactly and the kinetic energy to
+      // O(dt^2) without drift for a free body.
+      body_angmom_[b] += h * body_torque_[b];
+      const Quat q0 = body_quat_[b];
+      const Vec3& inv_i = body_inv_inertia_[b];
+      const Vec3 L = body_angmom_[b];
+      auto omega_at = [&](const Quat& q) {
+        return rotate(q, hadamard(inv_i, rotate_inverse(q, L)));
+      };
+      Vec3 w_mid = omega_at(q0);
+      for (int it = 0; it < 2; ++it) {
+        const Quat q_mid = normalized(quat_from_rotation_vector(h * w_mid) * q0);
+        w_mid = omega_at(q_mid);
+      }
+      const Quat q1 = normalized(quat_from_rotation_vector(dt * w_mid) * q0);
+      body_quat_[b] = q1;
+      body_omega_[b] = omega_at(q1);
     }
-    // Rigid rotation with the full inertia: the world angular momentum takes the torque
-    // half-kick; the orientation advances by the midpoint angular velocity (implicit
-    // midpoint, two fixed-point passes), which keeps |L| exactly and the kinetic energy to
-    // O(dt^2) without drift for a free body.
-    body_angmom_[b] += h * body_torque_[b];
-    const Quat q0 = body_quat_[b];
-    const Vec3& inv_i = body_inv_inertia_[b];
-    const Vec3 L = body_angmom_[b];
-    auto omega_at = [&](const Quat& q) { return rotate(q, hadamard(inv_i, rotate_inverse(q, L))); };
-    Vec3 w_mid = omega_at(q0);
-    for (int it = 0; it < 2; ++it) {
-      const Quat q_mid = normalized(quat_from_rotation_vector(h * w_mid) * q0);
-      w_mid = omega_at(q_mid);
-    }
-    const Quat q1 = normalized(quat_from_rotation_vector(dt * w_mid) * q0);
-    body_quat_[b] = q1;
-    body_omega_[b] = omega_at(q1);
+    max_d2 = std::max(max_d2, place_spheres(b));
   }
   for (Wall& w : walls_) w.point += dt * w.velocity;
+  rebuild_if_needed(max_d2);
 }
 
 void System::update_sphere_positions() {
   const int nb = n_bodies();
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
-  for (int b = 0; b < nb; ++b) {
-    const int first = body_first_[b];
-    if (body_template_[b] < 0) {
-      sph_pos_[first] = body_pos_[b];
-      if (!sph_pos_at_build_.empty())
-        max_d2 = std::max(max_d2, norm2(sph_pos_[first] - sph_pos_at_build_[first]));
-      continue;
-    }
-    const Quat& q = body_quat_[b];
-    for (int s = first; s < first + body_nsph_[b]; ++s) {
-      sph_pos_[s] = body_pos_[b] + rotate(q, sph_offset_[s]);
-      if (!sph_pos_at_build_.empty())
-        max_d2 = std::max(max_d2, norm2(sph_pos_[s] - sph_pos_at_build_[s]));
-    }
-  }
+  for (int b = 0; b < nb; ++b) max_d2 = std::max(max_d2, place_spheres(b));
+  rebuild_if_needed(max_d2);
+}
+
+void System::rebuild_if_needed(double max_sphere_d2) {
+  if (sph_pos_at_build_.empty()) return;
   double wall_d2 = 0.0;
-  for (std::size_t w = 0; w < walls_.size() && !wall_point_at_build_.empty(); ++w)
+  for (std::size_t w = 0; w < walls_.size() && w < wall_point_at_build_.size(); ++w)
     wall_d2 = std::max(wall_d2, norm2(walls_[w].point - wall_point_at_build_[w]));
-  if (!sph_pos_at_build_.empty() && std::max(max_d2, wall_d2) > 0.25 * skin_ * skin_)
-    build_neighbours();
+  if (std::max(max_sphere_d2, wall_d2) > 0.25 * skin_ * skin_) build_neighbours();
 }
 
 void System::build_neighbours() {
@@ -647,7 +662,6 @@ void System::step(int n) {
   if (!initialized_) throw std::logic_error("step() before initialize()");
   for (int s = 0; s < n; ++s) {
     kick_drift();
-    update_sphere_positions();
     compute_pair_forces();
     gather_and_kick(true);
     ++step_;

@@ -172,6 +172,8 @@ class System {
 
  private:
   void update_sphere_positions();
+  double place_spheres(int b);
+  void rebuild_if_needed(double max_sphere_d2);
   void build_neighbours();
   void build_wall_candidates();
   void compute_pair_forces();
