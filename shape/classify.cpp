@@ -1,0 +1,81 @@
+#include "shape/classify.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace shape {
+
+std::string to_string(ShapeClass c) {
+  switch (c) {
+    case ShapeClass::kEllipsoid: return "ellipsoid";
+    case ShapeClass::kCone: return "cone";
+    case ShapeClass::kSheet: return "sheet";
+    case ShapeClass::kPrism: return "prism";
+    case ShapeClass::kCylinder: return "cylinder";
+  }
+  return "?";
+}
+
+ShapeClass shape_class_from_string(const std::string& name) {
+  for (int i = 0; i < kNumShapeClasses; ++i)
+    if (to_string(static_cast<ShapeClass>(i)) == name) return static_cast<ShapeClass>(i);
+  throw std::invalid_argument("unknown shape class '" + name +
+                              "' (expected ellipsoid, cone, sheet, prism or cylinder)");
+}
+
+namespace {
+
+double ramp(double x, double a, double b) { return std::clamp((x - a) / (b - a), 0.0, 1.0); }
+
+struct Outline3 {
+  double tri, oval, box;
+};
+Outline3 outline_membership(double rho) {
+  const double tri = 1 - ramp(rho, 0.62, 0.70);
+  const double box = ramp(rho, 0.82, 0.88);
+  return {tri, std::max(0.0, 1 - tri - box), box};
+}
+
+}  // namespace
+
+Classification classify(const ClassifierInput& in) {
+  if (!std::isfinite(in.elongation) || !std::isfinite(in.rectangularity))
+    throw std::invalid_argument("classify: elongation and rectangularity must be finite");
+  const bool has_s = std::isfinite(in.flatness);
+  const bool has_side = std::isfinite(in.side_rectangularity);
+  Outline3 m = outline_membership(in.rectangularity);
+  if (has_side) {
+    const Outline3 s = outline_membership(in.side_rectangularity);
+    m = {0.5 * (m.tri + s.tri), 0.5 * (m.oval + s.oval), 0.5 * (m.box + s.box)};
+  }
+  const double slender = 1 - ramp(in.elongation, 0.45, 0.60);
+  const double sheet = has_s ? 1 - ramp(in.flatness, 0.45, 0.60) : 0.0;
+  Classification c;
+  auto& sc = c.scores;
+  sc[static_cast<int>(ShapeClass::kCone)] = m.tri * (1 - sheet);
+  sc[static_cast<int>(ShapeClass::kEllipsoid)] = m.oval * (1 - sheet);
+  sc[static_cast<int>(ShapeClass::kPrism)] = m.box * (1 - slender) * (1 - sheet);
+  sc[static_cast<int>(ShapeClass::kCylinder)] = m.box * slender * (1 - sheet);
+  sc[static_cast<int>(ShapeClass::kSheet)] = sheet;
+  int best = 0;
+  for (int i = 1; i < kNumShapeClasses; ++i)
+    if (sc[i] > sc[best]) best = i;
+  double sum = 0;
+  for (double v : sc) sum += v;
+  c.shape = static_cast<ShapeClass>(best);
+  c.confidence = sum > 0 ? sc[best] / sum : 0;
+  for (int i = 0; i < kNumShapeClasses; ++i)
+    if (i != best && sc[i] >= 0.5 * sc[best] && sc[i] > 0)
+      c.cannot_tell_apart.push_back(static_cast<ShapeClass>(i));
+  if (!has_s) c.cannot_tell_apart.push_back(ShapeClass::kSheet);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "rectangularity %.2f%s, elongation %.2f, flatness %s", in.rectangularity,
+                has_side ? " (with side view)" : "", in.elongation,
+                has_s ? std::to_string(in.flatness).substr(0, 4).c_str() : "unknown (plan view only)");
+  c.reason = buf;
+  return c;
+}
+
+}  // namespace shape

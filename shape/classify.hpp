@@ -1,0 +1,56 @@
+#pragma once
+/// \file Classification of particles into the five shape classes of the source study (cone,
+/// prism, ellipsoid, sheet, cylinder) by documented rules on plan-view and side-view indices,
+/// with a confidence and an explicit list of the classes the data cannot separate.
+///
+/// Rules (memberships are linear ramps, so each score is in [0, 1] and explainable):
+/// * plan outline from rectangularity rho = A / (L I): triangular (rho <= 0.62 full, fading to
+///   0 at 0.70), box-like (0 at 0.82 rising to 1 at 0.88), oval in between (an ellipse has
+///   pi/4 = 0.785, a triangle 0.5, a rectangle 1);
+/// * slender from elongation I/L (1 at <= 0.45, 0 at >= 0.60): a slender box is a cylinder,
+///   a stocky box a prism; triangular -> cone; oval -> ellipsoid;
+/// * side view (if given): the same three outline memberships from the side silhouette's
+///   rectangularity, averaged with the plan ones;
+/// * sheet from flatness S/I (1 at <= 0.45, 0 at >= 0.60), scaling every other score by
+///   (1 - sheet). Without a thickness, sheet cannot be scored: the result names it in
+///   cannot_tell_apart instead of guessing.
+/// Confidence = best score / sum of scores.
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace shape {
+
+/// The five classes, in the order of the study's shape ratio.
+enum class ShapeClass { kEllipsoid = 0, kCone = 1, kSheet = 2, kPrism = 3, kCylinder = 4 };
+inline constexpr int kNumShapeClasses = 5;
+/// "ellipsoid", "cone", "sheet", "prism", "cylinder".
+std::string to_string(ShapeClass c);
+/// Inverse of to_string. \throws std::invalid_argument for another name.
+ShapeClass shape_class_from_string(const std::string& name);
+
+/// What the classifier looks at. NaN marks a missing value.
+struct ClassifierInput {
+  double elongation = 0;       ///< plan I/L [-]
+  double rectangularity = 0;   ///< plan A / (L I) [-]
+  double flatness = 0;         ///< S/I [-]; NaN without thickness or side view
+  double side_rectangularity = 0;  ///< side-view silhouette A / (L I) [-]; NaN without side view
+};
+
+/// Result for one particle.
+struct Classification {
+  ShapeClass shape = ShapeClass::kEllipsoid;
+  double confidence = 0;  ///< best / sum of scores [-], in (0, 1]
+  std::array<double, kNumShapeClasses> scores{};  ///< per class, ShapeClass order [-]
+  /// Classes the available data cannot separate from `shape` (sheet without a thickness;
+  /// any class scoring at least half the best).
+  std::vector<ShapeClass> cannot_tell_apart;
+  std::string reason;  ///< one line: the deciding values
+};
+
+/// Applies the rules above. \throws std::invalid_argument if elongation or rectangularity is
+/// not finite.
+Classification classify(const ClassifierInput& in);
+
+}  // namespace shape

@@ -1,0 +1,91 @@
+#pragma once
+/// \file Segmentation of particle photographs: particles on a plain background (light, dark or
+/// coloured, possibly unevenly lit, possibly a board smaller than the photo) -> one sub-pixel
+/// outline per particle.
+///
+/// Steps (all in pixels): (1) background colour = the dominant colour (mode of a coarse CIE
+/// L*a*b* histogram); (2) colour distance to it, with the background re-fitted as a quadratic
+/// surface in (x, y) to flatten uneven lighting; (3) Otsu (1979) or adaptive threshold of the
+/// distance; (4) the support = largest background region; if its convex hull is smaller than
+/// the photo (a board) only the hull, eroded by a rim, is kept; (5) opening, hole filling;
+/// (6) touching particles split by marker flooding of the distance transform (watershed,
+/// Beucher & Meyer 1993) from its local maxima, pieces re-merged when the neck between them is
+/// wide (saddle / smaller peak > split_neck_ratio); (7) pieces touching the photo border or the
+/// board rim, and specks below min_area_px, removed; (8) each outline traced at the threshold
+/// by marching squares on the distance field (sub-pixel) and smoothed along its arc.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "shape/contour.hpp"
+#include "shape/image.hpp"
+
+namespace shape {
+
+/// How the colour-distance image is thresholded.
+enum class ThresholdMethod {
+  kOtsu,      ///< one global threshold (Otsu 1979), after lighting flattening
+  kAdaptive,  ///< local mean threshold over adaptive_block_px windows (strong shadows)
+};
+
+/// Settings of segment(); validate() checks them.
+struct SegmentSettings {
+  ThresholdMethod threshold = ThresholdMethod::kOtsu;
+  int adaptive_block_px = 101;       ///< window of the adaptive threshold [px], odd, >= 3
+  double adaptive_offset = -5.0;     ///< added to the local mean (colour-distance units)
+  double lightness_weight = 1.0;     ///< weight of L* against a*, b* in the distance [-], > 0
+  bool flatten_lighting = true;      ///< fit the background as a quadratic surface
+  int opening_radius_px = 2;         ///< morphological opening radius [px], >= 0
+  double min_area_px = 150.0;        ///< specks below this area are removed [px^2]
+  bool remove_border = true;         ///< remove particles touching the photo border / board rim
+  int support_rim_px = 6;            ///< erosion of a board's hull before the rim test [px]
+  bool split_touching = true;        ///< watershed split of touching particles
+  double split_neck_ratio = 0.65;    ///< merge pieces whose saddle/peak distance exceeds it [-]
+  double smoothing_sigma_px = 0.7;   ///< Gaussian smoothing of the outline along its arc [px]
+};
+
+/// \throws std::invalid_argument naming the field and its value.
+void validate(const SegmentSettings& s);
+
+/// One particle found in a photograph.
+struct DetectedParticle {
+  int id = 0;                     ///< 1-based, stable for a given photo and settings
+  Outline outline_px;             ///< sub-pixel outline in image coordinates [px]
+  double area_px = 0;             ///< area enclosed by outline_px [px^2]
+  int pixel_count = 0;            ///< pixels of its mask [px^2]
+  Eigen::Vector2d centroid_px{0, 0};  ///< area centroid of outline_px [px]
+  double inscribed_radius_px = 0;  ///< largest inscribed circle, from the mask [px]
+  bool was_split = false;         ///< separated from a touching neighbour by the watershed
+};
+
+/// What segment() found and why the others were dropped.
+struct Segmentation {
+  std::vector<DetectedParticle> particles;
+  LabelImage labels;                  ///< final mask: particle id per pixel, 0 elsewhere
+  std::array<double, 3> background_lab{0, 0, 0};  ///< dominant colour, CIE L*a*b*
+  double threshold = 0;               ///< on the colour distance [L*a*b* units]
+  bool board_found = false;           ///< the support is a board smaller than the photo
+  int n_removed_border = 0;           ///< pieces dropped for touching the border or rim
+  int n_removed_small = 0;            ///< pieces dropped below min_area_px
+  int n_split = 0;                    ///< extra particles created by splitting
+};
+
+/// Segments a photograph. \throws std::invalid_argument for an empty image or bad settings.
+Segmentation segment(const Image& image, const SegmentSettings& settings = {});
+
+/// How particles_from_labels() traces outlines.
+enum class OutlineMethod {
+  kPixelCentres,  ///< OpenCV's 8-connected contour through boundary pixel centres (as the
+                  ///< reference tables of ../shared/data/photos/reference use)
+  kSubpixel,      ///< marching squares at 0.5 on the binary mask (about the pixel-count area)
+};
+
+/// Particles of a given label image (e.g. hand-made masks). Labels touching nothing are kept;
+/// labels with fewer than min_pixels pixels are skipped. Each outline is traced on the label's
+/// own crop padded by 2 zero pixels, so neighbours never merge.
+std::vector<DetectedParticle> particles_from_labels(const LabelImage& labels,
+                                                    OutlineMethod method,
+                                                    int min_pixels = 1);
+
+}  // namespace shape

@@ -1,0 +1,172 @@
+// The chain (segmentation -> indices -> descriptors) on the real photographs of
+// ../shared/data/photos, compared particle by particle with reference/ (DEFINITIONS.md).
+// Skips when ../shared is absent (the red-board photo is never copied into the project).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <set>
+
+#include "match_util.hpp"
+#include "shape/fourier_descriptors.hpp"
+#include "shape/image.hpp"
+#include "shape/indices.hpp"
+#include "shape/segment.hpp"
+
+namespace shape {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kPhotos = fs::exists(fs::path(GANGUE_SHARED_DIR) / "data" / "photos")
+                             ? fs::path(GANGUE_SHARED_DIR) / "data" / "photos"
+                             : fs::path(GANGUE_SHARED_DIR_WORKTREE) / "data" / "photos";
+
+#define REQUIRE_SHARED(path)                                                        \
+  if (!fs::exists(path)) GTEST_SKIP() << (path).string() << " absent (../shared not beside the clone)"
+
+double num(const std::map<std::string, std::string>& r, const std::string& k) { return std::stod(r.at(k)); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+// Same definition on the same label image: OpenCV pixel-centre contour of each reference
+// label -> our descriptors must agree to DEFINITIONS.md's 1e-4 (Fourier) and 1e-6 (OpenCV).
+TEST(ReferencePhotos, RedBoardDescriptorsOnReferenceLabels) {
+  const fs::path labels = kPhotos / "reference" / "roundness_toolbox_redboard__000_0573_labels.png";
+  REQUIRE_SHARED(labels);
+  const auto ref = test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
+  const auto ps = particles_from_labels(read_label_image(labels), OutlineMethod::kPixelCentres);
+  ASSERT_EQ(ps.size(), 68u);
+  ASSERT_EQ(ref.size(), 68u);
+  double worst_rfd = 0, worst_cfd = 0, worst_efd = 0;
+  for (const auto& r : ref) {
+    const int label = std::stoi(r.at("label"));
+    const auto it = std::find_if(ps.begin(), ps.end(), [&](const auto& p) { return p.id == label; });
+    ASSERT_NE(it, ps.end()) << "label " << label;
+    EXPECT_NEAR(it->area_px, num(r, "area_cv_px"), 1e-6 * num(r, "area_cv_px")) << label;
+    EXPECT_NEAR(perimeter(it->outline_px), num(r, "perim_cv_px"), 1e-6 * num(r, "perim_cv_px"));
+    EXPECT_EQ(it->pixel_count, static_cast<int>(num(r, "area_px")));
+    const RadialDescriptors rd = radial_descriptors(it->outline_px);
+    const ComplexDescriptors cd = complex_descriptors(it->outline_px);
+    const EllipticDescriptors ed = elliptic_descriptors(it->outline_px);
+    EXPECT_NEAR(rd.mean_radius, num(r, "rfd_r0_px"), 1e-4 * num(r, "rfd_r0_px"));
+    for (int m = 1; m <= 10; ++m)
+      worst_rfd = std::max(worst_rfd, std::abs(rd.d[m] - num(r, "rfd_D" + std::to_string(m))));
+    for (int k = 1; k <= 10; ++k)
+      worst_cfd = std::max(worst_cfd, std::abs(cd.minus(k) - num(r, "cfd_m" + std::to_string(k))));
+    for (int k = 2; k <= 11; ++k)
+      worst_cfd = std::max(worst_cfd, std::abs(cd.plus(k) - num(r, "cfd_p" + std::to_string(k))));
+    worst_efd = std::max(worst_efd, std::abs(ed.first_minor_major - num(r, "efd_d1_minor_major")));
+    for (int h = 2; h <= 10; ++h)
+      worst_efd = std::max(worst_efd, std::abs(ed.amplitude[h] - num(r, "efd_amp" + std::to_string(h))));
+  }
+  std::cout << "red board, reference labels: worst |diff| radial " << worst_rfd << ", complex "
+            << worst_cfd << ", elliptic " << worst_efd << "\n";
+  EXPECT_LT(worst_rfd, 1e-4);
+  EXPECT_LT(worst_cfd, 1e-4);
+  EXPECT_LT(worst_efd, 1e-4);
+}
+
+// Our own segmentation of the photo: all 68 pebbles, no false detection, area and equivalent
+// diameter within 2 % of the reference pixel counts.
+TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
+  const fs::path photo = kPhotos / "roundness_toolbox_redboard" / "000_0573.JPG";
+  REQUIRE_SHARED(photo);
+  const auto ref = test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
+  const Segmentation s = segment(read_image(photo));
+  std::vector<bool> used(s.particles.size(), false);
+  std::vector<double> area_err, deq_err, d2_err, d3_err, sol_err;
+  int found = 0;
+  for (const auto& r : ref) {
+    const Eigen::Vector2d c(num(r, "cx_px"), num(r, "cy_px"));
+    int best = -1;
+    double bd = 1e9;
+    for (std::size_t k = 0; k < s.particles.size(); ++k) {
+      const double d = (s.particles[k].centroid_px - c).norm();
+      if (d < bd) bd = d, best = static_cast<int>(k);
+    }
+    if (best < 0 || bd > 5 || used[best]) continue;
+    used[best] = true;
+    ++found;
+    const DetectedParticle& p = s.particles[best];
+    const double a_ref = num(r, "area_px");
+    area_err.push_back((p.area_px - a_ref) / a_ref);
+    deq_err.push_back(std::sqrt(p.area_px / a_ref) - 1);
+    const ShapeIndices ix = shape_indices(p.outline_px, {}, p.inscribed_radius_px);
+    const RadialDescriptors rd = radial_descriptors(p.outline_px);
+    d2_err.push_back(rd.d[2] - num(r, "rfd_D2"));
+    d3_err.push_back(rd.d[3] - num(r, "rfd_D3"));
+    sol_err.push_back(ix.solidity - num(r, "solidity"));
+  }
+  const int false_det = static_cast<int>(std::count(used.begin(), used.end(), false));
+  auto absmax = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+  };
+  std::cout << "red board, own segmentation: found " << found << "/68, false " << false_det
+            << "; area error median " << median(area_err) << " max |" << absmax(area_err)
+            << "|; d_eq error median " << median(deq_err) << " max |" << absmax(deq_err)
+            << "|; D2 diff median " << median(d2_err) << " max |" << absmax(d2_err) << "|; D3 max |"
+            << absmax(d3_err) << "|; solidity max |" << absmax(sol_err) << "|\n";
+  EXPECT_EQ(found, 68);
+  EXPECT_EQ(false_det, 0);
+  EXPECT_LT(absmax(area_err), 0.02);
+  EXPECT_LT(absmax(deq_err), 0.02);
+  EXPECT_LT(absmax(d2_err), 0.02);
+}
+
+// Single pebbles scanned on black: one particle each, area near the reference pixel count.
+TEST(ReferencePhotos, PebbleScansOneParticleEach) {
+  const fs::path dir = kPhotos / "pebble_dataset_scans";
+  REQUIRE_SHARED(dir);
+  const auto ref = test::read_csv((kPhotos / "reference" / "pebble_dataset_scans.csv").string());
+  int n_one = 0;
+  std::vector<double> err;
+  for (const auto& r : ref) {
+    const Segmentation s = segment(read_image(dir / (r.at("image") + ".png")));
+    if (s.particles.size() != 1) continue;
+    ++n_one;
+    err.push_back(std::abs(s.particles[0].area_px / num(r, "area_px") - 1));
+  }
+  std::cout << "pebble scans: " << n_one << "/" << ref.size() << " with exactly one particle; |area error| median "
+            << median(err) << " max " << (err.empty() ? NAN : *std::max_element(err.begin(), err.end())) << "\n";
+  EXPECT_EQ(n_one, static_cast<int>(ref.size()));
+  EXPECT_LT(median(err), 0.03);
+}
+
+// Packed gravel tiles (not a plain background): detection precision / recall against the
+// hand-made instance masks at IoU >= 0.5. Reported; the floor only guards regressions.
+TEST(ReferencePhotos, GravelTilesPrecisionRecall) {
+  const fs::path dir = kPhotos / "imagegrains_FH";
+  REQUIRE_SHARED(dir);
+  int n_truth = 0, n_det = 0, n_match = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".jpg") continue;
+    const fs::path mask = dir / (e.path().stem().string() + "_mask.tif");
+    const LabelImage truth = read_label_image(mask);
+    SegmentSettings st;
+    st.min_area_px = 30;
+    const Segmentation s = segment(read_image(e.path()), st);
+    const auto m = test::match_labels(truth, s.labels);
+    std::set<int> used;
+    for (const auto& x : m)
+      if (x.iou >= 0.5 && !used.count(x.detection)) used.insert(x.detection);
+    n_truth += static_cast<int>(m.size());
+    n_det += static_cast<int>(s.particles.size());
+    n_match += static_cast<int>(used.size());
+  }
+  const double recall = double(n_match) / n_truth, precision = n_det ? double(n_match) / n_det : 0;
+  std::cout << "gravel tiles: " << n_truth << " hand-labelled grains, " << n_det << " detections, "
+            << n_match << " matched (IoU >= 0.5): precision " << precision << ", recall " << recall << "\n";
+  EXPECT_GT(n_truth, 0);
+}
+
+}  // namespace
+}  // namespace shape

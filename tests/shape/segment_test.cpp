@@ -1,0 +1,107 @@
+#include "shape/segment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace shape {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A w x h photo of discs (cx, cy, r) rendered with exact area coverage (8x8 supersampling).
+Image discs(int w, int h, const std::vector<std::array<double, 3>>& d, std::uint8_t bg,
+            std::uint8_t fg) {
+  Image img{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3, bg)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int in = 0;
+      for (int sy = 0; sy < 8; ++sy)
+        for (int sx = 0; sx < 8; ++sx) {
+          const double px = x - 0.5 + (sx + 0.5) / 8, py = y - 0.5 + (sy + 0.5) / 8;
+          for (const auto& c : d)
+            if (std::hypot(px - c[0], py - c[1]) < c[2]) {
+              ++in;
+              break;
+            }
+        }
+      const double a = in / 64.0;
+      for (int ch = 0; ch < 3; ++ch)
+        img.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
+            static_cast<std::uint8_t>(std::lround(bg * (1 - a) + fg * a));
+    }
+  return img;
+}
+
+TEST(Segment, DiscAreaOnLightAndDarkBackground) {
+  for (auto [bg, fg] : {std::pair<std::uint8_t, std::uint8_t>{220, 60}, {25, 180}}) {
+    const Segmentation s = segment(discs(160, 120, {{{70.3, 60.6, 25.0}}}, bg, fg));
+    ASSERT_EQ(s.particles.size(), 1u);
+    const DetectedParticle& p = s.particles[0];
+    EXPECT_NEAR(p.area_px, kPi * 625, 0.005 * kPi * 625);
+    EXPECT_NEAR(p.centroid_px.x(), 70.3, 0.05);
+    EXPECT_NEAR(p.centroid_px.y(), 60.6, 0.05);
+    EXPECT_NEAR(p.inscribed_radius_px, 25, 1.0);
+    EXPECT_FALSE(s.board_found);
+  }
+}
+
+TEST(Segment, SplitsTouchingPairAndKeepsSingles) {
+  // Two discs just touching (distance = r1 + r2) and one apart.
+  const Segmentation s =
+      segment(discs(260, 140, {{{60, 70, 30}}, {{60 + 30 + 18, 70, 18}}, {{200, 70, 22}}}, 210, 70));
+  ASSERT_EQ(s.particles.size(), 3u);
+  EXPECT_EQ(s.n_split, 1);
+  std::vector<double> r;
+  for (const auto& p : s.particles) r.push_back(std::sqrt(p.area_px / kPi));
+  std::sort(r.begin(), r.end());
+  EXPECT_NEAR(r[0], 18, 0.5);
+  EXPECT_NEAR(r[1], 22, 0.3);
+  EXPECT_NEAR(r[2], 30, 0.5);
+}
+
+TEST(Segment, DoesNotSplitAnElongatedParticle) {
+  // A 3:1 capsule: a plateau ridge of distance maxima must stay one particle.
+  std::vector<std::array<double, 3>> caps;
+  for (double x = 50; x <= 150; x += 2) caps.push_back({x, 60, 20});
+  const Segmentation s = segment(discs(200, 120, caps, 210, 70));
+  EXPECT_EQ(s.particles.size(), 1u);
+}
+
+TEST(Segment, RemovesBorderParticlesAndSpecks) {
+  const Segmentation s = segment(discs(200, 120, {{{5, 60, 20}}, {{100, 60, 25}}, {{170, 30, 3}}}, 210, 70));
+  ASSERT_EQ(s.particles.size(), 1u);
+  EXPECT_NEAR(s.particles[0].centroid_px.x(), 100, 0.1);
+  EXPECT_EQ(s.n_removed_border, 1);
+  EXPECT_GE(s.n_removed_small, 1);
+}
+
+TEST(Segment, EmptyPhotoHasNoParticles) {
+  Image img{100, 80, 3, std::vector<std::uint8_t>(100 * 80 * 3, 128)};
+  for (std::size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<std::uint8_t>(128 + (i * 7919 % 5));
+  EXPECT_TRUE(segment(img).particles.empty());
+}
+
+TEST(Segment, RejectsBadSettingsAndEmptyImage) {
+  SegmentSettings s;
+  s.split_neck_ratio = 1.5;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  EXPECT_THROW(segment(Image{}), std::invalid_argument);
+}
+
+TEST(Segment, ParticlesFromLabelsPixelCentreContour) {
+  LabelImage l{10, 10, std::vector<std::int32_t>(100, 0)};
+  for (int y = 2; y < 6; ++y)
+    for (int x = 3; x < 8; ++x) l.labels[y * 10 + x] = 4;
+  const auto ps = particles_from_labels(l, OutlineMethod::kPixelCentres);
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].id, 4);
+  EXPECT_EQ(ps[0].pixel_count, 20);
+  EXPECT_NEAR(ps[0].area_px, 4 * 3, 1e-9);  // polygon through pixel centres: (5-1) x (4-1)
+  const auto sub = particles_from_labels(l, OutlineMethod::kSubpixel);
+  EXPECT_NEAR(sub[0].area_px, 20 - 4 * 0.5 * 0.5 * 0.5, 1e-9);  // corners cut by marching squares
+}
+
+}  // namespace
+}  // namespace shape
