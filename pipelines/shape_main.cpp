@@ -279,7 +279,8 @@ void run_shape(const ShapeArgs& a) {
       std::vector<int> pairing;
       if (auto it = side_of.find(pair_key(photo)); it != side_of.end()) {
         try {
-          const shape::Segmentation ss = shape::segment(shape::read_image(it->second), seg);
+          const shape::Segmentation ss =
+              shape::segment(shape::read_image(it->second), shape::side_view_settings(seg));
           std::vector<double> px, sx;
           for (const auto& p : s.particles) px.push_back(p.centroid_px.x());
           for (const auto& p : ss.particles) {

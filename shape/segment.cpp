@@ -28,6 +28,12 @@ void validate(const SegmentSettings& s) {
   if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
 }
 
+SegmentSettings side_view_settings(SegmentSettings s) {
+  s.opening_radius_px = std::min(s.opening_radius_px, 1);
+  s.min_area_px = std::min(s.min_area_px, 40.0);
+  return s;
+}
+
 namespace {
 
 // Dominant colour: mode of a coarse L*a*b* histogram of a subsample, refined by the mean of
@@ -313,8 +319,14 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
   cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
   if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
   cv::Mat f32, lab;
-  bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
-  cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
+  if (s.colour_space == ColourSpace::kLab) {
+    bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
+    cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
+  } else {
+    // Encoded RGB as stored: a pixel mixing particle and background is a linear mix of the two
+    // colours here, so the distance grows linearly with the covered fraction across an edge.
+    bgr.convertTo(lab, CV_32FC3, 100.0 / 255.0);
+  }
 
   Segmentation out;
   const cv::Vec3f bg0 = dominant_colour(lab);

@@ -29,9 +29,16 @@ enum class ThresholdMethod {
   kAdaptive,  ///< local mean threshold over adaptive_block_px windows (strong shadows)
 };
 
+/// Colour space of the distance to the background colour.
+enum class ColourSpace {
+  kRgb,  ///< encoded R, G, B scaled to 0..100: linear in the covered fraction at an edge
+  kLab,  ///< CIE L*a*b*: perceptual, but nonlinear across an edge
+};
+
 /// Settings of segment(); validate() checks them.
 struct SegmentSettings {
   ThresholdMethod threshold = ThresholdMethod::kOtsu;
+  ColourSpace colour_space = ColourSpace::kLab;
   int adaptive_block_px = 101;       ///< window of the adaptive threshold [px], odd, >= 3
   double adaptive_offset = -5.0;     ///< added to the local mean (colour-distance units)
   double lightness_weight = 1.0;     ///< weight of L* against a*, b* in the distance [-], > 0
@@ -47,6 +54,10 @@ struct SegmentSettings {
 
 /// \throws std::invalid_argument naming the field and its value.
 void validate(const SegmentSettings& s);
+
+/// Settings for side views: thin particles (sheets seen edge-on) are only a few pixels high,
+/// so the opening is 1 px and specks are 40 px^2.
+SegmentSettings side_view_settings(SegmentSettings plan);
 
 /// One particle found in a photograph.
 struct DetectedParticle {

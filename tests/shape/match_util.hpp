@@ -47,7 +47,7 @@ inline std::vector<std::map<std::string, std::string>> read_csv(const std::strin
   std::vector<std::string> head;
   auto split = [](const std::string& l) {
     std::vector<std::string> v;
-    std::stringstream ss(l);
+    std::stringstream ss(l.empty() || l.back() != '\r' ? l : l.substr(0, l.size() - 1));
     std::string c;
     while (std::getline(ss, c, ',')) v.push_back(c);
     return v;

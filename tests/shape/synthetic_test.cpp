@@ -36,7 +36,9 @@ TEST(Synthetic, ScenesAreDeterministicAndLabelled) {
 // The floors on a set of >= 500 particles: >= 98 % found, equivalent-diameter error
 // < 2 %, classification accuracy >= 90 % with two views. Metrics are printed.
 TEST(Synthetic, SegmentationAndClassificationFloors) {
-  const SyntheticSettings s;
+  SyntheticSettings s;  // 13 x ~20 scattered + 32 x 8 in rows: > 500 particles, ~half in rows
+  s.n_scatter_scenes = 13;
+  s.n_row_scenes = 32;
   int n_truth = 0, n_found = 0, n_det = 0, n_det_matched = 0, n_touching = 0, n_touching_found = 0;
   std::vector<double> deq_err;
   int conf_plan[5][5] = {}, conf_two[5][5] = {};
@@ -78,7 +80,7 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
     n_det_matched += static_cast<int>(used.size());
     if (!sc.is_row) continue;
     // Two views: side photo segmented, paired by left-to-right order.
-    const Segmentation side = segment(sc.side);
+    const Segmentation side = segment(sc.side, side_view_settings({}));
     std::vector<double> px, sx;
     for (const auto& p : seg.particles) px.push_back(p.centroid_px.x());
     std::vector<SideView> sv;
