@@ -6,6 +6,7 @@ add_library(gangue_pipelines
   scenario.cpp
   dem_output.cpp
   dem_main.cpp
+  clump_main.cpp
 )
 target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_pipelines

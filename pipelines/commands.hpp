@@ -25,5 +25,7 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
 void apply_threads(int threads);
 
 void register_dem_command(CLI::App& app);
+/// `gangue clump`: surfaces -> clump templates (pipelines/clump_main.cpp).
+void register_clump_command(CLI::App& app);
 
 }  // namespace pipelines
