@@ -1,3 +1,7 @@
 # Benchmarks: programs that print figures (never timed unit tests). See bench/README.md.
 add_executable(gangue_dem_bench dem_bench.cpp)
 target_link_libraries(gangue_dem_bench PRIVATE gangue::dem gangue_warnings)
+
+add_executable(bench_clump_compare clump_compare.cpp)
+target_link_libraries(bench_clump_compare PRIVATE gangue::clump gangue_warnings)
+target_compile_definitions(bench_clump_compare PRIVATE GANGUE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -26,5 +26,7 @@ void apply_threads(int threads);
 
 void register_dem_command(CLI::App& app);
 void register_shape_command(CLI::App& app);
+/// `gangue clump`: surfaces -> clump templates (pipelines/clump_main.cpp).
+void register_clump_command(CLI::App& app);
 
 }  // namespace pipelines
