@@ -34,19 +34,32 @@ struct Baseline {
 };
 
 const std::vector<Baseline> kBaseline = {
-    {"CLUMP cube", "clump_ref_hexahedron.stl", "EU", 21, 0.844, 0.004, 0.153, 0.135, 0.028, 0.125, 0.356},
-    {"CLUMP cube", "clump_ref_hexahedron.stl", "FM", 599, 0.962, 0.005, 0.033, 0.033, 0.004, 0.001, 0.101},
-    {"CLUMP ellipsoid 2:1:1", "clump_ref_ellipsoid_2_1_1.stl", "Favier", 10, 0.977, 0.004, 0.019, 0.011, 0.004, 0.018, 0.201},
-    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU", 20, 0.822, 0.012, 0.168, 0.146, 0.026, 0.110, 0.384},
-    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU", 100, 0.891, 0.026, 0.086, 0.085, 0.015, 0.041, 0.242},
-    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU-Extended", 100, 0.512, 0.009, 0.484, 0.337, 0.031, 0.077, 0.570},
-    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "FM", 53, 0.877, 0.115, 0.022, 0.109, 0.018, 0.095, 0.181},
-    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 10, 0.547, 0.003, 0.451, 0.366, 0.087, 0.401, 0.750},
-    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 30, 0.750, 0.007, 0.245, 0.212, 0.036, 0.182, 0.510},
-    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 100, 0.866, 0.013, 0.122, 0.106, 0.016, 0.079, 0.358},
-    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "FM", 74, 0.712, 0.329, 0.054, 0.319, 0.033, 0.124, 0.102},
-    {"stone slab A0", "ibois_stone_slab_A0.ply", "EU", 30, 0.413, 0.004, 0.585, 0.425, 0.071, 0.402, 0.964},
-    {"stone slab A0", "ibois_stone_slab_A0.ply", "FM", 74, 0.625, 0.131, 0.293, 0.195, 0.026, 0.074, 0.193},
+    {"CLUMP cube", "clump_ref_hexahedron.stl", "EU", 21, 0.844, 0.004, 0.153, 0.135, 0.028, 0.125,
+     0.356},
+    {"CLUMP cube", "clump_ref_hexahedron.stl", "FM", 599, 0.962, 0.005, 0.033, 0.033, 0.004, 0.001,
+     0.101},
+    {"CLUMP ellipsoid 2:1:1", "clump_ref_ellipsoid_2_1_1.stl", "Favier", 10, 0.977, 0.004, 0.019,
+     0.011, 0.004, 0.018, 0.201},
+    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU", 20, 0.822, 0.012, 0.168, 0.146, 0.026,
+     0.110, 0.384},
+    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU", 100, 0.891, 0.026, 0.086, 0.085,
+     0.015, 0.041, 0.242},
+    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "EU-Extended", 100, 0.512, 0.009, 0.484,
+     0.337, 0.031, 0.077, 0.570},
+    {"sediment_scan_1", "walberla_sediment_scan_1.obj", "FM", 53, 0.877, 0.115, 0.022, 0.109, 0.018,
+     0.095, 0.181},
+    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 10, 0.547, 0.003, 0.451, 0.366, 0.087,
+     0.401, 0.750},
+    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 30, 0.750, 0.007, 0.245, 0.212, 0.036,
+     0.182, 0.510},
+    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "EU", 100, 0.866, 0.013, 0.122, 0.106,
+     0.016, 0.079, 0.358},
+    {"sediment_scan_0", "walberla_sediment_scan_0.obj", "FM", 74, 0.712, 0.329, 0.054, 0.319, 0.033,
+     0.124, 0.102},
+    {"stone slab A0", "ibois_stone_slab_A0.ply", "EU", 30, 0.413, 0.004, 0.585, 0.425, 0.071, 0.402,
+     0.964},
+    {"stone slab A0", "ibois_stone_slab_A0.ply", "FM", 74, 0.625, 0.131, 0.293, 0.195, 0.026, 0.074,
+     0.193},
 };
 
 const std::vector<std::string> kRealGrains = {
@@ -111,17 +124,26 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return std::string(argv[++i]);
     };
-    if (a == "--shared") shared = next();
-    else if (a == "--out") out_file = next();
-    else if (a == "--quick") quick = true;
-    else if (a == "--resolution") base.resolution = std::stoi(next());
-    else if (a == "--max-spill") base.max_spill = std::stod(next());
-    else if (a == "--protrusion") base.max_protrusion = std::stod(next());
-    else if (a == "--weight") base.spill_weight = std::stod(next());
-    else if (a == "--sweeps") base.refine_sweeps = std::stoi(next());
+    if (a == "--shared")
+      shared = next();
+    else if (a == "--out")
+      out_file = next();
+    else if (a == "--quick")
+      quick = true;
+    else if (a == "--resolution")
+      base.resolution = std::stoi(next());
+    else if (a == "--max-spill")
+      base.max_spill = std::stod(next());
+    else if (a == "--protrusion")
+      base.max_protrusion = std::stod(next());
+    else if (a == "--weight")
+      base.spill_weight = std::stod(next());
+    else if (a == "--sweeps")
+      base.refine_sweeps = std::stoi(next());
     else {
-      std::cerr << "usage: bench_clump_compare [--shared DIR] [--out FILE] [--quick] [--resolution N] "
-                   "[--max-spill F] [--protrusion V] [--weight W] [--sweeps S]\n";
+      std::cerr
+          << "usage: bench_clump_compare [--shared DIR] [--out FILE] [--quick] [--resolution N] "
+             "[--max-spill F] [--protrusion V] [--weight W] [--sweeps S]\n";
       return 2;
     }
   }
@@ -148,10 +170,11 @@ int main(int argc, char** argv) {
     Ours res;
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     res.m = clump_metrics(mesh(f), r.spheres);
-    std::cerr << f << " N=" << n << ": IoU " << f3(res.m.iou) << " spill " << pct(res.m.spill) << " H "
-              << f3(res.m.hausdorff) << " inertia " << pct(res.m.inertia_error_mass_matched) << " in "
-              << f3(res.seconds) << " s (distance " << f3(r.seconds_distance) << ", greedy "
-              << f3(r.seconds_greedy) << ", refine " << f3(r.seconds_refine) << ")\n";
+    std::cerr << f << " N=" << n << ": IoU " << f3(res.m.iou) << " spill " << pct(res.m.spill)
+              << " H " << f3(res.m.hausdorff) << " inertia "
+              << pct(res.m.inertia_error_mass_matched) << " in " << f3(res.seconds)
+              << " s (distance " << f3(r.seconds_distance) << ", greedy " << f3(r.seconds_greedy)
+              << ", refine " << f3(r.seconds_refine) << ")\n";
     return cache[key] = res;
   };
 
@@ -159,10 +182,13 @@ int main(int argc, char** argv) {
   md << "Fill settings: resolution " << (base.resolution ? base.resolution : 80) << ", max spill "
      << base.max_spill << ", max protrusion " << base.max_protrusion << " voxel, spill weight "
      << base.spill_weight << ", min radius ratio " << base.min_radius_ratio << ". Metrics: "
-     << "150 voxels along the longest side, 60 k mesh points, 40 k sphere points (CLUMP_BASELINE.md).\n\n";
+     << "150 voxels along the longest side, 60 k mesh points, 40 k sphere points "
+        "(CLUMP_BASELINE.md).\n\n";
   md << "### At CLUMP's sphere counts\n\n"
-     << "| mesh | CLUMP method | N | IoU CLUMP / ours | spill CLUMP / ours | not covered CLUMP / ours | "
-        "Hausdorff/d_eq CLUMP / ours | mean dev/d_eq CLUMP / ours | inertia err (mass-matched) CLUMP / ours | "
+     << "| mesh | CLUMP method | N | IoU CLUMP / ours | spill CLUMP / ours | not covered CLUMP / "
+        "ours | "
+        "Hausdorff/d_eq CLUMP / ours | mean dev/d_eq CLUMP / ours | inertia err (mass-matched) "
+        "CLUMP / ours | "
         "r_min/r_max CLUMP / ours | targets |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, double> fm_spill;
@@ -180,17 +206,19 @@ int main(int argc, char** argv) {
       if (!verdict.empty()) verdict += ", ";
       verdict += r.m.spill <= fm_spill[b.file] ? "spill ≤ FM ✓" : "spill ≤ FM ✗";
     }
-    md << "| " << b.mesh_label << " | " << b.method << " | " << b.n << " | " << f3(b.iou) << " / **" << f3(r.m.iou)
-       << "** | " << pct(b.spill) << " / " << pct(r.m.spill) << " | " << pct(b.uncovered) << " / "
-       << pct(r.m.uncovered) << " | " << f3(b.hausdorff) << " / " << f3(r.m.hausdorff) << " | " << f3(b.mean_dev)
-       << " / " << f3(r.m.mean_dev_mesh_to_clump) << " | " << pct(b.inertia_mm) << " / "
-       << pct(r.m.inertia_error_mass_matched) << " | " << f3(b.r_ratio) << " / " << f3(r.m.r_min / r.m.r_max)
-       << " | " << verdict << " |\n";
+    md << "| " << b.mesh_label << " | " << b.method << " | " << b.n << " | " << f3(b.iou) << " / **"
+       << f3(r.m.iou) << "** | " << pct(b.spill) << " / " << pct(r.m.spill) << " | "
+       << pct(b.uncovered) << " / " << pct(r.m.uncovered) << " | " << f3(b.hausdorff) << " / "
+       << f3(r.m.hausdorff) << " | " << f3(b.mean_dev) << " / " << f3(r.m.mean_dev_mesh_to_clump)
+       << " | " << pct(b.inertia_mm) << " / " << pct(r.m.inertia_error_mass_matched) << " | "
+       << f3(b.r_ratio) << " / " << f3(r.m.r_min / r.m.r_max) << " | " << verdict << " |\n";
   }
   md << "\n### The issue's targets on the real grains\n\n"
-     << "Targets: N = 100: IoU ≥ 0.92, spill ≤ 1 %, Hausdorff/d_eq ≤ 0.07, mass-matched inertia error ≤ 3 %; "
+     << "Targets: N = 100: IoU ≥ 0.92, spill ≤ 1 %, Hausdorff/d_eq ≤ 0.07, mass-matched inertia "
+        "error ≤ 3 %; "
         "N = 30: IoU ≥ 0.85; slab, N = 200: IoU ≥ 0.85.\n\n"
-     << "| mesh | faces | N | IoU | spill | not covered | Hausdorff/d_eq | mean dev/d_eq | inertia err same ρ / "
+     << "| mesh | faces | N | IoU | spill | not covered | Hausdorff/d_eq | mean dev/d_eq | inertia "
+        "err same ρ / "
         "mass-matched | r_min/r_max | sphericity mesh / clump | voxel err | fill s | targets |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& f : kRealGrains) {
@@ -208,16 +236,19 @@ int main(int argc, char** argv) {
         v += r.m.hausdorff <= 0.07 ? ", H ✓" : ", H ✗";
         v += r.m.inertia_error_mass_matched <= 0.03 ? ", I ✓" : ", I ✗";
       }
-      md << "| " << f << " | " << mesh(f).F.rows() << " | " << n << " | " << f3(r.m.iou) << " | " << pct(r.m.spill)
-         << " | " << pct(r.m.uncovered) << " | " << f3(r.m.hausdorff) << " | " << f3(r.m.mean_dev_mesh_to_clump)
-         << " | " << pct(r.m.inertia_error_same_density) << " / " << pct(r.m.inertia_error_mass_matched) << " | "
-         << f3(r.m.r_min / r.m.r_max) << " | " << f3(r.m.sphericity_mesh) << " / " << f3(r.m.sphericity_clump)
-         << " | " << f3(r.m.voxel_error) << " | " << f3(r.seconds) << " | " << v << " |\n";
+      md << "| " << f << " | " << mesh(f).F.rows() << " | " << n << " | " << f3(r.m.iou) << " | "
+         << pct(r.m.spill) << " | " << pct(r.m.uncovered) << " | " << f3(r.m.hausdorff) << " | "
+         << f3(r.m.mean_dev_mesh_to_clump) << " | " << pct(r.m.inertia_error_same_density) << " / "
+         << pct(r.m.inertia_error_mass_matched) << " | " << f3(r.m.r_min / r.m.r_max) << " | "
+         << f3(r.m.sphericity_mesh) << " / " << f3(r.m.sphericity_clump) << " | "
+         << f3(r.m.voxel_error) << " | " << f3(r.seconds) << " | " << v << " |\n";
     }
   }
   md << "\n### Build time of a 100-sphere template from a large mesh (one core)\n\n"
-     << "| mesh | faces | fill (s) | of which distance field / greedy / refine (s) | IoU |\n|---|---|---|---|---|\n";
-  for (const std::string& f : {std::string("ibois_stone_low_res_E34.ply"), std::string("multisphere_example_grain.stl")}) {
+     << "| mesh | faces | fill (s) | of which distance field / greedy / refine (s) | IoU "
+        "|\n|---|---|---|---|---|\n";
+  for (const std::string& f :
+       {std::string("ibois_stone_low_res_E34.ply"), std::string("multisphere_example_grain.stl")}) {
     const TriMesh big = subdivide(mesh(f));
     FillOptions o = base;
     o.n_spheres = 100;
@@ -225,8 +256,9 @@ int main(int argc, char** argv) {
     const FillResult r = fill_spheres(big, o);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const ClumpMetrics m = clump_metrics(big, r.spheres);
-    md << "| " << f << " subdivided ×4 | " << big.F.rows() << " | " << f3(s) << " | " << f3(r.seconds_distance)
-       << " / " << f3(r.seconds_greedy) << " / " << f3(r.seconds_refine) << " | " << f3(m.iou) << " |\n";
+    md << "| " << f << " subdivided ×4 | " << big.F.rows() << " | " << f3(s) << " | "
+       << f3(r.seconds_distance) << " / " << f3(r.seconds_greedy) << " / " << f3(r.seconds_refine)
+       << " | " << f3(m.iou) << " |\n";
     std::cerr << f << " x4 (" << big.F.rows() << " faces): " << f3(s) << " s\n";
   }
   std::cout << md.str();

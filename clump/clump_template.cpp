@@ -12,13 +12,14 @@ double length_unit_to_m(const std::string& u) {
   if (u == "um" || u == "µm") return 1e-6;
   if (u == "in") return 0.0254;
   if (u == "ft") return 0.3048;
-  throw std::invalid_argument("length unit '" + u + "': expected m, cm, mm, um, in, ft or unitless");
+  throw std::invalid_argument("length unit '" + u +
+                              "': expected m, cm, mm, um, in, ft or unitless");
 }
 
 ClumpTemplate build_template(const TriMesh& mesh, TemplateSource source, const TemplateOptions& o) {
   if (!(o.density > 0))
-    throw std::invalid_argument("template '" + o.name + "': density = " + std::to_string(o.density) +
-                                " kg/m^3; must be > 0");
+    throw std::invalid_argument("template '" + o.name + "': density = " +
+                                std::to_string(o.density) + " kg/m^3; must be > 0");
   validate(o.fill);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();

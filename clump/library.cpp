@@ -35,7 +35,8 @@ bool dims(const json& o, double& L, double& I, double& S) {
       return true;
     }
     if (d.is_object()) {
-      auto l = num(d, {"L", "l", "length"}), i = num(d, {"I", "i", "width"}), s = num(d, {"S", "s", "thickness"});
+      auto l = num(d, {"L", "l", "length"}), i = num(d, {"I", "i", "width"}),
+           s = num(d, {"S", "s", "thickness"});
       if (l && i && s) {
         L = *l, I = *i, S = *s;
         return true;
@@ -62,7 +63,8 @@ Eigen::MatrixX2d outline(const json& o) {
   Eigen::MatrixX2d P;
   if (o.is_array()) {
     P.resize(o.size(), 2);
-    for (std::size_t i = 0; i < o.size(); ++i) P.row(i) << o[i].at(0).get<double>(), o[i].at(1).get<double>();
+    for (std::size_t i = 0; i < o.size(); ++i)
+      P.row(i) << o[i].at(0).get<double>(), o[i].at(1).get<double>();
   } else if (o.is_object() && o.contains("x") && o.contains("y")) {
     const json &x = o.at("x"), &y = o.at("y");
     P.resize(std::min(x.size(), y.size()), 2);
@@ -73,8 +75,8 @@ Eigen::MatrixX2d outline(const json& o) {
   return P;
 }
 
-void walk(const json& node, const std::string& key, std::string size, std::vector<LibraryEntry>& out,
-          const std::string& where) {
+void walk(const json& node, const std::string& key, std::string size,
+          std::vector<LibraryEntry>& out, const std::string& where) {
   if (node.is_array()) {
     for (const json& c : node) walk(c, key, size, out, where);
     return;
@@ -98,8 +100,8 @@ void walk(const json& node, const std::string& key, std::string size, std::vecto
     std::sort(d, d + 3, std::greater<double>());
     e.L_mm = d[0], e.I_mm = d[1], e.S_mm = d[2];
     if (!(e.S_mm > 0) || !std::isfinite(e.L_mm))
-      throw std::invalid_argument(where + ": " + to_string(e.shape) + " in size class " + e.size_class +
-                                  ": dimensions must be > 0 mm");
+      throw std::invalid_argument(where + ": " + to_string(e.shape) + " in size class " +
+                                  e.size_class + ": dimensions must be > 0 mm");
     if (auto c = num(node, {"count", "n", "number"})) e.count = int(*c);
     if (auto r = num(node, {"ratio", "number_ratio", "fraction"})) e.ratio = *r;
     for (const char* k : {"representative_outlines", "outlines", "representative_outlines_mm"})
@@ -136,8 +138,9 @@ std::vector<LibraryEntry> read_shape_library(const std::filesystem::path& file) 
   std::vector<LibraryEntry> out;
   walk(j, "", "", out, file.string());
   if (out.empty())
-    throw std::invalid_argument(file.string() +
-                                ": no (size class, shape class, mean dimensions) entry found; see clump/README.md");
+    throw std::invalid_argument(
+        file.string() +
+        ": no (size class, shape class, mean dimensions) entry found; see clump/README.md");
   return out;
 }
 

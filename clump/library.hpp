@@ -14,11 +14,11 @@ namespace clump {
 
 /// One (size class, shape class) cell of a shape library.
 struct LibraryEntry {
-  std::string size_class;          ///< label, e.g. "10-20" (mm)
+  std::string size_class;  ///< label, e.g. "10-20" (mm)
   ShapeClass shape = ShapeClass::kEllipsoid;
-  int count = 0;                   ///< particles measured (0 if absent)
-  double ratio = 0.0;              ///< number ratio within the library (0 if absent) [-]
-  double L_mm = 0, I_mm = 0, S_mm = 0;  ///< mean long, intermediate, short dimension [mm]
+  int count = 0;                              ///< particles measured (0 if absent)
+  double ratio = 0.0;                         ///< number ratio within the library (0 if absent) [-]
+  double L_mm = 0, I_mm = 0, S_mm = 0;        ///< mean long, intermediate, short dimension [mm]
   std::vector<Eigen::MatrixX2d> outlines_mm;  ///< representative outlines (#P by 2) [mm]
 };
 

@@ -51,8 +51,7 @@ MassProperties mesh_mass_properties(const TriMesh& mesh, double density) {
     const double a1 = x1 - x0, b1 = y1 - y0, c1 = z1 - z0;
     const double a2 = x2 - x0, b2 = y2 - y0, c2 = z2 - z0;
     const double d0 = b1 * c2 - b2 * c1, d1 = a2 * c1 - a1 * c2, d2 = a1 * b2 - a2 * b1;
-    double f1x, f2x, f3x, g0x, g1x, g2x, f1y, f2y, f3y, g0y, g1y, g2y, f1z, f2z, f3z, g0z, g1z,
-        g2z;
+    double f1x, f2x, f3x, g0x, g1x, g2x, f1y, f2y, f3y, g0y, g1y, g2y, f1z, f2z, f3z, g0z, g1z, g2z;
     subexpressions(x0, x1, x2, f1x, f2x, f3x, g0x, g1x, g2x);
     subexpressions(y0, y1, y2, f1y, f2y, f3y, g0y, g1y, g2y);
     subexpressions(z0, z1, z2, f1z, f2z, f3z, g0z, g1z, g2z);
@@ -67,14 +66,13 @@ MassProperties mesh_mass_properties(const TriMesh& mesh, double density) {
     intg[8] += d1 * (z0 * g0y + z1 * g1y + z2 * g2y);
     intg[9] += d2 * (x0 * g0z + x1 * g1z + x2 * g2z);
   }
-  const double mult[10] = {1.0 / 6,  1.0 / 24, 1.0 / 24, 1.0 / 24,  1.0 / 60,
+  const double mult[10] = {1.0 / 6,  1.0 / 24, 1.0 / 24,  1.0 / 24,  1.0 / 60,
                            1.0 / 60, 1.0 / 60, 1.0 / 120, 1.0 / 120, 1.0 / 120};
   for (int i = 0; i < 10; ++i) intg[i] *= mult[i];
   const double volume = intg[0];
   if (!(volume > 0))
     throw std::invalid_argument("mass properties: the mesh encloses volume " +
-                                std::to_string(volume) +
-                                " <= 0 (open or inward-oriented surface)");
+                                std::to_string(volume) + " <= 0 (open or inward-oriented surface)");
   MassProperties mp;
   mp.volume = volume;
   mp.mass = density * volume;

@@ -11,8 +11,8 @@ namespace clump {
 
 /// Mass properties of a uniform solid. Lengths in the unit L of the input, mass in M.
 struct MassProperties {
-  double volume = 0.0;                                  ///< [L^3]
-  double mass = 0.0;                                    ///< density * volume [M]
+  double volume = 0.0;                                       ///< [L^3]
+  double mass = 0.0;                                         ///< density * volume [M]
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  ///< [L], input frame
   /// Inertia tensor about the centre of mass, input frame axes [M L^2] (positive products
   /// of inertia convention: I_xy = -∫ x y dm).

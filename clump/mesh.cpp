@@ -1,6 +1,5 @@
 #include "clump/mesh.hpp"
 
-#include <Eigen/Geometry>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -10,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <map>
@@ -27,12 +27,14 @@ using SurfaceMesh = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 std::uint64_t edge_key(int a, int b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
 }
 
 double signed_volume_of(const TriMesh& m) {
   double v = 0;
-  const Eigen::RowVector3d s = m.V.rows() ? Eigen::RowVector3d(m.V.colwise().mean()) : Eigen::RowVector3d::Zero();
+  const Eigen::RowVector3d s =
+      m.V.rows() ? Eigen::RowVector3d(m.V.colwise().mean()) : Eigen::RowVector3d::Zero();
   for (Eigen::Index t = 0; t < m.F.rows(); ++t) {
     const Eigen::Vector3d a = (m.V.row(m.F(t, 0)) - s).transpose();
     const Eigen::Vector3d b = (m.V.row(m.F(t, 1)) - s).transpose();
@@ -123,15 +125,17 @@ TriMesh largest_component(const TriMesh& m, int& n_dropped) {
 
 TriMesh cgal_repair(const TriMesh& in, const std::string& name) {
   std::vector<Point> points(in.V.rows());
-  for (Eigen::Index i = 0; i < in.V.rows(); ++i) points[i] = Point(in.V(i, 0), in.V(i, 1), in.V(i, 2));
+  for (Eigen::Index i = 0; i < in.V.rows(); ++i)
+    points[i] = Point(in.V(i, 0), in.V(i, 1), in.V(i, 2));
   std::vector<std::vector<std::size_t>> polygons(in.F.rows());
   for (Eigen::Index t = 0; t < in.F.rows(); ++t)
     polygons[t] = {static_cast<std::size_t>(in.F(t, 0)), static_cast<std::size_t>(in.F(t, 1)),
                    static_cast<std::size_t>(in.F(t, 2))};
   PMP::repair_polygon_soup(points, polygons);
   if (!PMP::orient_polygon_soup(points, polygons))
-    throw std::invalid_argument(name + ": non-manifold surface (vertices shared by separate "
-                                       "sheets); cannot be repaired into a solid");
+    throw std::invalid_argument(name +
+                                ": non-manifold surface (vertices shared by separate "
+                                "sheets); cannot be repaired into a solid");
   SurfaceMesh sm;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
   PMP::stitch_borders(sm);

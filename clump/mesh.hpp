@@ -16,14 +16,14 @@ struct TriMesh {
 
 /// Result of check_mesh: what is wrong with a mesh, if anything.
 struct MeshReport {
-  int n_vertices = 0;            ///< used vertices
-  int n_faces = 0;               ///< faces
-  int n_border_edges = 0;        ///< edges with only one face (holes)
-  int n_nonmanifold_edges = 0;   ///< edges with three or more faces
-  int n_misoriented_edges = 0;   ///< edges whose two faces traverse them the same way
-  int n_degenerate_faces = 0;    ///< faces with a repeated index or zero area
-  int n_components = 0;          ///< connected components (by shared edges)
-  double signed_volume = 0.0;    ///< by the divergence theorem [unit^3]; > 0 if outward
+  int n_vertices = 0;           ///< used vertices
+  int n_faces = 0;              ///< faces
+  int n_border_edges = 0;       ///< edges with only one face (holes)
+  int n_nonmanifold_edges = 0;  ///< edges with three or more faces
+  int n_misoriented_edges = 0;  ///< edges whose two faces traverse them the same way
+  int n_degenerate_faces = 0;   ///< faces with a repeated index or zero area
+  int n_components = 0;         ///< connected components (by shared edges)
+  double signed_volume = 0.0;   ///< by the divergence theorem [unit^3]; > 0 if outward
   /// True when closed, edge-manifold, consistently and outwardly oriented, non-degenerate,
   /// one component.
   bool ok() const {

@@ -2,12 +2,12 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 
 #include <algorithm>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <cctype>
 #include <stdexcept>
 #include <vector>
@@ -46,11 +46,11 @@ TriMesh from_soup(const std::vector<Point>& pts, const std::vector<std::vector<s
 
 TriMesh read_mesh_assimp(const std::filesystem::path& file) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-    throw std::runtime_error(file.string() + ": cannot read the mesh (assimp: " +
-                             importer.GetErrorString() + ")");
+    throw std::runtime_error(file.string() +
+                             ": cannot read the mesh (assimp: " + importer.GetErrorString() + ")");
   TriMesh m;
   std::vector<std::array<double, 3>> v;
   std::vector<std::array<int, 3>> f;
@@ -84,12 +84,13 @@ TriMesh read_mesh(const std::filesystem::path& file) {
     std::vector<std::vector<std::size_t>> polys;
     bool ok = false;
     try {
-      ok = CGAL::IO::read_polygon_soup(file.string(), pts, polys,
-                                       CGAL::parameters::verbose(false));
+      ok = CGAL::IO::read_polygon_soup(file.string(), pts, polys, CGAL::parameters::verbose(false));
     } catch (const std::exception& e) {
       throw std::runtime_error(file.string() + ": cannot read the mesh: " + e.what());
     }
-    if (!ok) throw std::runtime_error(file.string() + ": cannot read the mesh (not a valid " + ext.substr(1) + " file)");
+    if (!ok)
+      throw std::runtime_error(file.string() + ": cannot read the mesh (not a valid " +
+                               ext.substr(1) + " file)");
     TriMesh m = from_soup(pts, polys, file.string());
     if (m.F.rows() == 0) return m;
     return weld_vertices(m);
@@ -122,18 +123,22 @@ std::string encode_mesh(const TriMesh& mesh, const std::string& format) {
   am->mNumVertices = static_cast<unsigned>(mesh.V.rows());
   am->mVertices = new aiVector3D[am->mNumVertices];
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
-    am->mVertices[i] = aiVector3D(static_cast<ai_real>(mesh.V(i, 0)), static_cast<ai_real>(mesh.V(i, 1)),
-                                  static_cast<ai_real>(mesh.V(i, 2)));
+    am->mVertices[i] =
+        aiVector3D(static_cast<ai_real>(mesh.V(i, 0)), static_cast<ai_real>(mesh.V(i, 1)),
+                   static_cast<ai_real>(mesh.V(i, 2)));
   am->mNumFaces = static_cast<unsigned>(mesh.F.rows());
   am->mFaces = new aiFace[am->mNumFaces];
   for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
     aiFace& f = am->mFaces[t];
     f.mNumIndices = 3;
-    f.mIndices = new unsigned[3]{unsigned(mesh.F(t, 0)), unsigned(mesh.F(t, 1)), unsigned(mesh.F(t, 2))};
+    f.mIndices =
+        new unsigned[3]{unsigned(mesh.F(t, 0)), unsigned(mesh.F(t, 1)), unsigned(mesh.F(t, 2))};
   }
   Assimp::Exporter exporter;
   const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, id);
-  if (!blob) throw std::runtime_error(std::string("assimp cannot encode the mesh as ") + format + ": " + exporter.GetErrorString());
+  if (!blob)
+    throw std::runtime_error(std::string("assimp cannot encode the mesh as ") + format + ": " +
+                             exporter.GetErrorString());
   return std::string(static_cast<const char*>(blob->data), blob->size);
 }
 

@@ -1,7 +1,7 @@
 #include "clump/metrics.hpp"
 
-#include <Eigen/Geometry>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -34,9 +34,11 @@ VoxelPart voxel_part(const TriMesh& mesh, const std::vector<Sphere>& S, int reso
   for (const Sphere& s : S) {
     const double r2 = s.radius * s.radius;
     const int j0 = std::max(0, int(std::ceil((s.center.y() - s.radius - g.origin.y()) / h)));
-    const int j1 = std::min(g.ny - 1, int(std::floor((s.center.y() + s.radius - g.origin.y()) / h)));
+    const int j1 =
+        std::min(g.ny - 1, int(std::floor((s.center.y() + s.radius - g.origin.y()) / h)));
     const int k0 = std::max(0, int(std::ceil((s.center.z() - s.radius - g.origin.z()) / h)));
-    const int k1 = std::min(g.nz - 1, int(std::floor((s.center.z() + s.radius - g.origin.z()) / h)));
+    const int k1 =
+        std::min(g.nz - 1, int(std::floor((s.center.z() + s.radius - g.origin.z()) / h)));
     for (int k = k0; k <= k1; ++k) {
       const double dz = g.origin.z() + h * k - s.center.z();
       for (int j = j0; j <= j1; ++j) {
@@ -93,7 +95,8 @@ ClumpMetrics clump_metrics(const TriMesh& mesh, const std::vector<Sphere>& S,
   m.n_spheres = static_cast<int>(S.size());
   m.r_min = S[0].radius;
   m.r_max = S[0].radius;
-  for (const Sphere& s : S) m.r_min = std::min(m.r_min, s.radius), m.r_max = std::max(m.r_max, s.radius);
+  for (const Sphere& s : S)
+    m.r_min = std::min(m.r_min, s.radius), m.r_max = std::max(m.r_max, s.radius);
   const MassProperties mp = mesh_mass_properties(mesh, 1.0);
   const double V = mp.volume;
   m.d_eq = equal_volume_diameter(V);
@@ -124,7 +127,8 @@ ClumpMetrics clump_metrics(const TriMesh& mesh, const std::vector<Sphere>& S,
     const double same = vp.principal[i];
     const double matched = vp.principal[i] * (V / vp.v_clump);
     m.inertia_error_same_density = std::max(m.inertia_error_same_density, std::abs(same / ref - 1));
-    m.inertia_error_mass_matched = std::max(m.inertia_error_mass_matched, std::abs(matched / ref - 1));
+    m.inertia_error_mass_matched =
+        std::max(m.inertia_error_mass_matched, std::abs(matched / ref - 1));
   }
 
   // Surface deviations.
@@ -133,7 +137,8 @@ ClumpMetrics clump_metrics(const TriMesh& mesh, const std::vector<Sphere>& S,
   std::vector<double> cum(mesh.F.rows());
   double area = 0;
   for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)).transpose(), b = mesh.V.row(mesh.F(t, 1)).transpose(),
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)).transpose(),
+                          b = mesh.V.row(mesh.F(t, 1)).transpose(),
                           c = mesh.V.row(mesh.F(t, 2)).transpose();
     area += 0.5 * (b - a).cross(c - a).norm();
     cum[t] = area;
@@ -147,11 +152,12 @@ ClumpMetrics clump_metrics(const TriMesh& mesh, const std::vector<Sphere>& S,
   double sum = 0, mx = 0;
   for (int n = 0; n < o.n_mesh_samples; ++n) {
     const double u = U(rng) * area;
-    const Eigen::Index t = std::min<Eigen::Index>(mesh.F.rows() - 1,
-                                                  std::lower_bound(cum.begin(), cum.end(), u) - cum.begin());
+    const Eigen::Index t = std::min<Eigen::Index>(
+        mesh.F.rows() - 1, std::lower_bound(cum.begin(), cum.end(), u) - cum.begin());
     double r1 = U(rng), r2 = U(rng);
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)).transpose(), b = mesh.V.row(mesh.F(t, 1)).transpose(),
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)).transpose(),
+                          b = mesh.V.row(mesh.F(t, 1)).transpose(),
                           c = mesh.V.row(mesh.F(t, 2)).transpose();
     const Eigen::Vector3d p = a + r1 * (b - a) + r2 * (c - a);
     const double dev = std::abs(union_sdf(p));
@@ -178,7 +184,8 @@ ClumpMetrics clump_metrics(const TriMesh& mesh, const std::vector<Sphere>& S,
       const Eigen::Vector3d p = s.center + s.radius * dir;
       bool covered = false;
       for (std::size_t o2 = 0; o2 < S.size() && !covered; ++o2)
-        if (o2 != q && (p - S[o2].center).squaredNorm() < S[o2].radius * S[o2].radius) covered = true;
+        if (o2 != q && (p - S[o2].center).squaredNorm() < S[o2].radius * S[o2].radius)
+          covered = true;
       if (covered) continue;
       ++exposed;
       const double dev = sd.distance(p);

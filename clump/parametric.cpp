@@ -74,7 +74,8 @@ struct Core {
       if (ellipse) {
         const double A = scale * a, B = scale * b;
         const double den = std::sqrt(A * A * n.x() * n.x() + B * B * n.y() * n.y());
-        p = den > 0 ? Eigen::Vector2d(A * A * n.x() / den, B * B * n.y() / den) : Eigen::Vector2d::Zero();
+        p = den > 0 ? Eigen::Vector2d(A * A * n.x() / den, B * B * n.y() / den)
+                    : Eigen::Vector2d::Zero();
       } else {
         Eigen::Index best = 0;
         (poly * n).maxCoeff(&best);
@@ -119,11 +120,16 @@ TriMesh rounded_extrusion(const Core& core, double l, double rho, bool taper, in
 
 std::string to_string(ShapeClass c) {
   switch (c) {
-    case ShapeClass::kCone: return "cone";
-    case ShapeClass::kPrism: return "prism";
-    case ShapeClass::kEllipsoid: return "ellipsoid";
-    case ShapeClass::kSheet: return "sheet";
-    case ShapeClass::kCylinder: return "cylinder";
+    case ShapeClass::kCone:
+      return "cone";
+    case ShapeClass::kPrism:
+      return "prism";
+    case ShapeClass::kEllipsoid:
+      return "ellipsoid";
+    case ShapeClass::kSheet:
+      return "sheet";
+    case ShapeClass::kCylinder:
+      return "cylinder";
   }
   return "?";
 }
@@ -164,7 +170,8 @@ TriMesh make_icosphere(int subdivisions) {
     };
     std::vector<std::array<int, 3>> g;
     for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                c = midpoint(tri[2], tri[0]);
       g.push_back({tri[0], a, c});
       g.push_back({tri[1], b, a});
       g.push_back({tri[2], c, b});
@@ -181,13 +188,15 @@ TriMesh make_icosphere(int subdivisions) {
   return m;
 }
 
-TriMesh make_parametric_mesh(ShapeClass cls, double L, double I, double S, const ParametricOptions& o) {
+TriMesh make_parametric_mesh(ShapeClass cls, double L, double I, double S,
+                             const ParametricOptions& o) {
   if (!(S > 0 && I >= S && L >= I && std::isfinite(L)))
-    throw std::invalid_argument("parametric " + to_string(cls) + ": dimensions L = " + std::to_string(L) +
-                                ", I = " + std::to_string(I) + ", S = " + std::to_string(S) +
-                                "; need L >= I >= S > 0");
+    throw std::invalid_argument(
+        "parametric " + to_string(cls) + ": dimensions L = " + std::to_string(L) +
+        ", I = " + std::to_string(I) + ", S = " + std::to_string(S) + "; need L >= I >= S > 0");
   if (!(o.rounding > 0 && o.rounding <= 1))
-    throw std::invalid_argument("parametric: rounding = " + std::to_string(o.rounding) + "; must be in (0, 1]");
+    throw std::invalid_argument("parametric: rounding = " + std::to_string(o.rounding) +
+                                "; must be in (0, 1]");
   if (o.prism_sides < 3) throw std::invalid_argument("parametric: prism_sides must be >= 3");
   if (o.n_around < 12) throw std::invalid_argument("parametric: n_around must be >= 12");
   if (cls == ShapeClass::kEllipsoid) {
@@ -231,7 +240,8 @@ TriMesh make_parametric_mesh(ShapeClass cls, double L, double I, double S, const
       TriMesh m = rounded_extrusion(core, l, rho, false, o.n_around);
       return m;
     }
-    case ShapeClass::kEllipsoid: break;
+    case ShapeClass::kEllipsoid:
+      break;
   }
   return {};
 }
@@ -263,7 +273,8 @@ Eigen::MatrixX2d resample_outline(const Eigen::MatrixX2d& outline, int n) {
     }
   }
   std::vector<Eigen::Vector2d> pts;
-  const Eigen::Vector2d s0 = (q.row(start) + start_t * (q.row((start + 1) % P) - q.row(start))).transpose();
+  const Eigen::Vector2d s0 =
+      (q.row(start) + start_t * (q.row((start + 1) % P) - q.row(start))).transpose();
   pts.push_back(s0);
   for (int k = 1; k <= P; ++k) pts.push_back(q.row((start + k) % P).transpose());
   pts.push_back(s0);
@@ -281,8 +292,8 @@ Eigen::MatrixX2d resample_outline(const Eigen::MatrixX2d& outline, int n) {
   return r;
 }
 
-TriMesh loft_outlines(const std::vector<Eigen::MatrixX2d>& outlines, const std::vector<double>& heights,
-                      int n_around) {
+TriMesh loft_outlines(const std::vector<Eigen::MatrixX2d>& outlines,
+                      const std::vector<double>& heights, int n_around) {
   if (outlines.size() < 2 || outlines.size() != heights.size())
     throw std::invalid_argument("loft: needs >= 2 outlines and one height per outline");
   for (std::size_t i = 1; i < heights.size(); ++i)
@@ -315,8 +326,10 @@ bool crossing_interval(const Eigen::MatrixX2d& P, double x, double& lo, double& 
 
 TriMesh loft_silhouettes(const Eigen::MatrixX2d& plan, const Eigen::MatrixX2d& side, int n_sections,
                          int n_around) {
-  if (plan.rows() < 3 || side.rows() < 3) throw std::invalid_argument("silhouettes: need >= 3 points each");
-  if (n_sections < 3 || n_around < 8) throw std::invalid_argument("silhouettes: too few sections or points");
+  if (plan.rows() < 3 || side.rows() < 3)
+    throw std::invalid_argument("silhouettes: need >= 3 points each");
+  if (n_sections < 3 || n_around < 8)
+    throw std::invalid_argument("silhouettes: too few sections or points");
   const double x0 = std::max(plan.col(0).minCoeff(), side.col(0).minCoeff());
   const double x1 = std::min(plan.col(0).maxCoeff(), side.col(0).maxCoeff());
   if (!(x1 > x0)) throw std::invalid_argument("silhouettes: plan and side x ranges do not overlap");
@@ -328,7 +341,8 @@ TriMesh loft_silhouettes(const Eigen::MatrixX2d& plan, const Eigen::MatrixX2d& s
     const double x = x0 + (x1 - x0) * t;
     double ylo, yhi, zlo, zhi;
     if (!crossing_interval(plan, x, ylo, yhi) || !crossing_interval(side, x, zlo, zhi)) continue;
-    const double yc = 0.5 * (ylo + yhi), zc = 0.5 * (zlo + zhi), hy = 0.5 * (yhi - ylo), hz = 0.5 * (zhi - zlo);
+    const double yc = 0.5 * (ylo + yhi), zc = 0.5 * (zlo + zhi), hy = 0.5 * (yhi - ylo),
+                 hz = 0.5 * (zhi - zlo);
     Eigen::MatrixX2d r(n_around, 2);
     for (int i = 0; i < n_around; ++i) {
       const double th = 2 * kPi * i / n_around, c = std::cos(th), sn = std::sin(th);

@@ -25,9 +25,10 @@ ShapeClass parse_shape_class(const std::string& name);
 struct ParametricOptions {
   /// Edge-rounding radius as a fraction of S/2, in (0, 1]: 1 gives fully rounded edges.
   double rounding = 0.2;
-  int prism_sides = 3;     ///< sides of the prism's cross-section (regular n-gon fitted to I x S), >= 3
-  int n_around = 64;       ///< points around each cross-section, >= 12
-  int subdivisions = 4;    ///< icosphere subdivisions for the ellipsoid (20 * 4^n faces)
+  int prism_sides =
+      3;              ///< sides of the prism's cross-section (regular n-gon fitted to I x S), >= 3
+  int n_around = 64;  ///< points around each cross-section, >= 12
+  int subdivisions = 4;  ///< icosphere subdivisions for the ellipsoid (20 * 4^n faces)
 };
 
 /// A closed surface of class cls with overall dimensions L >= I >= S > 0 along x, y, z
@@ -50,8 +51,8 @@ TriMesh make_icosphere(int subdivisions);
 /// \param heights   z of each outline, strictly increasing, same count as outlines (>= 2)
 /// Caps are flat fans from the end outlines' centroids.
 /// \throws std::invalid_argument on bad input.
-TriMesh loft_outlines(const std::vector<Eigen::MatrixX2d>& outlines, const std::vector<double>& heights,
-                      int n_around = 64);
+TriMesh loft_outlines(const std::vector<Eigen::MatrixX2d>& outlines,
+                      const std::vector<double>& heights, int n_around = 64);
 
 /// The intersection of the extrusion of a plan silhouette (x, y) along z with the extrusion of
 /// a side silhouette (x, z) along y, as a loft of n_sections cross-sections along x. Exact

@@ -47,7 +47,8 @@ void edt_1d(const double* f, int n, std::ptrdiff_t stride, double* out, std::vec
   z[0] = -1e300;
   z[1] = 1e300;
   for (int q = 1; q < n; ++q) {
-    double s = ((fv[q] + double(q) * q) - (fv[v[k]] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
+    double s =
+        ((fv[q] + double(q) * q) - (fv[v[k]] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
     while (s <= z[k]) {
       --k;
       s = ((fv[q] + double(q) * q) - (fv[v[k]] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
@@ -74,11 +75,14 @@ std::vector<double> squared_edt(const VoxelGrid& g) {
   std::vector<double> z(nmax + 2), fv(nmax + 1);
   const std::ptrdiff_t sx = 1, sy = g.nx, sz = std::ptrdiff_t(g.nx) * g.ny;
   for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j) edt_1d(&D[g.index(0, j, k)], g.nx, sx, &D[g.index(0, j, k)], v, z, fv);
+    for (int j = 0; j < g.ny; ++j)
+      edt_1d(&D[g.index(0, j, k)], g.nx, sx, &D[g.index(0, j, k)], v, z, fv);
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i) edt_1d(&D[g.index(i, 0, k)], g.ny, sy, &D[g.index(i, 0, k)], v, z, fv);
+    for (int i = 0; i < g.nx; ++i)
+      edt_1d(&D[g.index(i, 0, k)], g.ny, sy, &D[g.index(i, 0, k)], v, z, fv);
   for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) edt_1d(&D[g.index(i, j, 0)], g.nz, sz, &D[g.index(i, j, 0)], v, z, fv);
+    for (int i = 0; i < g.nx; ++i)
+      edt_1d(&D[g.index(i, j, 0)], g.nz, sz, &D[g.index(i, j, 0)], v, z, fv);
   return D;
 }
 
@@ -106,7 +110,8 @@ struct Cover {
   long new_inside_estimate(const Sphere& s) const {
     if (s.radius < 6 * g.h) return new_inside(s);
     long n = 0;
-    for_ball(g, s.center, s.radius, [&](std::size_t v) { n += (g.inside[v] && count[v] == 0); }, 2);
+    for_ball(
+        g, s.center, s.radius, [&](std::size_t v) { n += (g.inside[v] && count[v] == 0); }, 2);
     return 8 * n;
   }
   // Change of (covered inside, covered outside) if sphere a is replaced by b. Walks only the
@@ -115,8 +120,10 @@ struct Cover {
   void delta(const Sphere& a, const Sphere& b, long& d_in, long& d_out) const {
     d_in = d_out = 0;
     const double h = g.h;
-    const Eigen::Vector3d lo = a.center.cwiseMin(b.center) - Eigen::Vector3d::Constant(std::max(a.radius, b.radius));
-    const Eigen::Vector3d hi = a.center.cwiseMax(b.center) + Eigen::Vector3d::Constant(std::max(a.radius, b.radius));
+    const Eigen::Vector3d lo =
+        a.center.cwiseMin(b.center) - Eigen::Vector3d::Constant(std::max(a.radius, b.radius));
+    const Eigen::Vector3d hi =
+        a.center.cwiseMax(b.center) + Eigen::Vector3d::Constant(std::max(a.radius, b.radius));
     const int j0 = std::max(0, int(std::ceil((lo.y() - g.origin.y()) / h)));
     const int j1 = std::min(g.ny - 1, int(std::floor((hi.y() - g.origin.y()) / h)));
     const int k0 = std::max(0, int(std::ceil((lo.z() - g.origin.z()) / h)));
@@ -198,8 +205,9 @@ FillResult fill_spheres(const TriMesh& mesh, const FillOptions& o) {
   // Automatic: 80 voxels along the longest side, but at least 20 across the thinnest (flat
   // particles), at most 200 along the longest.
   const double longest = (hi - lo).maxCoeff(), thinnest = (hi - lo).minCoeff();
-  res.resolution = o.resolution > 0 ? o.resolution
-                                    : std::clamp(int(std::ceil(longest / (thinnest / 20))), 80, 200);
+  res.resolution = o.resolution > 0
+                       ? o.resolution
+                       : std::clamp(int(std::ceil(longest / (thinnest / 20))), 80, 200);
   const double h = longest / res.resolution;
   const double pad = 3 * h;  // room for the refinement's spill (at most max_protrusion <= 2 h)
   const VoxelGrid g = make_voxel_grid(mesh, lo - Eigen::Vector3d::Constant(pad),
@@ -317,7 +325,11 @@ FillResult fill_spheres(const TriMesh& mesh, const FillOptions& o) {
     const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
                                      Eigen::Vector3d::UnitZ()};
     for (int sweep = 0; sweep < o.refine_sweeps; ++sweep) {
-      const double step = h * (sweep < o.refine_sweeps / 3 ? 1.0 : sweep < 2 * o.refine_sweeps / 3 ? 0.5 : 0.25);
+      // Steps from 4 h down to h / 4: the coarse ones move whole spheres into corners and
+      // ends the greedy left, the fine ones settle them.
+      static constexpr double kSteps[] = {4, 2, 1, 1, 0.5, 0.5, 0.25, 0.25};
+      const int idx = std::min(7, sweep * 8 / std::max(1, o.refine_sweeps));
+      const double step = h * kSteps[idx];
       bool any = false;
       for (int s = 0; s < static_cast<int>(S.size()); ++s) {
         Sphere best = S[s];

@@ -29,7 +29,7 @@ struct FillOptions {
   double max_spill = 0.003;
   /// Largest protrusion of a refined sphere beyond the surface, r - d(centre), in voxels of
   /// the fill grid (the grid sees spill only at voxel centres; this bounds what it misses).
-  double max_protrusion = 1.0;
+  double max_protrusion = 0.5;
   /// Weight of a voxel of spill against a voxel of newly covered volume in the refinement.
   double spill_weight = 3.0;
   /// Voxels along the longest side of the bounding box; 0 = automatic: 80, or more (up to
@@ -69,7 +69,7 @@ void validate(const FillOptions& o);
 ///    no gain.
 /// 4. Refinement: coordinate search over each sphere's centre and radius, maximising covered
 ///    interior voxels minus spill_weight times covered exterior voxels with total spill <=
-///    max_spill; steps h, h/2, h/4.
+///    max_spill, no sphere protruding more than max_protrusion voxels; steps 4 h down to h/4.
 /// \throws std::invalid_argument for bad options or a mesh with no interior voxel.
 FillResult fill_spheres(const TriMesh& mesh, const FillOptions& options = {});
 

@@ -25,7 +25,8 @@ SurfaceDistance::SurfaceDistance(const TriMesh& mesh) : impl_(std::make_unique<I
   using P = Impl::K::Point_3;
   impl_->triangles.reserve(mesh.F.rows());
   for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
-    const auto a = mesh.V.row(mesh.F(t, 0)), b = mesh.V.row(mesh.F(t, 1)), c = mesh.V.row(mesh.F(t, 2));
+    const auto a = mesh.V.row(mesh.F(t, 0)), b = mesh.V.row(mesh.F(t, 1)),
+               c = mesh.V.row(mesh.F(t, 2));
     impl_->triangles.emplace_back(P(a[0], a[1], a[2]), P(b[0], b[1], b[2]), P(c[0], c[1], c[2]));
   }
   impl_->tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());

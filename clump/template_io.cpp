@@ -30,7 +30,8 @@ std::string template_to_json(const ClumpTemplate& t) {
   j["name"] = t.name;
   j["length_unit"] = "m";
   nlohmann::ordered_json spheres = nlohmann::ordered_json::array();
-  for (const Sphere& s : t.spheres) spheres.push_back({{"center", vec(s.center)}, {"radius", s.radius}});
+  for (const Sphere& s : t.spheres)
+    spheres.push_back({{"center", vec(s.center)}, {"radius", s.radius}});
   j["spheres"] = spheres;
   const MassProperties& m = t.mass;
   j["mass_properties"] = {{"density", t.density},
@@ -97,10 +98,11 @@ std::string template_to_liggghts_fix(const ClumpTemplate& t, const std::string& 
   const Eigen::Matrix3d& I = t.mass.inertia;
   s << "# LIGGGHTS multisphere template '" << t.name << "' written by gangue clump (SI units).\n"
     << "# Mass and inertia are the source surface's (exact), not the sphere union's.\n"
-    << "fix pts_" << t.name << " all particletemplate/multisphere 15485863 atom_type 1 density constant "
-    << t.density << " nspheres " << t.spheres.size() << " ntry 1000000 spheres file " << sphere_file
-    << " scale 1.0 type 1 mass " << t.mass.mass << " inertia_tensor " << I(0, 0) << " " << I(0, 1) << " "
-    << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << " use_density\n";
+    << "fix pts_" << t.name
+    << " all particletemplate/multisphere 15485863 atom_type 1 density constant " << t.density
+    << " nspheres " << t.spheres.size() << " ntry 1000000 spheres file " << sphere_file
+    << " scale 1.0 type 1 mass " << t.mass.mass << " inertia_tensor " << I(0, 0) << " " << I(0, 1)
+    << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << " use_density\n";
   return s.str();
 }
 
@@ -117,7 +119,8 @@ std::string template_to_vtk(const ClumpTemplate& t) {
   const std::size_t n = t.spheres.size();
   s << "# vtk DataFile Version 3.0\nclump " << t.name << " sphere centres [m] with radius\nASCII\n"
     << "DATASET POLYDATA\nPOINTS " << n << " double\n";
-  for (const Sphere& p : t.spheres) s << p.center.x() << " " << p.center.y() << " " << p.center.z() << "\n";
+  for (const Sphere& p : t.spheres)
+    s << p.center.x() << " " << p.center.y() << " " << p.center.z() << "\n";
   s << "VERTICES " << n << " " << 2 * n << "\n";
   for (std::size_t i = 0; i < n; ++i) s << "1 " << i << "\n";
   s << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
@@ -138,7 +141,8 @@ std::string template_to_obj(const ClumpTemplate& t, int subdivisions) {
       s << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
     }
     for (Eigen::Index f = 0; f < ico.F.rows(); ++f)
-      s << "f " << base + ico.F(f, 0) << " " << base + ico.F(f, 1) << " " << base + ico.F(f, 2) << "\n";
+      s << "f " << base + ico.F(f, 0) << " " << base + ico.F(f, 1) << " " << base + ico.F(f, 2)
+        << "\n";
     base += ico.V.rows();
   }
   return s.str();

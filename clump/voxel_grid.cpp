@@ -70,7 +70,8 @@ VoxelGrid make_voxel_grid(const TriMesh& mesh, const Eigen::Vector3d& lo, const 
                      w2 = edge_value(V, v0, v1, py, pz);
         const double w = w0 + w1 + w2;
         if (w == 0) continue;  // edge-on triangle
-        cross[j + std::size_t(g.ny) * k].push_back((w0 * V(v0, 0) + w1 * V(v1, 0) + w2 * V(v2, 0)) / w);
+        cross[j + std::size_t(g.ny) * k].push_back((w0 * V(v0, 0) + w1 * V(v1, 0) + w2 * V(v2, 0)) /
+                                                   w);
       }
     }
   }

@@ -18,10 +18,10 @@ struct VoxelGrid {
   std::vector<std::uint8_t> inside;                  ///< 1 when the centre is inside the mesh
 
   std::size_t size() const { return std::size_t(nx) * ny * nz; }
-  std::size_t index(int i, int j, int k) const { return i + std::size_t(nx) * (j + std::size_t(ny) * k); }
-  Eigen::Vector3d point(int i, int j, int k) const {
-    return origin + h * Eigen::Vector3d(i, j, k);
+  std::size_t index(int i, int j, int k) const {
+    return i + std::size_t(nx) * (j + std::size_t(ny) * k);
   }
+  Eigen::Vector3d point(int i, int j, int k) const { return origin + h * Eigen::Vector3d(i, j, k); }
 };
 
 /// A grid with edge h covering the box [lo, hi] (voxel centres from lo + h/2 on; the

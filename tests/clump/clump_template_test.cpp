@@ -40,8 +40,8 @@ TEST(ClumpTemplate, BoxInMillimetresBecomesSiAtItsCentreOfMass) {
 }
 
 TEST(ClumpTemplate, ParametricTemplatesAreFastForTheFactory) {
-  for (ShapeClass c : {ShapeClass::kCone, ShapeClass::kPrism, ShapeClass::kEllipsoid, ShapeClass::kSheet,
-                       ShapeClass::kCylinder}) {
+  for (ShapeClass c : {ShapeClass::kCone, ShapeClass::kPrism, ShapeClass::kEllipsoid,
+                       ShapeClass::kSheet, ShapeClass::kCylinder}) {
     const auto t0 = std::chrono::steady_clock::now();
     const ClumpTemplate t = make_parametric_template(c, 0.03, 0.02, 0.012, 20);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -30,7 +30,8 @@ TEST(MassProperties, BoxMatchesClosedForm) {
 }
 
 TEST(MassProperties, RotatedTranslatedCubeHasTheSameMoments) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const TriMesh m = transformed(testing::box(1, 1, 1), R, Eigen::Vector3d(-1e3, 2e3, 5e2), 1.0);
   const MassProperties mp = mesh_mass_properties(m);
   EXPECT_NEAR(mp.volume, 1.0, 1e-9);
@@ -39,8 +40,6 @@ TEST(MassProperties, RotatedTranslatedCubeHasTheSameMoments) {
 }
 
 TEST(MassProperties, BoxPrincipalMomentsAscend) {
-
-
   const MassProperties mp = mesh_mass_properties(testing::box(1, 2, 3));
   EXPECT_NEAR(mp.principal_moments[0], 6.0 * (1 + 4) / 12, 1e-12);  // axis z: m (a^2+b^2)/12
   EXPECT_NEAR(mp.principal_moments[2], 6.0 * (4 + 9) / 12, 1e-12);
@@ -53,14 +52,16 @@ TEST(MassProperties, IcosphereConvergesToTheSphere) {
   EXPECT_NEAR(mp.volume / (4.0 / 3.0 * kPi), 1.0, 1e-3);
   EXPECT_LT(mp.volume, 4.0 / 3.0 * kPi);
   EXPECT_NEAR(mp.center_of_mass.norm(), 0, 1e-12);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(mp.principal_moments[i] / (0.4 * 4.0 / 3.0 * kPi), 1.0, 2e-3);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(mp.principal_moments[i] / (0.4 * 4.0 / 3.0 * kPi), 1.0, 2e-3);
 }
 
 TEST(MassProperties, EllipsoidMatchesClosedFormAndAffineScaling) {
   const double a = 2, b = 1, c = 0.5;
   const TriMesh s = make_icosphere(5);
   TriMesh e = s;
-  for (Eigen::Index i = 0; i < e.V.rows(); ++i) e.V.row(i) = e.V.row(i).cwiseProduct(Eigen::RowVector3d(a, b, c));
+  for (Eigen::Index i = 0; i < e.V.rows(); ++i)
+    e.V.row(i) = e.V.row(i).cwiseProduct(Eigen::RowVector3d(a, b, c));
   const MassProperties ms = mesh_mass_properties(s), me = mesh_mass_properties(e);
   // The affine map scales the polyhedron's volume by abc exactly.
   EXPECT_NEAR(me.volume / (a * b * c * ms.volume), 1.0, 1e-12);

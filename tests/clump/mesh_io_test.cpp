@@ -71,9 +71,11 @@ TEST(MeshIo, SharedMeshesMatchTheirMeasuredProperties) {
     const MassProperties mp = mesh_mass_properties(m);
     EXPECT_NEAR(mp.volume / j["volume"].get<double>(), 1.0, 1e-6) << j["file"];
     const double d = j["d_eq"].get<double>();
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(mp.center_of_mass[a], j["centroid"][a].get<double>(), 1e-6 * d);
     for (int a = 0; a < 3; ++a)
-      EXPECT_NEAR(mp.principal_moments[a] / j["principal_inertia_unit_density"][a].get<double>(), 1.0, 1e-5);
+      EXPECT_NEAR(mp.center_of_mass[a], j["centroid"][a].get<double>(), 1e-6 * d);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(mp.principal_moments[a] / j["principal_inertia_unit_density"][a].get<double>(),
+                  1.0, 1e-5);
     ++n;
   }
   EXPECT_GE(n, 9);

@@ -42,7 +42,8 @@ TEST(ValidateMesh, RefusesBadMeshesNamingThem) {
   }
   EXPECT_THROW(validate_mesh(TriMesh{}, "empty.stl"), std::invalid_argument);
   TriMesh two = testing::box(1, 1, 1);  // two separate boxes
-  const TriMesh b2 = transformed(testing::box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d(-5, 0, 0), 1);
+  const TriMesh b2 =
+      transformed(testing::box(1, 1, 1), Eigen::Matrix3d::Identity(), Eigen::Vector3d(-5, 0, 0), 1);
   two.V.conservativeResize(16, 3);
   two.V.bottomRows(8) = b2.V;
   two.F.conservativeResize(24, 3);
@@ -72,7 +73,7 @@ TEST(ValidateMesh, RepairFillsAHoleAndReorients) {
   TriMesh s = make_icosphere(3);
   const double v0 = check_mesh(s).signed_volume;
   s.F.conservativeResize(s.F.rows() - 1, 3);  // one missing triangle
-  std::swap(s.F(5, 1), s.F(5, 2));           // one flipped
+  std::swap(s.F(5, 1), s.F(5, 2));            // one flipped
   EXPECT_THROW(validate_mesh(s, "holey"), std::invalid_argument);
   RepairOptions ro;
   ro.repair = true;

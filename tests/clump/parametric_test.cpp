@@ -13,8 +13,8 @@ constexpr double kPi = std::numbers::pi;
 
 TEST(Parametric, EveryClassIsAClosedSolidWithTheRequestedDimensions) {
   const double L = 40, I = 25, S = 12;  // mm
-  for (ShapeClass c : {ShapeClass::kCone, ShapeClass::kPrism, ShapeClass::kEllipsoid, ShapeClass::kSheet,
-                       ShapeClass::kCylinder}) {
+  for (ShapeClass c : {ShapeClass::kCone, ShapeClass::kPrism, ShapeClass::kEllipsoid,
+                       ShapeClass::kSheet, ShapeClass::kCylinder}) {
     const TriMesh m = make_parametric_mesh(c, L, I, S);
     const MeshReport r = check_mesh(m);
     EXPECT_TRUE(r.ok()) << to_string(c) << ": " << r.describe();
@@ -36,23 +36,28 @@ TEST(Parametric, VolumesMatchTheirClosedForms) {
   // Elliptic cylinder pi a b L; sheet box L I S; triangular prism L I S / 2; cone pi a b L / 3.
   const double L = 10, I = 4, S = 2;
   EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kCylinder, L, I, S, o)).volume /
-                  (kPi * 2 * 1 * L), 1.0, 2e-3);
-  EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kSheet, L, I, S, o)).volume / (L * I * S),
+                  (kPi * 2 * 1 * L),
+              1.0, 2e-3);
+  EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kSheet, L, I, S, o)).volume /
+                  (L * I * S),
               1.0, 2e-3);
   EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kPrism, L, I, S, o)).volume /
-                  (L * I * S / 2), 1.0, 2e-3);
+                  (L * I * S / 2),
+              1.0, 2e-3);
   EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kCone, L, I, S, o)).volume /
-                  (kPi * 2 * 1 * L / 3), 1.0, 5e-3);
+                  (kPi * 2 * 1 * L / 3),
+              1.0, 5e-3);
   // Fully rounded sheet: a box shrunk by rho plus a ball (Steiner formula for convex bodies):
   // V = abc + rho (2ab + 2bc + 2ca) + pi rho^2 (a + b + c) + 4/3 pi rho^3 with core edges a, b, c.
   ParametricOptions r;
   r.rounding = 1.0;
   r.n_around = 256;
   const double rho = S / 2, a = L - 2 * rho, b = I - 2 * rho, c = S - 2 * rho;
-  const double steiner = a * b * c + rho * 2 * (a * b + b * c + c * a) + kPi * rho * rho * (a + b + c) +
-                         4.0 / 3.0 * kPi * rho * rho * rho;
-  EXPECT_NEAR(mesh_mass_properties(make_parametric_mesh(ShapeClass::kSheet, L, I, S, r)).volume / steiner, 1.0,
-              3e-3);
+  const double steiner = a * b * c + rho * 2 * (a * b + b * c + c * a) +
+                         kPi * rho * rho * (a + b + c) + 4.0 / 3.0 * kPi * rho * rho * rho;
+  EXPECT_NEAR(
+      mesh_mass_properties(make_parametric_mesh(ShapeClass::kSheet, L, I, S, r)).volume / steiner,
+      1.0, 3e-3);
 }
 
 TEST(Loft, StackedCirclesMakeACylinder) {
@@ -60,7 +65,8 @@ TEST(Loft, StackedCirclesMakeACylinder) {
   std::vector<double> z;
   for (int s = 0; s < 5; ++s) {
     Eigen::MatrixX2d c(200, 2);
-    for (int i = 0; i < 200; ++i) c.row(i) << 2 * std::cos(-2 * kPi * i / 200), 2 * std::sin(-2 * kPi * i / 200);
+    for (int i = 0; i < 200; ++i)
+      c.row(i) << 2 * std::cos(-2 * kPi * i / 200), 2 * std::sin(-2 * kPi * i / 200);
     rings.push_back(c);  // clockwise: the loft must re-orient
     z.push_back(3.0 * s);
   }

@@ -31,10 +31,12 @@ TEST(SphereFill, RefinedSpheresProtrudeAtMostMaxProtrusion) {
   const FillResult r = fill_spheres(m, o);
   const double h = 3.0 / 40;
   const SurfaceDistance sd(m);
-  for (const Sphere& s : r.spheres) EXPECT_LE(s.radius, sd.distance(s.center) + o.max_protrusion * h + 1e-12);
+  for (const Sphere& s : r.spheres)
+    EXPECT_LE(s.radius, sd.distance(s.center) + o.max_protrusion * h + 1e-12);
   EXPECT_LE(r.grid_spill, o.max_spill + 1e-12);
   double rmax = 0, rmin = 1e9;
-  for (const Sphere& s : r.spheres) rmax = std::max(rmax, s.radius), rmin = std::min(rmin, s.radius);
+  for (const Sphere& s : r.spheres)
+    rmax = std::max(rmax, s.radius), rmin = std::min(rmin, s.radius);
   EXPECT_GE(rmin, o.min_radius_ratio * rmax * (1 - 1e-9));
 }
 
