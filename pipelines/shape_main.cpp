@@ -49,7 +49,8 @@ bool is_image_name(const fs::path& p) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // Plan photo stem -> its pairing key ("a_plan" and "a" both pair with "a_side").
@@ -87,8 +88,10 @@ void apply_overrides(const std::vector<std::string>& sets, shape::SegmentSetting
       throw std::invalid_argument("--set: unknown key '" + key + "'; known keys:" + known);
     }
     double v = 0;
-    if (val == "true") v = 1;
-    else if (val == "false") v = 0;
+    if (val == "true")
+      v = 1;
+    else if (val == "false")
+      v = 0;
     else {
       try {
         std::size_t used = 0;
@@ -145,9 +148,9 @@ std::map<std::string, double> read_thickness_csv(const fs::path& file) {
       if (!(v > 0)) throw std::invalid_argument("");
       out[fs::path(photo).stem().string() + "#" + std::to_string(std::stoi(id))] = v;
     } catch (const std::exception&) {
-      throw std::invalid_argument(file.string() + ":" + std::to_string(n) +
-                                  ": expected photo,id,thickness_mm with a positive thickness, got '" +
-                                  line + "'");
+      throw std::invalid_argument(
+          file.string() + ":" + std::to_string(n) +
+          ": expected photo,id,thickness_mm with a positive thickness, got '" + line + "'");
     }
   }
   return out;
@@ -181,19 +184,22 @@ std::string csv_quote(const std::string& s) {
   return q + "\"";
 }
 
-void write_particles_csv(std::ostream& o, const std::vector<Row>& rows, const shape::SieveClasses& sieve) {
+void write_particles_csv(std::ostream& o, const std::vector<Row>& rows,
+                         const shape::SieveClasses& sieve) {
   o << "photo,id,size_class,mm_per_px,area_mm2,d_eq_mm,L_mm,I_mm,S_mm,feret_max_mm,feret_min_mm,"
        "perimeter_mm,area_px,d_eq_px,L_px,I_px,elongation_I_L,flatness_S_I,zingg,circularity,"
        "solidity,convexity,rectangularity,roundness,n_corners,angularity,circle_ratio,"
        "cfd_m1,cfd_m2,cfd_m3,cfd_p2,rfd_D2,rfd_D3,rfd_D4,rfd_D8plus,efd_d1_minor_major,"
-       "class,confidence,cannot_tell_apart,thickness_source,was_split,centroid_x_px,centroid_y_px\n";
+       "class,confidence,cannot_tell_apart,thickness_source,was_split,centroid_x_px,centroid_y_"
+       "px\n";
   for (const Row& r : rows) {
     const shape::ShapeIndices& px = r.m.indices_px;
     const bool sc = r.mm_per_px > 0;
     const shape::ShapeIndices mm = shape::to_metres(px, sc ? r.mm_per_px * 1e-3 : NAN);
     auto L = [&](double m) { return sc ? fmt(m * 1e3, 5) : std::string(); };
     std::string ctap;
-    for (shape::ShapeClass c : r.cls.cannot_tell_apart) ctap += (ctap.empty() ? "" : "|") + shape::to_string(c);
+    for (shape::ShapeClass c : r.cls.cannot_tell_apart)
+      ctap += (ctap.empty() ? "" : "|") + shape::to_string(c);
     o << csv_quote(r.photo) << ',' << r.id << ',' << csv_quote(sieve.name(r.size_class)) << ','
       << (sc ? fmt(r.mm_per_px, 6) : "") << ',' << (sc ? fmt(mm.area * 1e6, 6) : "") << ','
       << L(mm.equivalent_diameter) << ',' << L(mm.length) << ',' << L(mm.width) << ','
@@ -203,12 +209,13 @@ void write_particles_csv(std::ostream& o, const std::vector<Row>& rows, const sh
       << fmt(px.flatness) << ',' << shape::to_string(px.zingg) << ',' << fmt(px.circularity) << ','
       << fmt(px.solidity) << ',' << fmt(px.convexity) << ',' << fmt(px.rectangularity) << ','
       << fmt(px.roundness) << ',' << px.n_corners << ',' << fmt(px.angularity) << ','
-      << fmt(px.circle_ratio) << ',' << fmt(r.m.complex.minus(1)) << ',' << fmt(r.m.complex.minus(2))
-      << ',' << fmt(r.m.complex.minus(3)) << ',' << fmt(r.m.complex.plus(2)) << ','
-      << fmt(r.m.radial.d[2]) << ',' << fmt(r.m.radial.d[3]) << ',' << fmt(r.m.radial.d[4]) << ','
-      << fmt(r.m.radial.roughness()) << ',' << fmt(r.m.elliptic.first_minor_major) << ','
-      << shape::to_string(r.cls.shape) << ',' << fmt(r.cls.confidence, 3) << ',' << ctap << ','
-      << r.thickness_source << ',' << (r.was_split ? 1 : 0) << ',' << fmt(r.centroid_px.x(), 6) << ','
+      << fmt(px.circle_ratio) << ',' << fmt(r.m.complex.minus(1)) << ','
+      << fmt(r.m.complex.minus(2)) << ',' << fmt(r.m.complex.minus(3)) << ','
+      << fmt(r.m.complex.plus(2)) << ',' << fmt(r.m.radial.d[2]) << ',' << fmt(r.m.radial.d[3])
+      << ',' << fmt(r.m.radial.d[4]) << ',' << fmt(r.m.radial.roughness()) << ','
+      << fmt(r.m.elliptic.first_minor_major) << ',' << shape::to_string(r.cls.shape) << ','
+      << fmt(r.cls.confidence, 3) << ',' << ctap << ',' << r.thickness_source << ','
+      << (r.was_split ? 1 : 0) << ',' << fmt(r.centroid_px.x(), 6) << ','
       << fmt(r.centroid_px.y(), 6) << '\n';
   }
 }
@@ -216,7 +223,8 @@ void write_particles_csv(std::ostream& o, const std::vector<Row>& rows, const sh
 void run_shape(const ShapeArgs& a) {
   // Check everything that can be checked before writing anything.
   shape::SegmentSettings seg;
-  if (a.threshold == "adaptive") seg.threshold = shape::ThresholdMethod::kAdaptive;
+  if (a.threshold == "adaptive")
+    seg.threshold = shape::ThresholdMethod::kAdaptive;
   else if (a.threshold != "otsu")
     throw std::invalid_argument("--threshold '" + a.threshold + "': expected otsu or adaptive");
   apply_overrides(a.common.set, seg);
@@ -253,8 +261,10 @@ void run_shape(const ShapeArgs& a) {
   std::map<std::string, fs::path> side_of;
   std::vector<fs::path> plans;
   for (const fs::path& p : photos)
-    if (ends_with(lower(p.stem().string()), "_side")) side_of[pair_key(p)] = p;
-    else plans.push_back(p);
+    if (ends_with(lower(p.stem().string()), "_side"))
+      side_of[pair_key(p)] = p;
+    else
+      plans.push_back(p);
 
   prepare_output_dir(a.common.out, a.common.force);
   fs::create_directories(a.common.out / "overlays");
@@ -328,9 +338,10 @@ void run_shape(const ShapeArgs& a) {
         ci.side_rectangularity = r.side_rectangularity;
         r.cls = shape::classify(ci);
         r.size_class = mmpx > 0 ? sieve.index_of(r.m.indices_px.width * mmpx * 1e-3) : -2;
-        items.push_back({p.outline_px, p.id,
-                         shape::to_string(r.cls.shape) + (r.cls.cannot_tell_apart.empty() ? "" : "?"),
-                         static_cast<int>(r.cls.shape)});
+        items.push_back(
+            {p.outline_px, p.id,
+             shape::to_string(r.cls.shape) + (r.cls.cannot_tell_apart.empty() ? "" : "?"),
+             static_cast<int>(r.cls.shape)});
         rows.push_back(std::move(r));
       }
       std::ostringstream title;
@@ -417,7 +428,8 @@ void register_shape_command(CLI::App& app) {
   cmd->add_option("--mm-per-px", args->mm_per_px,
                   "scale for every photo [mm/px] (else a NAME.scale sidecar: mm_per_px = X)");
   cmd->add_option("--sieve-mm", args->sieve_mm, "sieve class edges [mm]")->capture_default_str();
-  cmd->add_option("--thickness", args->thickness_csv, "CSV photo,id,thickness_mm (third dimension S)");
+  cmd->add_option("--thickness", args->thickness_csv,
+                  "CSV photo,id,thickness_mm (third dimension S)");
   cmd->add_option("--threshold", args->threshold, "otsu or adaptive")->capture_default_str();
   add_common_options(*cmd, args->common, "out/shape");
   cmd->add_flag("-q,--quiet", args->quiet, "no summary output");

@@ -5,3 +5,4 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ./build/bin/gangue dem samples/dem/drum_pour.toml --out out/dem --force
+./build/bin/gangue shape samples/photos --out out/shape --force

@@ -9,11 +9,16 @@ namespace shape {
 
 std::string to_string(ShapeClass c) {
   switch (c) {
-    case ShapeClass::kEllipsoid: return "ellipsoid";
-    case ShapeClass::kCone: return "cone";
-    case ShapeClass::kSheet: return "sheet";
-    case ShapeClass::kPrism: return "prism";
-    case ShapeClass::kCylinder: return "cylinder";
+    case ShapeClass::kEllipsoid:
+      return "ellipsoid";
+    case ShapeClass::kCone:
+      return "cone";
+    case ShapeClass::kSheet:
+      return "sheet";
+    case ShapeClass::kPrism:
+      return "prism";
+    case ShapeClass::kCylinder:
+      return "cylinder";
   }
   return "?";
 }
@@ -71,9 +76,10 @@ Classification classify(const ClassifierInput& in) {
       c.cannot_tell_apart.push_back(static_cast<ShapeClass>(i));
   if (!has_s) c.cannot_tell_apart.push_back(ShapeClass::kSheet);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "rectangularity %.2f%s, elongation %.2f, flatness %s", in.rectangularity,
-                has_side ? " (with side view)" : "", in.elongation,
-                has_s ? std::to_string(in.flatness).substr(0, 4).c_str() : "unknown (plan view only)");
+  std::snprintf(
+      buf, sizeof buf, "rectangularity %.2f%s, elongation %.2f, flatness %s", in.rectangularity,
+      has_side ? " (with side view)" : "", in.elongation,
+      has_s ? std::to_string(in.flatness).substr(0, 4).c_str() : "unknown (plan view only)");
   c.reason = buf;
   return c;
 }

@@ -32,16 +32,16 @@ ShapeClass shape_class_from_string(const std::string& name);
 
 /// What the classifier looks at. NaN marks a missing value.
 struct ClassifierInput {
-  double elongation = 0;       ///< plan I/L [-]
-  double rectangularity = 0;   ///< plan A / (L I) [-]
-  double flatness = 0;         ///< S/I [-]; NaN without thickness or side view
+  double elongation = 0;           ///< plan I/L [-]
+  double rectangularity = 0;       ///< plan A / (L I) [-]
+  double flatness = 0;             ///< S/I [-]; NaN without thickness or side view
   double side_rectangularity = 0;  ///< side-view silhouette A / (L I) [-]; NaN without side view
 };
 
 /// Result for one particle.
 struct Classification {
   ShapeClass shape = ShapeClass::kEllipsoid;
-  double confidence = 0;  ///< best / sum of scores [-], in (0, 1]
+  double confidence = 0;                          ///< best / sum of scores [-], in (0, 1]
   std::array<double, kNumShapeClasses> scores{};  ///< per class, ShapeClass order [-]
   /// Classes the available data cannot separate from `shape` (sheet without a thickness;
   /// any class scoring at least half the best).

@@ -191,9 +191,11 @@ double inscribed_radius(const Outline& p, int resolution) {
   constexpr int kShift = 8;  // sub-pixel vertices for fillPoly
   std::vector<cv::Point> poly(p.rows());
   for (Eigen::Index i = 0; i < p.rows(); ++i)
-    poly[i] = cv::Point(static_cast<int>(std::lround(((p(i, 0) - lo.x()) * scale + pad) * (1 << kShift))),
-                        static_cast<int>(std::lround(((p(i, 1) - lo.y()) * scale + pad) * (1 << kShift))));
-  cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255), cv::LINE_8, kShift);
+    poly[i] = cv::Point(
+        static_cast<int>(std::lround(((p(i, 0) - lo.x()) * scale + pad) * (1 << kShift))),
+        static_cast<int>(std::lround(((p(i, 1) - lo.y()) * scale + pad) * (1 << kShift))));
+  cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255), cv::LINE_8,
+               kShift);
   cv::Mat dist;
   cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double mx = 0;
@@ -211,7 +213,8 @@ std::vector<Outline> iso_contours(const std::vector<float>& values, int width, i
   std::vector<float> v(static_cast<std::size_t>(w) * h, low);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
-      v[static_cast<std::size_t>(y + 1) * w + x + 1] = values[static_cast<std::size_t>(y) * width + x];
+      v[static_cast<std::size_t>(y + 1) * w + x + 1] =
+          values[static_cast<std::size_t>(y) * width + x];
   auto at = [&](int x, int y) { return v[static_cast<std::size_t>(y) * w + x]; };
   auto in = [&](int x, int y) { return at(x, y) > level; };
   // Edge-point ids: horizontal edge (x,y)-(x+1,y) -> 2*(y*w+x); vertical (x,y)-(x,y+1) -> +1.
@@ -287,8 +290,7 @@ std::vector<Outline> iso_contours(const std::vector<float>& values, int width, i
   return loops;
 }
 
-Outline largest_iso_contour(const std::vector<float>& values, int width, int height,
-                            double level) {
+Outline largest_iso_contour(const std::vector<float>& values, int width, int height, double level) {
   std::vector<Outline> loops = iso_contours(values, width, height, level);
   Outline best;
   double best_area = 0;

@@ -65,7 +65,6 @@ std::vector<Outline> iso_contours(const std::vector<float>& values, int width, i
                                   double level);
 
 /// The iso-contour loop with the largest enclosed area (empty Outline if none).
-Outline largest_iso_contour(const std::vector<float>& values, int width, int height,
-                            double level);
+Outline largest_iso_contour(const std::vector<float>& values, int width, int height, double level);
 
 }  // namespace shape

@@ -3,7 +3,6 @@
 #include <fftw3.h>
 
 #include <array>
-
 #include <cmath>
 #include <mutex>
 #include <numbers>
@@ -34,9 +33,9 @@ std::vector<std::complex<double>> dft_over_n(const std::vector<std::complex<doub
   fftw_plan plan;
   {
     std::lock_guard<std::mutex> lock(planner);
-    plan = fftw_plan_dft_1d(n, reinterpret_cast<fftw_complex*>(in.data()),
-                            reinterpret_cast<fftw_complex*>(out.data()), FFTW_FORWARD,
-                            FFTW_ESTIMATE);
+    plan =
+        fftw_plan_dft_1d(n, reinterpret_cast<fftw_complex*>(in.data()),
+                         reinterpret_cast<fftw_complex*>(out.data()), FFTW_FORWARD, FFTW_ESTIMATE);
   }
   fftw_execute(plan);
   {
@@ -129,8 +128,8 @@ RadialDescriptors radial_descriptors(const Outline& outline, int n_rays) {
 
 EllipticDescriptors elliptic_descriptors(const Outline& outline, int n_harmonics) {
   if (n_harmonics < 2)
-    throw std::invalid_argument("elliptic_descriptors: n_harmonics = " +
-                                std::to_string(n_harmonics) + " < 2");
+    throw std::invalid_argument(
+        "elliptic_descriptors: n_harmonics = " + std::to_string(n_harmonics) + " < 2");
   const Outline p = math_frame_ccw(outline, "elliptic_descriptors");
   const Eigen::Index m = p.rows();
   std::vector<double> dx(m), dy(m), dt(m), t(m + 1, 0.0);
@@ -159,8 +158,8 @@ EllipticDescriptors elliptic_descriptors(const Outline& outline, int n_harmonics
   }
   // Kuhl & Giardina section 4: start-point phase theta_1, then rotation psi_1, then scale.
   const auto& f = h[0];
-  const double th1 =
-      0.5 * std::atan2(2 * (f[0] * f[1] + f[2] * f[3]), f[0] * f[0] - f[1] * f[1] + f[2] * f[2] - f[3] * f[3]);
+  const double th1 = 0.5 * std::atan2(2 * (f[0] * f[1] + f[2] * f[3]),
+                                      f[0] * f[0] - f[1] * f[1] + f[2] * f[2] - f[3] * f[3]);
   for (int n = 1; n <= n_harmonics; ++n) {
     auto& q = h[n - 1];
     const double c = std::cos(n * th1), s = std::sin(n * th1);
@@ -169,7 +168,8 @@ EllipticDescriptors elliptic_descriptors(const Outline& outline, int n_harmonics
   const double psi = std::atan2(h[0][2], h[0][0]);
   const double cp = std::cos(psi), sp = std::sin(psi);
   for (auto& q : h)
-    q = {cp * q[0] + sp * q[2], cp * q[1] + sp * q[3], -sp * q[0] + cp * q[2], -sp * q[1] + cp * q[3]};
+    q = {cp * q[0] + sp * q[2], cp * q[1] + sp * q[3], -sp * q[0] + cp * q[2],
+         -sp * q[1] + cp * q[3]};
   const double size = std::abs(h[0][0]);
   if (!(size > 0)) throw std::invalid_argument("elliptic_descriptors: degenerate first harmonic");
   EllipticDescriptors e;

@@ -39,9 +39,9 @@ ComplexDescriptors complex_descriptors(const Outline& outline, int n_points = 12
 /// with the outline; C = FFT(r)/n; D_m = 2 |C_m| / C_0. D_2 ~ elongation, D_3 ~ triangularity,
 /// D_4 ~ squareness, D_8 and beyond ~ roughness.
 struct RadialDescriptors {
-  int n_rays = 0;           ///< n, a power of two
-  double mean_radius = 0;   ///< C_0 [outline unit]
-  std::vector<double> d;    ///< d[m] = D_m [-] for m = 0 .. n/2 (d[0] = 2 by the formula)
+  int n_rays = 0;          ///< n, a power of two
+  double mean_radius = 0;  ///< C_0 [outline unit]
+  std::vector<double> d;   ///< d[m] = D_m [-] for m = 0 .. n/2 (d[0] = 2 by the formula)
   /// Roughness sqrt(sum_{m >= 8} D_m^2) [-] (Mollon & Zhao's small-scale band D8..D64).
   double roughness() const;
 };
@@ -55,7 +55,7 @@ RadialDescriptors radial_descriptors(const Outline& outline, int n_rays = 128);
 /// semi-major axis. Only rotation-safe quantities are kept (the signs have a 180-degree
 /// ambiguity).
 struct EllipticDescriptors {
-  double first_minor_major = 0;  ///< |d_1*|: minor/major ratio of harmonic 1 [-] (1 = disk)
+  double first_minor_major = 0;   ///< |d_1*|: minor/major ratio of harmonic 1 [-] (1 = disk)
   std::vector<double> amplitude;  ///< amplitude[h] = sqrt(a^2+b^2+c^2+d^2) of harmonic h [-]
 };
 

@@ -11,16 +11,16 @@ namespace shape {
 /// An 8-bit image, row-major, channels interleaved in B, G, R order (OpenCV's); pixel (x, y)
 /// channel c is data[(y * width + x) * channels + c]. Pixel centres sit at integer (x, y) [px].
 struct Image {
-  int width = 0;     ///< [px]
-  int height = 0;    ///< [px]
-  int channels = 0;  ///< 1 (grey) or 3 (BGR)
+  int width = 0;                   ///< [px]
+  int height = 0;                  ///< [px]
+  int channels = 0;                ///< 1 (grey) or 3 (BGR)
   std::vector<std::uint8_t> data;  ///< width * height * channels values
 };
 
 /// An integer label image: 0 = background, k > 0 = particle k. Row-major [px].
 struct LabelImage {
-  int width = 0;   ///< [px]
-  int height = 0;  ///< [px]
+  int width = 0;                     ///< [px]
+  int height = 0;                    ///< [px]
   std::vector<std::int32_t> labels;  ///< width * height values
 };
 

@@ -11,11 +11,16 @@ namespace shape {
 
 std::string to_string(Zingg z) {
   switch (z) {
-    case Zingg::kEquant: return "equant";
-    case Zingg::kDisc: return "disc";
-    case Zingg::kRod: return "rod";
-    case Zingg::kBlade: return "blade";
-    default: return "unknown";
+    case Zingg::kEquant:
+      return "equant";
+    case Zingg::kDisc:
+      return "disc";
+    case Zingg::kRod:
+      return "rod";
+    case Zingg::kBlade:
+      return "blade";
+    default:
+      return "unknown";
   }
 }
 
@@ -134,7 +139,8 @@ double radius_angularity(const Outline& outline) {
   Eigen::Matrix2d cov;
   cov << mxx / a, mxy / a, mxy / a, myy / a;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-  const double l_min = std::max(es.eigenvalues()(0), 1e-300), l_max = std::max(es.eigenvalues()(1), 1e-300);
+  const double l_min = std::max(es.eigenvalues()(0), 1e-300),
+               l_max = std::max(es.eigenvalues()(1), 1e-300);
   double sa = 2 * std::sqrt(l_max), sb = 2 * std::sqrt(l_min);
   const double k = std::sqrt(a / (std::numbers::pi * sa * sb));  // equal area
   sa *= k;

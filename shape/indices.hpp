@@ -25,27 +25,27 @@ Zingg zingg_class(double elongation, double flatness);
 
 /// Indices of a plan-view outline. Lengths are in the outline's unit (u), areas in u^2.
 struct ShapeIndices {
-  double area = 0;                 ///< A [u^2]
-  double perimeter = 0;            ///< P [u]
-  double equivalent_diameter = 0;  ///< d_eq = sqrt(4 A / pi) [u]
-  double length = 0;               ///< L: long side of the minimum-area rectangle [u]
-  double width = 0;                ///< I: its short side [u]
-  double thickness = 0;            ///< S [u]; NaN when not known (plan view only)
-  double feret_max = 0;            ///< largest caliper diameter [u]
-  double feret_min = 0;            ///< smallest caliper diameter [u]
-  double inscribed_radius = 0;     ///< largest inscribed circle [u]
+  double area = 0;                  ///< A [u^2]
+  double perimeter = 0;             ///< P [u]
+  double equivalent_diameter = 0;   ///< d_eq = sqrt(4 A / pi) [u]
+  double length = 0;                ///< L: long side of the minimum-area rectangle [u]
+  double width = 0;                 ///< I: its short side [u]
+  double thickness = 0;             ///< S [u]; NaN when not known (plan view only)
+  double feret_max = 0;             ///< largest caliper diameter [u]
+  double feret_min = 0;             ///< smallest caliper diameter [u]
+  double inscribed_radius = 0;      ///< largest inscribed circle [u]
   double circumscribed_radius = 0;  ///< smallest enclosing circle [u]
-  double elongation = 0;           ///< I/L [-]
-  double flatness = 0;             ///< S/I [-]; NaN when S is not known
+  double elongation = 0;            ///< I/L [-]
+  double flatness = 0;              ///< S/I [-]; NaN when S is not known
   Zingg zingg = Zingg::kUnknown;
-  double circularity = 0;          ///< 4 pi A / P^2 [-] (1 for a disk)
-  double solidity = 0;             ///< A / A_hull [-]
-  double convexity = 0;            ///< P_hull / P [-]
-  double rectangularity = 0;       ///< A / (L I) [-]: 1 rectangle, pi/4 ellipse, 1/2 triangle
-  double circle_ratio = 0;         ///< inscribed / circumscribed radius [-] (Santamarina & Cho)
-  double roundness = 0;            ///< Zheng & Hryciw (2015) corner roundness [-], 1 = no corner
-  int n_corners = 0;               ///< corners found by the roundness algorithm
-  double angularity = 0;           ///< radius angularity: mean |R - R_ee| / R_ee over 72 rays [-]
+  double circularity = 0;     ///< 4 pi A / P^2 [-] (1 for a disk)
+  double solidity = 0;        ///< A / A_hull [-]
+  double convexity = 0;       ///< P_hull / P [-]
+  double rectangularity = 0;  ///< A / (L I) [-]: 1 rectangle, pi/4 ellipse, 1/2 triangle
+  double circle_ratio = 0;    ///< inscribed / circumscribed radius [-] (Santamarina & Cho)
+  double roundness = 0;       ///< Zheng & Hryciw (2015) corner roundness [-], 1 = no corner
+  int n_corners = 0;          ///< corners found by the roundness algorithm
+  double angularity = 0;      ///< radius angularity: mean |R - R_ee| / R_ee over 72 rays [-]
 };
 
 /// Computes every index. `inscribed_radius` (>= 0) is used when given (e.g. from the mask),

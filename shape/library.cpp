@@ -145,7 +145,9 @@ Library build_library(const std::vector<LibraryParticle>& ps, const SieveClasses
 }
 
 namespace {
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 double get_num(const nlohmann::json& j) { return j.is_null() ? kNaN : j.get<double>(); }
 }  // namespace
 
@@ -173,13 +175,11 @@ std::string library_to_json(const Library& lib) {
     c["mean_L_mm"] = num(e.mean_length_m * 1e3);
     c["mean_I_mm"] = num(e.mean_width_m * 1e3);
     c["mean_S_mm"] = num(e.mean_thickness_m * 1e3);
-    c["mean_indices"] = {{"elongation_I_L", num(e.mean_elongation)},
-                         {"flatness_S_I", num(e.mean_flatness)},
-                         {"circularity", num(e.mean_circularity)},
-                         {"solidity", num(e.mean_solidity)},
-                         {"roundness", num(e.mean_roundness)},
-                         {"angularity", num(e.mean_angularity)},
-                         {"rectangularity", num(e.mean_rectangularity)}};
+    c["mean_indices"] = {
+        {"elongation_I_L", num(e.mean_elongation)},    {"flatness_S_I", num(e.mean_flatness)},
+        {"circularity", num(e.mean_circularity)},      {"solidity", num(e.mean_solidity)},
+        {"roundness", num(e.mean_roundness)},          {"angularity", num(e.mean_angularity)},
+        {"rectangularity", num(e.mean_rectangularity)}};
     c["outlines_mm"] = json::array();
     for (const Outline& o : e.outlines_m) {
       json poly = json::array();
@@ -207,7 +207,8 @@ Library library_from_json(const std::string& text) {
     for (double e : j.at("sieve_edges_mm")) lib.sieve_edges_m.push_back(e * 1e-3);
     lib.n_particles = j.at("n_particles").get<int>();
     lib.thickness_known = j.at("thickness_known").get<bool>();
-    for (int k = 0; k < kNumShapeClasses; ++k) lib.shape_ratio[k] = j.at("shape_ratio").at(k).get<double>();
+    for (int k = 0; k < kNumShapeClasses; ++k)
+      lib.shape_ratio[k] = j.at("shape_ratio").at(k).get<double>();
     for (const auto& c : j.at("classes")) {
       LibraryEntry e;
       e.size_class = c.at("size_class").get<std::string>();
@@ -229,7 +230,8 @@ Library library_from_json(const std::string& text) {
       for (const auto& poly : c.at("outlines_mm")) {
         Outline o(static_cast<Eigen::Index>(poly.size()), 2);
         for (std::size_t i = 0; i < poly.size(); ++i)
-          o.row(static_cast<Eigen::Index>(i)) << poly[i][0].get<double>() * 1e-3, poly[i][1].get<double>() * 1e-3;
+          o.row(static_cast<Eigen::Index>(i)) << poly[i][0].get<double>() * 1e-3,
+              poly[i][1].get<double>() * 1e-3;
         e.outlines_m.push_back(o);
       }
       lib.entries.push_back(std::move(e));
@@ -237,7 +239,8 @@ Library library_from_json(const std::string& text) {
     for (const auto& n : j.at("notes")) lib.notes.push_back(n.get<std::string>());
     return lib;
   } catch (const json::exception& e) {
-    throw std::invalid_argument(std::string("library.json: missing or malformed field: ") + e.what());
+    throw std::invalid_argument(std::string("library.json: missing or malformed field: ") +
+                                e.what());
   }
 }
 

@@ -30,19 +30,19 @@ SieveClasses parse_sieve_mm(const std::string& text);
 
 /// One classified particle as the library needs it (SI units; NaN where unknown).
 struct LibraryParticle {
-  int size_class = -2;     ///< SieveClasses index, -1 oversize, -2 unscaled
+  int size_class = -2;  ///< SieveClasses index, -1 oversize, -2 unscaled
   ShapeClass shape = ShapeClass::kEllipsoid;
   double length_m = 0;     ///< L [m]
   double width_m = 0;      ///< I [m]
   double thickness_m = 0;  ///< S [m], NaN if unknown
-  double elongation = 0, flatness = 0, circularity = 0, solidity = 0, roundness = 0,
-         angularity = 0, rectangularity = 0;  ///< [-]
-  Outline outline_m;       ///< plan outline [m] (any position and orientation)
+  double elongation = 0, flatness = 0, circularity = 0, solidity = 0, roundness = 0, angularity = 0,
+         rectangularity = 0;  ///< [-]
+  Outline outline_m;          ///< plan outline [m] (any position and orientation)
 };
 
 /// One (size class, shape class) cell of the library.
 struct LibraryEntry {
-  std::string size_class;   ///< SieveClasses::name
+  std::string size_class;  ///< SieveClasses::name
   ShapeClass shape = ShapeClass::kEllipsoid;
   int count = 0;
   double fraction_of_size_class = 0;  ///< count / particles in this size class [-]

@@ -7,11 +7,12 @@
 
 namespace shape {
 
-ParticleMeasurement measure_particle(const DetectedParticle& p, double thickness_px, int n_fourier) {
+ParticleMeasurement measure_particle(const DetectedParticle& p, double thickness_px,
+                                     int n_fourier) {
   ParticleMeasurement m;
-  m.indices_px = shape_indices(p.outline_px,
-                               thickness_px > 0 ? std::optional<double>(thickness_px) : std::nullopt,
-                               p.inscribed_radius_px > 0 ? p.inscribed_radius_px : -1.0);
+  m.indices_px = shape_indices(
+      p.outline_px, thickness_px > 0 ? std::optional<double>(thickness_px) : std::nullopt,
+      p.inscribed_radius_px > 0 ? p.inscribed_radius_px : -1.0);
   m.complex = complex_descriptors(p.outline_px, n_fourier);
   m.radial = radial_descriptors(p.outline_px, n_fourier);
   m.elliptic = elliptic_descriptors(p.outline_px, 10);
@@ -28,7 +29,8 @@ SideView measure_side_view(const Outline& o) {
   return s;
 }
 
-std::vector<int> pair_by_x_order(const std::vector<double>& plan_x, const std::vector<double>& side_x) {
+std::vector<int> pair_by_x_order(const std::vector<double>& plan_x,
+                                 const std::vector<double>& side_x) {
   if (plan_x.size() != side_x.size())
     throw std::invalid_argument("plan view has " + std::to_string(plan_x.size()) +
                                 " particles but side view has " + std::to_string(side_x.size()) +

@@ -12,9 +12,9 @@ namespace shape {
 
 /// Indices and descriptors of one plan-view particle, in pixels.
 struct ParticleMeasurement {
-  ShapeIndices indices_px;     ///< lengths [px], areas [px^2]
-  ComplexDescriptors complex;  ///< Bowman et al. (2001), 128 points
-  RadialDescriptors radial;    ///< Mollon & Zhao (2012), 128 rays
+  ShapeIndices indices_px;       ///< lengths [px], areas [px^2]
+  ComplexDescriptors complex;    ///< Bowman et al. (2001), 128 points
+  RadialDescriptors radial;      ///< Mollon & Zhao (2012), 128 rays
   EllipticDescriptors elliptic;  ///< Kuhl & Giardina (1982), 10 harmonics
 };
 
@@ -25,10 +25,10 @@ ParticleMeasurement measure_particle(const DetectedParticle& p, double thickness
 
 /// What a side view (camera horizontal, particle resting on the support) gives.
 struct SideView {
-  double height_px = 0;          ///< vertical extent = thickness S [px]
-  double length_px = 0;          ///< horizontal extent [px]
-  double rectangularity = 0;     ///< A / (L I) of the side silhouette [-]
-  double centroid_x_px = 0;      ///< for pairing with the plan view [px]
+  double height_px = 0;       ///< vertical extent = thickness S [px]
+  double length_px = 0;       ///< horizontal extent [px]
+  double rectangularity = 0;  ///< A / (L I) of the side silhouette [-]
+  double centroid_x_px = 0;   ///< for pairing with the plan view [px]
 };
 SideView measure_side_view(const Outline& side_outline_px);
 
@@ -36,7 +36,8 @@ SideView measure_side_view(const Outline& side_outline_px);
 /// row keep their left-to-right order in both views, so the k-th plan particle by centroid x
 /// is the k-th side particle. Returns, per plan particle, the side index.
 /// \throws std::invalid_argument naming both counts when they differ.
-std::vector<int> pair_by_x_order(const std::vector<double>& plan_x, const std::vector<double>& side_x);
+std::vector<int> pair_by_x_order(const std::vector<double>& plan_x,
+                                 const std::vector<double>& side_x);
 
 /// The one named conversion from pixels to metres: scales every length of `px` by
 /// metres_per_px and every area by its square (dimensionless indices unchanged).

@@ -14,8 +14,8 @@ namespace shape {
 
 void validate(const SegmentSettings& s) {
   auto bad = [](const std::string& field, double v, const std::string& rule) {
-    throw std::invalid_argument("segmentation setting " + field + " = " + std::to_string(v) +
-                                ": " + rule);
+    throw std::invalid_argument("segmentation setting " + field + " = " + std::to_string(v) + ": " +
+                                rule);
   };
   if (s.adaptive_block_px < 3 || s.adaptive_block_px % 2 == 0)
     bad("adaptive_block_px", s.adaptive_block_px, "must be odd and >= 3");
@@ -283,8 +283,8 @@ int split_component(const cv::Mat& mask, double neck_ratio, cv::Mat& pieces) {
 Outline trace_piece(const cv::Mat& field, const cv::Mat& labels, int id, const cv::Rect& box,
                     double level) {
   const int m = 3;
-  const cv::Rect r = (box + cv::Size(2 * m, 2 * m) - cv::Point(m, m)) &
-                     cv::Rect(0, 0, field.cols, field.rows);
+  const cv::Rect r =
+      (box + cv::Size(2 * m, 2 * m) - cv::Point(m, m)) & cv::Rect(0, 0, field.cols, field.rows);
   const cv::Mat lab = labels(r);
   cv::Mat mine = (lab == id);
   cv::Mat others = (lab != id) & (lab != 0);
@@ -378,18 +378,20 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
         support.setTo(0);
         cv::fillConvexPoly(support, hull, cv::Scalar(255));
         if (s.support_rim_px > 0)
-          cv::erode(support, support,
-                    cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                              cv::Size(2 * s.support_rim_px + 1, 2 * s.support_rim_px + 1)));
+          cv::erode(
+              support, support,
+              cv::getStructuringElement(
+                  cv::MORPH_ELLIPSE, cv::Size(2 * s.support_rim_px + 1, 2 * s.support_rim_px + 1)));
         out.board_found = true;
       }
     }
   }
   fg &= support;
   if (s.opening_radius_px > 0)
-    cv::morphologyEx(fg, fg, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1,
-                                                                           2 * s.opening_radius_px + 1)));
+    cv::morphologyEx(
+        fg, fg, cv::MORPH_OPEN,
+        cv::getStructuringElement(
+            cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
   fill_holes(fg);
 
   // Components -> pieces (split), in one label image.
@@ -405,7 +407,8 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
       ++out.n_removed_small;
       continue;
     }
-    const cv::Rect pbox = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
+    const cv::Rect pbox =
+        (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
     cv::Mat comp = (cc(pbox) == i);
     cv::Mat pieces;
     int k = 1;
@@ -479,7 +482,8 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
     p.outline_px = o;
     p.area_px = area(o);
     p.centroid_px = centroid(o);
-    const cv::Rect r = (boxes[l] + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
+    const cv::Rect r =
+        (boxes[l] + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
     cv::Mat mine = (labels(r) == id);
     cv::distanceTransform(mine, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     double mx = 0;
@@ -528,7 +532,8 @@ std::vector<DetectedParticle> particles_from_labels(const LabelImage& labels, Ou
     } else {
       std::vector<float> v(crop.total());
       for (int y = 0; y < crop.rows; ++y)
-        for (int x = 0; x < crop.cols; ++x) v[y * crop.cols + x] = crop.at<std::uint8_t>(y, x) ? 1.f : 0.f;
+        for (int x = 0; x < crop.cols; ++x)
+          v[y * crop.cols + x] = crop.at<std::uint8_t>(y, x) ? 1.f : 0.f;
       o = largest_iso_contour(v, crop.cols, crop.rows, 0.5);
     }
     if (o.rows() < 3 || area(o) <= 0) {

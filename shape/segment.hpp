@@ -39,17 +39,17 @@ enum class ColourSpace {
 struct SegmentSettings {
   ThresholdMethod threshold = ThresholdMethod::kOtsu;
   ColourSpace colour_space = ColourSpace::kLab;
-  int adaptive_block_px = 101;       ///< window of the adaptive threshold [px], odd, >= 3
-  double adaptive_offset = -5.0;     ///< added to the local mean (colour-distance units)
-  double lightness_weight = 1.0;     ///< weight of L* against a*, b* in the distance [-], > 0
-  bool flatten_lighting = true;      ///< fit the background as a quadratic surface
-  int opening_radius_px = 2;         ///< morphological opening radius [px], >= 0
-  double min_area_px = 150.0;        ///< specks below this area are removed [px^2]
-  bool remove_border = true;         ///< remove particles touching the photo border / board rim
-  int support_rim_px = 6;            ///< erosion of a board's hull before the rim test [px]
-  bool split_touching = true;        ///< watershed split of touching particles
-  double split_neck_ratio = 0.65;    ///< merge pieces whose saddle/peak distance exceeds it [-]
-  double smoothing_sigma_px = 0.7;   ///< Gaussian smoothing of the outline along its arc [px]
+  int adaptive_block_px = 101;      ///< window of the adaptive threshold [px], odd, >= 3
+  double adaptive_offset = -5.0;    ///< added to the local mean (colour-distance units)
+  double lightness_weight = 1.0;    ///< weight of L* against a*, b* in the distance [-], > 0
+  bool flatten_lighting = true;     ///< fit the background as a quadratic surface
+  int opening_radius_px = 2;        ///< morphological opening radius [px], >= 0
+  double min_area_px = 150.0;       ///< specks below this area are removed [px^2]
+  bool remove_border = true;        ///< remove particles touching the photo border / board rim
+  int support_rim_px = 6;           ///< erosion of a board's hull before the rim test [px]
+  bool split_touching = true;       ///< watershed split of touching particles
+  double split_neck_ratio = 0.65;   ///< merge pieces whose saddle/peak distance exceeds it [-]
+  double smoothing_sigma_px = 0.7;  ///< Gaussian smoothing of the outline along its arc [px]
 };
 
 /// \throws std::invalid_argument naming the field and its value.
@@ -61,25 +61,25 @@ SegmentSettings side_view_settings(SegmentSettings plan);
 
 /// One particle found in a photograph.
 struct DetectedParticle {
-  int id = 0;                     ///< 1-based, stable for a given photo and settings
-  Outline outline_px;             ///< sub-pixel outline in image coordinates [px]
-  double area_px = 0;             ///< area enclosed by outline_px [px^2]
-  int pixel_count = 0;            ///< pixels of its mask [px^2]
+  int id = 0;                         ///< 1-based, stable for a given photo and settings
+  Outline outline_px;                 ///< sub-pixel outline in image coordinates [px]
+  double area_px = 0;                 ///< area enclosed by outline_px [px^2]
+  int pixel_count = 0;                ///< pixels of its mask [px^2]
   Eigen::Vector2d centroid_px{0, 0};  ///< area centroid of outline_px [px]
-  double inscribed_radius_px = 0;  ///< largest inscribed circle, from the mask [px]
-  bool was_split = false;         ///< separated from a touching neighbour by the watershed
+  double inscribed_radius_px = 0;     ///< largest inscribed circle, from the mask [px]
+  bool was_split = false;             ///< separated from a touching neighbour by the watershed
 };
 
 /// What segment() found and why the others were dropped.
 struct Segmentation {
   std::vector<DetectedParticle> particles;
-  LabelImage labels;                  ///< final mask: particle id per pixel, 0 elsewhere
+  LabelImage labels;  ///< final mask: particle id per pixel, 0 elsewhere
   std::array<double, 3> background_lab{0, 0, 0};  ///< dominant colour, CIE L*a*b*
-  double threshold = 0;               ///< on the colour distance [L*a*b* units]
-  bool board_found = false;           ///< the support is a board smaller than the photo
-  int n_removed_border = 0;           ///< pieces dropped for touching the border or rim
-  int n_removed_small = 0;            ///< pieces dropped below min_area_px
-  int n_split = 0;                    ///< extra particles created by splitting
+  double threshold = 0;                           ///< on the colour distance [L*a*b* units]
+  bool board_found = false;                       ///< the support is a board smaller than the photo
+  int n_removed_border = 0;                       ///< pieces dropped for touching the border or rim
+  int n_removed_small = 0;                        ///< pieces dropped below min_area_px
+  int n_split = 0;                                ///< extra particles created by splitting
 };
 
 /// Segments a photograph. \throws std::invalid_argument for an empty image or bad settings.
@@ -95,8 +95,7 @@ enum class OutlineMethod {
 /// Particles of a given label image (e.g. hand-made masks). Labels touching nothing are kept;
 /// labels with fewer than min_pixels pixels are skipped. Each outline is traced on the label's
 /// own crop padded by 2 zero pixels, so neighbours never merge.
-std::vector<DetectedParticle> particles_from_labels(const LabelImage& labels,
-                                                    OutlineMethod method,
+std::vector<DetectedParticle> particles_from_labels(const LabelImage& labels, OutlineMethod method,
                                                     int min_pixels = 1);
 
 }  // namespace shape

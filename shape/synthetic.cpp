@@ -227,7 +227,8 @@ Image render(int w, int h, const std::vector<Outline>& outlines, const Look& loo
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const double u = (x - w / 2.0) / w, v = (y - h / 2.0) / h;
-      light.at<float>(y, x) = static_cast<float>(1 + look.grad * (u * cx + v * sy) - 0.15 * (u * u + v * v));
+      light.at<float>(y, x) =
+          static_cast<float>(1 + look.grad * (u * cx + v * sy) - 0.15 * (u * u + v * v));
       img.at<cv::Vec3f>(y, x) = look.bg * light.at<float>(y, x);
     }
   if (shadows && !look.dark && s.shadow_strength > 0) {
@@ -236,22 +237,26 @@ Image render(int w, int h, const std::vector<Outline>& outlines, const Look& loo
       Outline q = o;
       q.col(0).array() += 3;
       q.col(1).array() += 3;
-      cv::fillPoly(sh, std::vector<std::vector<cv::Point>>{poly(q)}, cv::Scalar(255), cv::LINE_AA, kShift);
+      cv::fillPoly(sh, std::vector<std::vector<cv::Point>>{poly(q)}, cv::Scalar(255), cv::LINE_AA,
+                   kShift);
     }
     cv::GaussianBlur(sh, sh, cv::Size(0, 0), 2.5);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        img.at<cv::Vec3f>(y, x) *= static_cast<float>(1 - s.shadow_strength * sh.at<std::uint8_t>(y, x) / 255.0);
+        img.at<cv::Vec3f>(y, x) *=
+            static_cast<float>(1 - s.shadow_strength * sh.at<std::uint8_t>(y, x) / 255.0);
   }
   for (const Outline& o : outlines) {
     // Exact-area coverage: the crop rasterised at 4x without anti-aliasing, area-averaged
     // (OpenCV's LINE_AA fill adds a half-pixel rim, which would bias every size).
-    const cv::Rect cbox = (cv::boundingRect(to_cv(o, 0)) + cv::Size(6, 6) - cv::Point(3, 3)) & cv::Rect(0, 0, w, h);
+    const cv::Rect cbox =
+        (cv::boundingRect(to_cv(o, 0)) + cv::Size(6, 6) - cv::Point(3, 3)) & cv::Rect(0, 0, w, h);
     cv::Mat hi = cv::Mat::zeros(cbox.height * 4, cbox.width * 4, CV_8U);
     Outline q = o;
     q.col(0) = (q.col(0).array() - cbox.x + 0.5) * 4 - 0.5;
     q.col(1) = (q.col(1).array() - cbox.y + 0.5) * 4 - 0.5;
-    cv::fillPoly(hi, std::vector<std::vector<cv::Point>>{to_cv(q, kShift)}, cv::Scalar(255), cv::LINE_8, kShift);
+    cv::fillPoly(hi, std::vector<std::vector<cv::Point>>{to_cv(q, kShift)}, cv::Scalar(255),
+                 cv::LINE_8, kShift);
     cv::Mat cover = cv::Mat::zeros(h, w, CV_8U), small;
     cv::resize(hi, small, cbox.size(), 0, 0, cv::INTER_AREA);
     small.copyTo(cover(cbox));
@@ -267,8 +272,10 @@ Image render(int w, int h, const std::vector<Outline>& outlines, const Look& loo
       for (int x = r.x; x < r.x + r.width; ++x) {
         const float a = cover.at<std::uint8_t>(y, x) / 255.0f;
         if (a <= 0) continue;
-        const float shade = static_cast<float>(1 + 0.12 * ((x - c.x()) * cx + (y - c.y()) * sy) / rad);
-        img.at<cv::Vec3f>(y, x) = (1 - a) * img.at<cv::Vec3f>(y, x) + a * col * shade * light.at<float>(y, x);
+        const float shade =
+            static_cast<float>(1 + 0.12 * ((x - c.x()) * cx + (y - c.y()) * sy) / rad);
+        img.at<cv::Vec3f>(y, x) =
+            (1 - a) * img.at<cv::Vec3f>(y, x) + a * col * shade * light.at<float>(y, x);
       }
   }
   Image out;
@@ -289,7 +296,8 @@ Image render(int w, int h, const std::vector<Outline>& outlines, const Look& loo
 LabelImage rasterise_labels(int w, int h, const std::vector<SyntheticParticle>& ps) {
   cv::Mat lab = cv::Mat::zeros(h, w, CV_32S);
   for (const auto& p : ps) {
-    cv::fillPoly(lab, std::vector<std::vector<cv::Point>>{to_cv(p.plan_px, 4)}, cv::Scalar(p.label), cv::LINE_8, 4);
+    cv::fillPoly(lab, std::vector<std::vector<cv::Point>>{to_cv(p.plan_px, 4)}, cv::Scalar(p.label),
+                 cv::LINE_8, 4);
   }
   LabelImage l;
   l.width = w;
@@ -311,8 +319,8 @@ int n_synthetic_scenes(const SyntheticSettings& s) { return s.n_scatter_scenes +
 
 SyntheticScene make_synthetic_scene(const SyntheticSettings& s, int index) {
   if (index < 0 || index >= n_synthetic_scenes(s))
-    throw std::invalid_argument("synthetic scene index " + std::to_string(index) + " out of range [0, " +
-                                std::to_string(n_synthetic_scenes(s)) + ")");
+    throw std::invalid_argument("synthetic scene index " + std::to_string(index) +
+                                " out of range [0, " + std::to_string(n_synthetic_scenes(s)) + ")");
   Rng rng(s.seed * 1000003ULL + static_cast<std::uint64_t>(index) * 7919ULL + 17);
   SyntheticScene sc;
   sc.is_row = index >= s.n_scatter_scenes;
@@ -347,7 +355,8 @@ SyntheticScene make_synthetic_scene(const SyntheticSettings& s, int index) {
       const bool touch = !sc.particles.empty() && rng.uniform() < s.touching_fraction;
       if (touch) {
         // Slide towards a random earlier particle until the outlines first overlap.
-        const SyntheticParticle& a = sc.particles[rng.integer(0, static_cast<int>(sc.particles.size()) - 1)];
+        const SyntheticParticle& a =
+            sc.particles[rng.integer(0, static_cast<int>(sc.particles.size()) - 1)];
         if (a.touching) continue;
         const Eigen::Vector2d ca = a.plan_px.colwise().mean();
         const double ra = circum(a.plan_px.rowwise() - ca.transpose());
@@ -359,7 +368,8 @@ SyntheticScene make_synthetic_scene(const SyntheticSettings& s, int index) {
         pos = ca + (dist + 0.25) * u;
         touching = a.label;
       } else {
-        pos = {rng.uniform(rb + margin, w - rb - margin), rng.uniform(rb + margin, h - rb - margin)};
+        pos = {rng.uniform(rb + margin, w - rb - margin),
+               rng.uniform(rb + margin, h - rb - margin)};
       }
       const Outline placed = transform(local, 0, pos);
       if (placed.col(0).minCoeff() < margin || placed.col(1).minCoeff() < margin ||
@@ -401,7 +411,8 @@ SyntheticScene make_synthetic_scene(const SyntheticSettings& s, int index) {
     for (int k = 0; k < n; ++k) {
       Body b = make_body(random_class(), random_length(), rng);
       const double ang = rng.uniform(-0.3, 0.3) + (rng.uniform() < 0.5 ? 0 : kPi);
-      const Eigen::Vector2d pos(20 + slot * (k + 0.5) + rng.uniform(-8, 8), h / 2.0 + rng.uniform(-10, 10));
+      const Eigen::Vector2d pos(20 + slot * (k + 0.5) + rng.uniform(-8, 8),
+                                h / 2.0 + rng.uniform(-10, 10));
       const Outline placed = transform(b.plan, ang, pos);
       const double x0 = placed.col(0).minCoeff(), x1 = placed.col(0).maxCoeff();
       SyntheticParticle p;
@@ -431,8 +442,8 @@ std::string synthetic_labels_csv(const std::vector<SyntheticScene>& scenes, doub
       const double deq = std::sqrt(4 * p.area_px / kPi);
       o << sc.name << ',' << p.label << ',' << to_string(p.shape) << ',' << p.length_px << ','
         << p.width_px << ',' << p.thickness_px << ',' << p.area_px << ',' << deq << ','
-        << p.length_px * mm_per_px << ',' << p.width_px * mm_per_px << ',' << p.thickness_px * mm_per_px
-        << ',' << deq * mm_per_px << ',' << p.touching << '\n';
+        << p.length_px * mm_per_px << ',' << p.width_px * mm_per_px << ','
+        << p.thickness_px * mm_per_px << ',' << deq * mm_per_px << ',' << p.touching << '\n';
     }
   return o.str();
 }

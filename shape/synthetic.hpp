@@ -5,7 +5,8 @@
 ///
 /// Each class is a resting 3D body with dimensions L >= I >= S, drawn as its plan view (from
 /// above) and, in "row" scenes, its side view (camera horizontal, particles laid in a row):
-/// * ellipsoid: plan ellipse (I/L 0.55-0.95) with small harmonic bumps; side ellipse, S/I 0.65-0.95;
+/// * ellipsoid: plan ellipse (I/L 0.55-0.95) with small harmonic bumps; side ellipse, S/I
+/// 0.65-0.95;
 /// * cone (lying on its side): plan triangle with slightly rounded corners (I/L 0.55-1); side
 ///   triangle, S/I 0.6-1;
 /// * prism: plan near-rectangle (I/L 0.62-0.95), sharp corners; side rectangle, S/I 0.6-1;
@@ -32,36 +33,36 @@ struct SyntheticSettings {
   int n_scatter_scenes = 25;       ///< scenes with randomly scattered particles
   int particles_per_scatter = 20;  ///< per scatter scene (some fewer if placement fails)
   int scatter_width_px = 900, scatter_height_px = 700;  ///< [px]
-  int n_row_scenes = 64;           ///< scenes with a plan and a side view of a row
+  int n_row_scenes = 64;  ///< scenes with a plan and a side view of a row
   int particles_per_row = 8;
   double min_length_px = 32, max_length_px = 120;  ///< range of L [px]
-  double noise_sigma = 5.0;        ///< Gaussian sensor noise [grey levels]
+  double noise_sigma = 5.0;                        ///< Gaussian sensor noise [grey levels]
   double lighting_gradient = 0.25;  ///< relative brightness change across the photo [-]
-  double shadow_strength = 0.12;   ///< darkening of a light background by cast shadows [-]
-  double touching_fraction = 0.3;  ///< share of scatter particles placed touching another [-]
-  double mm_per_px = 0.25;         ///< scale the labels state [mm/px]
+  double shadow_strength = 0.12;    ///< darkening of a light background by cast shadows [-]
+  double touching_fraction = 0.3;   ///< share of scatter particles placed touching another [-]
+  double mm_per_px = 0.25;          ///< scale the labels state [mm/px]
 };
 
 /// One rendered particle and its truth.
 struct SyntheticParticle {
-  int label = 0;          ///< value in the scene's label image
+  int label = 0;  ///< value in the scene's label image
   ShapeClass shape = ShapeClass::kEllipsoid;
-  Outline plan_px;        ///< exact plan outline in the plan image [px]
-  Outline side_px;        ///< exact side outline in the side image [px] (row scenes only)
-  double length_px = 0;   ///< L of plan_px (minimum-area rectangle) [px]
-  double width_px = 0;    ///< I [px]
+  Outline plan_px;          ///< exact plan outline in the plan image [px]
+  Outline side_px;          ///< exact side outline in the side image [px] (row scenes only)
+  double length_px = 0;     ///< L of plan_px (minimum-area rectangle) [px]
+  double width_px = 0;      ///< I [px]
   double thickness_px = 0;  ///< S [px]
-  double area_px = 0;     ///< exact plan area [px^2]
-  int touching = 0;       ///< label of the particle it touches, 0 if none
+  double area_px = 0;       ///< exact plan area [px^2]
+  int touching = 0;         ///< label of the particle it touches, 0 if none
 };
 
 /// One scene: a plan photo, for row scenes a side photo, and the truth.
 struct SyntheticScene {
-  std::string name;       ///< "scatter_007" or "row_012"
+  std::string name;  ///< "scatter_007" or "row_012"
   bool is_row = false;
   bool dark_background = false;
   Image plan;
-  Image side;             ///< empty for scatter scenes
+  Image side;              ///< empty for scatter scenes
   LabelImage plan_labels;  ///< particle label per pixel (pixel centre inside the outline)
   std::vector<SyntheticParticle> particles;
 };

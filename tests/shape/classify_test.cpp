@@ -12,7 +12,8 @@ namespace {
 const double kNaN = std::nan("");
 
 bool lists(const Classification& c, ShapeClass s) {
-  return std::find(c.cannot_tell_apart.begin(), c.cannot_tell_apart.end(), s) != c.cannot_tell_apart.end();
+  return std::find(c.cannot_tell_apart.begin(), c.cannot_tell_apart.end(), s) !=
+         c.cannot_tell_apart.end();
 }
 
 TEST(Classify, PlanViewPrototypes) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
-
 #include <cmath>
 #include <numbers>
 
@@ -19,8 +18,8 @@ Outline bumpy(int n = 900) {
   Outline o(n, 2);
   for (int i = 0; i < n; ++i) {
     const double t = 2 * kPi * i / n;
-    const double r = 40 * (1 + 0.25 * std::cos(2 * t) + 0.08 * std::cos(3 * t + 0.4) +
-                           0.04 * std::sin(5 * t));
+    const double r =
+        40 * (1 + 0.25 * std::cos(2 * t) + 0.08 * std::cos(3 * t + 0.4) + 0.04 * std::sin(5 * t));
     o.row(i) << r * std::cos(t), r * std::sin(t);
   }
   return o;
@@ -59,7 +58,8 @@ TEST(FourierDescriptors, EllipseMatchesDirectEvaluation) {
   std::vector<double> s(n + 1, 0.0);
   for (int i = 0; i < n; ++i) {
     const double t0 = 2 * kPi * i / n, t1 = 2 * kPi * (i + 1) / n;
-    s[i + 1] = s[i] + std::hypot(a * (std::cos(t1) - std::cos(t0)), b * (std::sin(t1) - std::sin(t0)));
+    s[i + 1] =
+        s[i] + std::hypot(a * (std::cos(t1) - std::cos(t0)), b * (std::sin(t1) - std::sin(t0)));
   }
   std::complex<double> zp = 0, zm = 0;
   double a1 = 0, b1 = 0, c1 = 0, d1 = 0;

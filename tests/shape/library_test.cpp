@@ -61,7 +61,7 @@ TEST(Library, CountsRatiosMeansAndOutlines) {
   ASSERT_EQ(e.outlines_m.size(), 3u);
   const Outline& o = e.outlines_m[0];
   EXPECT_EQ(o.rows(), 64);
-  EXPECT_NEAR(centroid(o).norm(), 0, 1e-6);  // centred
+  EXPECT_NEAR(centroid(o).norm(), 0, 1e-6);                             // centred
   EXPECT_NEAR(o.col(0).maxCoeff() - o.col(0).minCoeff(), 0.008, 1e-4);  // long axis on x
 }
 

@@ -9,7 +9,8 @@ namespace {
 
 TEST(Overlay, DrawsOutlineOnACopy) {
   const Image photo{120, 80, 3, std::vector<std::uint8_t>(120 * 80 * 3, 0)};
-  const Image ov = draw_overlay(photo, {{test::ellipse_outline(30, 20, 200, 60, 40), 7, "cone", 1}}, "t");
+  const Image ov =
+      draw_overlay(photo, {{test::ellipse_outline(30, 20, 200, 60, 40), 7, "cone", 1}}, "t");
   ASSERT_EQ(ov.width, 120);
   ASSERT_EQ(ov.height, 80);
   // The outline passes through (90, 40): some channel is lit there.

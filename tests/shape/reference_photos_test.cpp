@@ -25,10 +25,13 @@ const fs::path kPhotos = fs::exists(fs::path(GANGUE_SHARED_DIR) / "data" / "phot
                              ? fs::path(GANGUE_SHARED_DIR) / "data" / "photos"
                              : fs::path(GANGUE_SHARED_DIR_WORKTREE) / "data" / "photos";
 
-#define REQUIRE_SHARED(path)                                                        \
-  if (!fs::exists(path)) GTEST_SKIP() << (path).string() << " absent (../shared not beside the clone)"
+#define REQUIRE_SHARED(path) \
+  if (!fs::exists(path))     \
+  GTEST_SKIP() << (path).string() << " absent (../shared not beside the clone)"
 
-double num(const std::map<std::string, std::string>& r, const std::string& k) { return std::stod(r.at(k)); }
+double num(const std::map<std::string, std::string>& r, const std::string& k) {
+  return std::stod(r.at(k));
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -40,14 +43,16 @@ double median(std::vector<double> v) {
 TEST(ReferencePhotos, RedBoardDescriptorsOnReferenceLabels) {
   const fs::path labels = kPhotos / "reference" / "roundness_toolbox_redboard__000_0573_labels.png";
   REQUIRE_SHARED(labels);
-  const auto ref = test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
+  const auto ref =
+      test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
   const auto ps = particles_from_labels(read_label_image(labels), OutlineMethod::kPixelCentres);
   ASSERT_EQ(ps.size(), 68u);
   ASSERT_EQ(ref.size(), 68u);
   double worst_rfd = 0, worst_cfd = 0, worst_efd = 0;
   for (const auto& r : ref) {
     const int label = std::stoi(r.at("label"));
-    const auto it = std::find_if(ps.begin(), ps.end(), [&](const auto& p) { return p.id == label; });
+    const auto it =
+        std::find_if(ps.begin(), ps.end(), [&](const auto& p) { return p.id == label; });
     ASSERT_NE(it, ps.end()) << "label " << label;
     EXPECT_NEAR(it->area_px, num(r, "area_cv_px"), 1e-6 * num(r, "area_cv_px")) << label;
     // The CSV keeps 6 significant digits.
@@ -65,9 +70,11 @@ TEST(ReferencePhotos, RedBoardDescriptorsOnReferenceLabels) {
       worst_cfd = std::max(worst_cfd, std::abs(cd.plus(k) - num(r, "cfd_p" + std::to_string(k))));
     worst_efd = std::max(worst_efd, std::abs(ed.first_minor_major - num(r, "efd_d1_minor_major")));
     for (int h = 2; h <= 10; ++h)
-      worst_efd = std::max(worst_efd, std::abs(ed.amplitude[h] - num(r, "efd_amp" + std::to_string(h))));
+      worst_efd =
+          std::max(worst_efd, std::abs(ed.amplitude[h] - num(r, "efd_amp" + std::to_string(h))));
   }
-  std::cout << std::scientific << std::setprecision(2) << "red board, reference labels: worst |diff| radial " << worst_rfd << ", complex "
+  std::cout << std::scientific << std::setprecision(2)
+            << "red board, reference labels: worst |diff| radial " << worst_rfd << ", complex "
             << worst_cfd << ", elliptic " << worst_efd << std::defaultfloat << "\n";
   EXPECT_LT(worst_rfd, 1e-4);
   EXPECT_LT(worst_cfd, 1e-4);
@@ -79,7 +86,8 @@ TEST(ReferencePhotos, RedBoardDescriptorsOnReferenceLabels) {
 TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
   const fs::path photo = kPhotos / "roundness_toolbox_redboard" / "000_0573.JPG";
   REQUIRE_SHARED(photo);
-  const auto ref = test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
+  const auto ref =
+      test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
   const Segmentation s = segment(read_image(photo));
   std::vector<bool> used(s.particles.size(), false);
   std::vector<double> area_err, deq_err, d2_err, d3_err, sol_err;
@@ -128,7 +136,8 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
   EXPECT_LT(median(abs_deq), 0.02);
   EXPECT_LT(absmax(deq_err), 0.04);
   EXPECT_LT(absmax(d2_err), 0.03);
-  const long within = std::count_if(abs_area.begin(), abs_area.end(), [](double e) { return e < 0.02; });
+  const long within =
+      std::count_if(abs_area.begin(), abs_area.end(), [](double e) { return e < 0.02; });
   std::cout << "red board: " << within << "/68 pebbles with area within 2 %\n";
 }
 
@@ -145,8 +154,9 @@ TEST(ReferencePhotos, PebbleScansOneParticleEach) {
     ++n_one;
     err.push_back(std::abs(s.particles[0].area_px / num(r, "area_px") - 1));
   }
-  std::cout << "pebble scans: " << n_one << "/" << ref.size() << " with exactly one particle; |area error| median "
-            << median(err) << " max " << (err.empty() ? NAN : *std::max_element(err.begin(), err.end())) << "\n";
+  std::cout << "pebble scans: " << n_one << "/" << ref.size()
+            << " with exactly one particle; |area error| median " << median(err) << " max "
+            << (err.empty() ? NAN : *std::max_element(err.begin(), err.end())) << "\n";
   EXPECT_EQ(n_one, static_cast<int>(ref.size()));
   EXPECT_LT(median(err), 0.03);
 }
@@ -174,7 +184,8 @@ TEST(ReferencePhotos, GravelTilesPrecisionRecall) {
   }
   const double recall = double(n_match) / n_truth, precision = n_det ? double(n_match) / n_det : 0;
   std::cout << "gravel tiles: " << n_truth << " hand-labelled grains, " << n_det << " detections, "
-            << n_match << " matched (IoU >= 0.5): precision " << precision << ", recall " << recall << "\n";
+            << n_match << " matched (IoU >= 0.5): precision " << precision << ", recall " << recall
+            << "\n";
   EXPECT_GT(n_truth, 0);
 }
 

@@ -49,8 +49,8 @@ TEST(Segment, DiscAreaOnLightAndDarkBackground) {
 
 TEST(Segment, SplitsTouchingPairAndKeepsSingles) {
   // Two discs just touching (distance = r1 + r2) and one apart.
-  const Segmentation s =
-      segment(discs(260, 140, {{{60, 70, 30}}, {{60 + 30 + 18, 70, 18}}, {{200, 70, 22}}}, 210, 70));
+  const Segmentation s = segment(
+      discs(260, 140, {{{60, 70, 30}}, {{60 + 30 + 18, 70, 18}}, {{200, 70, 22}}}, 210, 70));
   ASSERT_EQ(s.particles.size(), 3u);
   EXPECT_EQ(s.n_split, 1);
   std::vector<double> r;
@@ -70,7 +70,8 @@ TEST(Segment, DoesNotSplitAnElongatedParticle) {
 }
 
 TEST(Segment, RemovesBorderParticlesAndSpecks) {
-  const Segmentation s = segment(discs(200, 120, {{{5, 60, 20}}, {{100, 60, 25}}, {{170, 30, 3}}}, 210, 70));
+  const Segmentation s =
+      segment(discs(200, 120, {{{5, 60, 20}}, {{100, 60, 25}}, {{170, 30, 3}}}, 210, 70));
   ASSERT_EQ(s.particles.size(), 1u);
   EXPECT_NEAR(s.particles[0].centroid_px.x(), 100, 0.1);
   EXPECT_EQ(s.n_removed_border, 1);
@@ -79,7 +80,8 @@ TEST(Segment, RemovesBorderParticlesAndSpecks) {
 
 TEST(Segment, EmptyPhotoHasNoParticles) {
   Image img{100, 80, 3, std::vector<std::uint8_t>(100 * 80 * 3, 128)};
-  for (std::size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<std::uint8_t>(128 + (i * 7919 % 5));
+  for (std::size_t i = 0; i < img.data.size(); ++i)
+    img.data[i] = static_cast<std::uint8_t>(128 + (i * 7919 % 5));
   EXPECT_TRUE(segment(img).particles.empty());
 }
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <set>
-#include <map>
 
 #include "match_util.hpp"
 #include "shape/classify.hpp"
@@ -49,7 +49,8 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
     const auto matches = test::match_labels(sc.plan_labels, seg.labels);
     n_det += static_cast<int>(seg.particles.size());
     std::map<int, int> det_index;
-    for (std::size_t k = 0; k < seg.particles.size(); ++k) det_index[seg.particles[k].id] = static_cast<int>(k);
+    for (std::size_t k = 0; k < seg.particles.size(); ++k)
+      det_index[seg.particles[k].id] = static_cast<int>(k);
     std::set<int> used;
     std::vector<ShapeClass> plan_class(sc.particles.size() + 1, ShapeClass::kEllipsoid);
     std::vector<int> det_of_truth(sc.particles.size() + 1, -1);
@@ -67,14 +68,15 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
       const double deq_d = std::sqrt(4 * d.area_px / std::numbers::pi);
       deq_err.push_back(std::abs(deq_d - deq_t) / deq_t);
       const ParticleMeasurement pm = measure_particle(d);
-      const Classification c =
-          classify({pm.indices_px.elongation, pm.indices_px.rectangularity, std::nan(""), std::nan("")});
+      const Classification c = classify(
+          {pm.indices_px.elongation, pm.indices_px.rectangularity, std::nan(""), std::nan("")});
       ++conf_plan[static_cast<int>(t.shape)][static_cast<int>(c.shape)];
       if (t.shape != ShapeClass::kSheet) {
         ++n_plan;
         n_plan_ok += c.shape == t.shape;
       } else {
-        n_sheet_flagged += std::count(c.cannot_tell_apart.begin(), c.cannot_tell_apart.end(), ShapeClass::kSheet) > 0;
+        n_sheet_flagged += std::count(c.cannot_tell_apart.begin(), c.cannot_tell_apart.end(),
+                                      ShapeClass::kSheet) > 0;
       }
     }
     n_det_matched += static_cast<int>(used.size());
@@ -115,13 +117,15 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
   std::cout << std::fixed << std::setprecision(4) << "synthetic: " << n_truth << " particles ("
             << n_touching << " in touching pairs), recall " << recall << ", precision " << precision
             << ", touching recall " << double(n_touching_found) / std::max(1, n_touching)
-            << "\n  d_eq relative error: mean " << mean_err << ", median " << deq_err[deq_err.size() / 2]
-            << ", 95th pct " << deq_err[deq_err.size() * 95 / 100] << ", max " << deq_err.back()
-            << "\n  plan view only: accuracy " << acc_plan << " on " << n_plan
-            << " non-sheet particles; sheets flagged 'cannot tell apart' " << n_sheet_flagged << "\n"
+            << "\n  d_eq relative error: mean " << mean_err << ", median "
+            << deq_err[deq_err.size() / 2] << ", 95th pct " << deq_err[deq_err.size() * 95 / 100]
+            << ", max " << deq_err.back() << "\n  plan view only: accuracy " << acc_plan << " on "
+            << n_plan << " non-sheet particles; sheets flagged 'cannot tell apart' "
+            << n_sheet_flagged << "\n"
             << "  two views: accuracy " << acc_two << " on " << n_two << " particles\n";
   auto print = [](const char* title, int m[5][5]) {
-    std::cout << "  confusion (" << title << "), rows truth, columns predicted: ellipsoid cone sheet prism cylinder\n";
+    std::cout << "  confusion (" << title
+              << "), rows truth, columns predicted: ellipsoid cone sheet prism cylinder\n";
     for (int i = 0; i < 5; ++i) {
       std::cout << "    " << std::setw(9) << to_string(static_cast<ShapeClass>(i));
       for (int j = 0; j < 5; ++j) std::cout << std::setw(6) << m[i][j];
