@@ -73,12 +73,15 @@ double kasa_radius(const std::vector<Eigen::Vector2d>& pts) {
 
 }  // namespace
 
-std::pair<double, int> corner_roundness(const Outline& outline, double r_ins) {
+std::pair<double, int> corner_roundness(const Outline& outline, double r_ins, int kSpan,
+                                        double smooth) {
   if (!(r_ins > 0)) return {1.0, 0};
-  constexpr int kN = 256, kSpan = 4;  // 4 of 256 samples: ~1.6 % of P each side
+  constexpr int kN = 256;
   Outline p = outline;
   p.col(1) = -p.col(1);
-  p = resample_arc_length(counter_clockwise(p), kN);
+  p = counter_clockwise(p);
+  if (smooth > 0) p = smooth_gaussian(p, smooth * perimeter(p), perimeter(p) / 512);
+  p = resample_arc_length(p, kN);
   std::vector<bool> corner(kN, false);
   for (int i = 0; i < kN; ++i) {
     const Eigen::Vector2d a = p.row((i - kSpan + kN) % kN).transpose();

@@ -55,12 +55,18 @@ ShapeIndices shape_indices(const Outline& outline, std::optional<double> thickne
                            double inscribed_radius = -1);
 
 /// Corner roundness after Zheng & Hryciw (2015, Geotechnique 65(6), sec. "Roundness"), which
-/// computes Wadell's (1932) R = mean(r_corner) / r_inscribed: the outline (resampled at 256
-/// points) is curvature-scanned with three-point circles spanning about 3 % of the perimeter;
-/// corners are runs of convex points whose radius of curvature is below the inscribed radius;
-/// each corner's radius is a least-squares (Kasa) circle fit to its run, capped at r_inscribed.
-/// Returns {R, number of corners}; R = 1 when there is no corner.
-std::pair<double, int> corner_roundness(const Outline& outline, double inscribed_radius);
+/// computes Wadell's (1932) R = mean(r_corner) / r_inscribed: the outline is smoothed (Gaussian,
+/// sigma = `smooth` x perimeter, standing in for their LOESS), resampled at 256 points and
+/// curvature-scanned with three-point circles reaching `span` samples each side; corners are
+/// runs of convex points whose radius of curvature is below the inscribed radius; each corner's
+/// radius is a least-squares (Kasa) circle fit to its run, capped at r_inscribed.
+/// Returns {R, number of corners}; R = 1 when there is no corner. The defaults were chosen on
+/// the red-board pebbles against the 2D Roundness Toolbox's Wadell values (correlation 0.75,
+/// mean |difference| 0.09, tests/shape/reference_photos_test.cpp).
+/// `span` = half-width of the three-point circles in samples of 256; `smooth` = Gaussian
+/// smoothing before the scan as a fraction of the perimeter (Zheng & Hryciw smooth by LOESS).
+std::pair<double, int> corner_roundness(const Outline& outline, double inscribed_radius,
+                                        int span = 12, double smooth = 0.02);
 
 /// Radius angularity (Masad et al. 2001; AIMS radius angularity index divided by its 72 rays):
 /// mean over theta = 0, 5, ..., 355 deg of |R(theta) - R_ee(theta)| / R_ee(theta), with R the

@@ -81,6 +81,43 @@ TEST(ReferencePhotos, RedBoardDescriptorsOnReferenceLabels) {
   EXPECT_LT(worst_efd, 1e-4);
 }
 
+// Corner roundness on the reference labels against the 2D Roundness Toolbox's own Wadell
+// roundness of the same pebbles (a different corner finder: agreement is statistical).
+TEST(ReferencePhotos, RedBoardRoundnessFollowsToolboxWadell) {
+  const fs::path labels = kPhotos / "reference" / "roundness_toolbox_redboard__000_0573_labels.png";
+  REQUIRE_SHARED(labels);
+  const auto cmp = test::read_csv(
+      (kPhotos / "reference" / "roundness_toolbox_redboard__compare_with_toolbox_output.csv")
+          .string());
+  const auto ps = particles_from_labels(read_label_image(labels), OutlineMethod::kSubpixel);
+  std::vector<double> ours, tb;
+  for (const auto& r : cmp) {
+    const int label = std::stoi(r.at("our_label"));
+    const auto it =
+        std::find_if(ps.begin(), ps.end(), [&](const auto& p) { return p.id == label; });
+    if (it == ps.end()) continue;
+    ours.push_back(
+        corner_roundness(smooth_gaussian(it->outline_px, 0.7), it->inscribed_radius_px).first);
+    tb.push_back(num(r, "tb_wadell"));
+  }
+  ASSERT_EQ(ours.size(), 68u);
+  double mo = 0, mt = 0, mad = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i)
+    mo += ours[i] / ours.size(), mt += tb[i] / tb.size();
+  double cov = 0, vo = 0, vt = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    cov += (ours[i] - mo) * (tb[i] - mt);
+    vo += (ours[i] - mo) * (ours[i] - mo);
+    vt += (tb[i] - mt) * (tb[i] - mt);
+    mad += std::abs(ours[i] - tb[i]) / ours.size();
+  }
+  const double corr = cov / std::sqrt(vo * vt);
+  std::cout << "red board roundness: ours mean " << mo << ", toolbox Wadell mean " << mt
+            << ", correlation " << corr << ", mean |diff| " << mad << "\n";
+  EXPECT_GT(corr, 0.6);
+  EXPECT_LT(mad, 0.12);
+}
+
 // Our own segmentation of the photo: all 68 pebbles, no false detection, area and equivalent
 // diameter within 2 % of the reference pixel counts.
 TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
