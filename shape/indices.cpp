@@ -11,11 +11,16 @@ namespace shape {
 
 std::string to_string(Zingg z) {
   switch (z) {
-    case Zingg::kEquant: return "equant";
-    case Zingg::kDisc: return "disc";
-    case Zingg::kRod: return "rod";
-    case Zingg::kBlade: return "blade";
-    default: return "unknown";
+    case Zingg::kEquant:
+      return "equant";
+    case Zingg::kDisc:
+      return "disc";
+    case Zingg::kRod:
+      return "rod";
+    case Zingg::kBlade:
+      return "blade";
+    default:
+      return "unknown";
   }
 }
 
@@ -68,12 +73,15 @@ double kasa_radius(const std::vector<Eigen::Vector2d>& pts) {
 
 }  // namespace
 
-std::pair<double, int> corner_roundness(const Outline& outline, double r_ins) {
+std::pair<double, int> corner_roundness(const Outline& outline, double r_ins, int kSpan,
+                                        double smooth) {
   if (!(r_ins > 0)) return {1.0, 0};
-  constexpr int kN = 256, kSpan = 4;  // 4 of 256 samples: ~1.6 % of P each side
+  constexpr int kN = 256;
   Outline p = outline;
   p.col(1) = -p.col(1);
-  p = resample_arc_length(counter_clockwise(p), kN);
+  p = counter_clockwise(p);
+  if (smooth > 0) p = smooth_gaussian(p, smooth * perimeter(p), perimeter(p) / 512);
+  p = resample_arc_length(p, kN);
   std::vector<bool> corner(kN, false);
   for (int i = 0; i < kN; ++i) {
     const Eigen::Vector2d a = p.row((i - kSpan + kN) % kN).transpose();
@@ -134,7 +142,8 @@ double radius_angularity(const Outline& outline) {
   Eigen::Matrix2d cov;
   cov << mxx / a, mxy / a, mxy / a, myy / a;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-  const double l_min = std::max(es.eigenvalues()(0), 1e-300), l_max = std::max(es.eigenvalues()(1), 1e-300);
+  const double l_min = std::max(es.eigenvalues()(0), 1e-300),
+               l_max = std::max(es.eigenvalues()(1), 1e-300);
   double sa = 2 * std::sqrt(l_max), sb = 2 * std::sqrt(l_min);
   const double k = std::sqrt(a / (std::numbers::pi * sa * sb));  // equal area
   sa *= k;
