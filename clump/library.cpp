@@ -52,6 +52,33 @@ bool dims(const json& o, double& L, double& I, double& S) {
   return false;
 }
 
+/// Typical S/I of a class when no side view or thickness measured it (plan views only).
+double default_flatness(ShapeClass c) {
+  switch (c) {
+    case ShapeClass::kSheet: return 0.3;
+    case ShapeClass::kCylinder: return 1.0;
+    default: return 0.75;
+  }
+}
+
+/// Scale-free dimensions from the measured indices (unscaled photos, or no thickness): L is
+/// set to kUnscaledLength_mm, I = elongation L, S = flatness I. The DEM factory rescales
+/// templates to the grading anyway, so only the proportions matter there.
+constexpr double kUnscaledLength_mm = 10.0;
+bool dims_from_indices(const json& o, ShapeClass cls, double& L, double& I, double& S) {
+  if (!o.contains("mean_indices") || !o.at("mean_indices").is_object()) return false;
+  const json& m = o.at("mean_indices");
+  auto elong = num(m, {"elongation_I_L"});
+  if (!elong || !(*elong > 0)) return false;
+  auto flat = num(m, {"flatness_S_I"});
+  // Known L and I (scaled photo) but no thickness: keep them, derive S.
+  auto l = num(o, {"mean_L_mm", "L_mm"}), i = num(o, {"mean_I_mm", "I_mm"});
+  L = l ? *l : kUnscaledLength_mm;
+  I = i ? *i : L * *elong;
+  S = I * (flat && *flat > 0 ? *flat : default_flatness(cls));
+  return true;
+}
+
 std::string size_label(const json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_array() && v.size() == 2 && v[0].is_number())
@@ -92,7 +119,7 @@ void walk(const json& node, const std::string& key, std::string size,
     if (node.contains(k) && (cls = as_class(node.at(k)))) break;
   if (!cls) cls = as_class(json(key));
   double L, I, S;
-  if (cls && dims(node, L, I, S)) {
+  if (cls && (dims(node, L, I, S) || dims_from_indices(node, *cls, L, I, S))) {
     LibraryEntry e;
     e.shape = *cls;
     e.size_class = size.empty() ? "all" : size;

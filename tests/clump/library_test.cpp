@@ -44,6 +44,27 @@ TEST(Library, NestedSizeAndShapeClasses) {
   EXPECT_EQ(e[2].count, 5);
 }
 
+// The layout `gangue shape` writes (gangue.shape.library/1): plan-view photos without a scale
+// give no mm dimensions, only indices; the proportions come from elongation and flatness
+// (or the class's typical flatness when no side view measured it).
+TEST(Library, UnscaledShapeLibraryGivesProportionsFromIndices) {
+  const auto p = write("unscaled.json", R"({"schema": "gangue.shape.library/1", "classes": [
+      {"count": 8, "shape": "ellipsoid", "size_class": "unscaled", "mean_L_mm": null,
+       "mean_I_mm": null, "mean_S_mm": null, "outlines_mm": [],
+       "mean_indices": {"elongation_I_L": 0.8, "flatness_S_I": null}},
+      {"count": 2, "shape": "sheet", "size_class": "10-20", "mean_L_mm": 16, "mean_I_mm": 12,
+       "mean_S_mm": null, "mean_indices": {"elongation_I_L": 0.75, "flatness_S_I": null}}]})");
+  auto e = read_shape_library(p);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].shape, ShapeClass::kEllipsoid);
+  EXPECT_NEAR(e[0].I_mm / e[0].L_mm, 0.8, 1e-12);
+  EXPECT_NEAR(e[0].S_mm / e[0].I_mm, 0.75, 1e-12);  // typical flatness of a non-sheet
+  EXPECT_EQ(e[1].shape, ShapeClass::kSheet);
+  EXPECT_DOUBLE_EQ(e[1].L_mm, 16);
+  EXPECT_DOUBLE_EQ(e[1].I_mm, 12);
+  EXPECT_NEAR(e[1].S_mm, 0.3 * 12, 1e-12);
+}
+
 TEST(Library, FlatListAndErrorsNameTheFile) {
   const auto p = write("flat.json", R"({"entries": [
       {"size_class": "0-10", "class": "prism", "mean_L_mm": 8, "mean_I_mm": 5, "mean_S_mm": 3}]})");
