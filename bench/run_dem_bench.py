@@ -83,8 +83,9 @@ def parse_lammps(text, n_bodies, clump_factor=1):
             hdr = parts
         elif hdr and len(parts) == len(hdr) and re.match(r"^\d+$", parts[0]):
             last = dict(zip(hdr, parts))
-    z = float(last.get("v_Z", "nan")) if last else float("nan")
-    zave = float(last.get("c_zave", "nan")) if last else float("nan")
+    # LIGGGHTS names thermo columns after the compute ("Z", "zave"); LAMMPS keeps "v_Z", "c_zave".
+    z = float(last.get("v_Z", last.get("Z", "nan"))) if last else float("nan")
+    zave = float(last.get("c_zave", last.get("zave", "nan"))) if last else float("nan")
     return {"wall": wall, "rate": n_bodies * steps / wall, "Z": z, "zave": zave, "steps": steps}
 
 

@@ -19,6 +19,9 @@ namespace {
 /// Bodies per reduction block: wall forces are summed per block, then over blocks in order,
 /// so the sum does not depend on how blocks are shared among threads.
 constexpr int kBlock = 256;
+/// Loops are scheduled dynamically in chunks of 256 items: contact work varies along the bed
+/// (dense bottom, loose top) and a busy machine may stall one thread; which thread runs a
+/// chunk never changes the results (each item writes only its own outputs).
 /// Below this many items a loop runs serially: a parallel region costs microseconds, more
 /// than the work of a few hundred bodies.
 constexpr long kParallelMin = 512;
@@ -265,7 +268,7 @@ void System::kick_drift() {
   const int nb = n_bodies();
   double max_d2 = 0.0;
   // Half kick, drift, rotation and sphere placement in one pass over the bodies.
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     body_vel_[b] += (h * body_inv_mass_[b]) * body_force_[b];
     body_pos_[b] += dt * body_vel_[b];
@@ -301,7 +304,7 @@ void System::kick_drift() {
 void System::update_sphere_positions() {
   const int nb = n_bodies();
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) max_d2 = std::max(max_d2, place_spheres(b));
   rebuild_if_needed(max_d2);
 }
@@ -498,7 +501,7 @@ void System::compute_pair_forces() {
   const uint8_t* __restrict single = sph_single_.data();
   const MaterialTable& materials = materials_;
   // Rows of the half list: each row's pairs are written only by the thread that owns i.
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     const int k_end = start[i + 1];
     Vec3 row_f{}, row_t{};
@@ -584,7 +587,7 @@ void System::gather_and_kick(bool kick) {
   std::vector<Vec3> block_wall(static_cast<std::size_t>(n_blocks) * nw, Vec3{});
   const double dt = dt_, h = 0.5 * dt_;
   const Vec3 g = settings_.gravity;
-#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (nb >= kParallelMin)
   for (int blk = 0; blk < n_blocks; ++blk) {
     const int b_end = std::min(nb, (blk + 1) * kBlock);
     for (int b = blk * kBlock; b < b_end; ++b) {

@@ -6,6 +6,7 @@ add_library(gangue_pipelines
   scenario.cpp
   dem_output.cpp
   dem_main.cpp
+  run_main.cpp
   shape_main.cpp
   clump_main.cpp
 )

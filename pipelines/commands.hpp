@@ -25,6 +25,8 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
 void apply_threads(int threads);
 
 void register_dem_command(CLI::App& app);
+/// `gangue run`: the whole chain with a manifest of stage hashes (pipelines/run_main.cpp).
+void register_run_command(CLI::App& app);
 void register_shape_command(CLI::App& app);
 /// `gangue clump`: surfaces -> clump templates (pipelines/clump_main.cpp).
 void register_clump_command(CLI::App& app);

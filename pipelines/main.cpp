@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "gangue 0.1.0");
   pipelines::register_dem_command(app);
+  pipelines::register_run_command(app);
   pipelines::register_shape_command(app);
   pipelines::register_clump_command(app);
   try {

@@ -1,0 +1,296 @@
+// gangue run [PROJECT.toml]: photographs -> shape library -> clump templates -> compression
+// test -> report.md, each stage in its own subfolder and skipped when its inputs are unchanged.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pipelines/commands.hpp"
+#include "pipelines/config.hpp"
+#include "pipelines/output.hpp"
+
+extern char** environ;
+
+namespace pipelines {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr const char* kShapeNames[5] = {"ellipsoid", "cone", "sheet", "prism", "cylinder"};
+
+/// FNV-1a 64-bit: the content hash of a stage's inputs (not cryptographic; it only has to
+/// notice a change).
+struct Hash {
+  std::uint64_t h = 1469598103934665603ULL;
+  void add(std::string_view s) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+    h = (h ^ 0xff) * 1099511628211ULL;  // separator, so "ab"+"c" != "a"+"bc"
+  }
+  void add_file(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw std::runtime_error(p.string() + ": cannot read (an input of gangue run)");
+    std::ostringstream s;
+    s << in.rdbuf();
+    add(p.filename().string());
+    add(s.str());
+  }
+  void add_tree(const fs::path& p) {
+    if (fs::is_directory(p)) {
+      std::vector<fs::path> files;
+      for (const auto& e : fs::recursive_directory_iterator(p))
+        if (e.is_regular_file()) files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const fs::path& f : files) add_file(f);
+    } else {
+      add_file(p);
+    }
+  }
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+  }
+};
+
+/// Runs this executable with `args` (a subcommand) and waits; throws naming the stage.
+void run_self(const std::string& stage, const std::vector<std::string>& args) {
+  std::vector<std::string> full = {fs::read_symlink("/proc/self/exe").string()};
+  full.insert(full.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : full) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cerr << "gangue run: [" << stage << "] gangue";
+  for (std::size_t i = 1; i < full.size(); ++i) std::cerr << " " << full[i];
+  std::cerr << "\n";
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gangue run: the " + stage +
+                             " stage failed (see its message above); later stages not run");
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error(p.string() + ": missing (expected from an earlier stage)");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+struct RunArgs {
+  std::string project;
+  CommonOptions common;
+};
+
+struct Stage {
+  std::string name;
+  std::string hash;
+  std::vector<std::string> args;
+};
+
+std::string fmt(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+/// report.md: the shape statistics, the templates, the compression results, the pictures.
+std::string make_report(const fs::path& out, const std::string& project) {
+  std::ostringstream r;
+  r << "# gangue run: " << project << "\n\n";
+  const json lib = read_json(out / "shape" / "library.json");
+  r << "## 1. Shape statistics (`shape/`)\n\n";
+  if (lib.contains("shape_ratio")) {
+    r << "Shape ratio by number (ellipsoid : cone : sheet : prism : cylinder): ";
+    const json& sr = lib.at("shape_ratio");
+    for (int k = 0; k < 5; ++k) {
+      double v = 0;
+      if (sr.is_array() && sr.size() == 5) v = sr[k].get<double>();
+      if (sr.is_object() && sr.contains(kShapeNames[k])) v = sr.at(kShapeNames[k]).get<double>();
+      r << (k ? " : " : "") << fmt(v);
+    }
+    r << "\n\n";
+  }
+  r << "| size class | shape | count | L mm | I mm | S mm | elongation I/L | circularity | roundness |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
+  auto num = [](const json& o, const char* k) {
+    return o.contains(k) && o.at(k).is_number() ? o.at(k).get<double>() : NAN;
+  };
+  for (const json& c : lib.value("classes", json::array())) {
+    const json mi = c.value("mean_indices", json::object());
+    r << "| " << c.value("size_class", "") << " | " << c.value("shape", "") << " | "
+      << c.value("count", 0) << " | " << fmt(num(c, "mean_L_mm")) << " | " << fmt(num(c, "mean_I_mm"))
+      << " | " << fmt(num(c, "mean_S_mm")) << " | " << fmt(num(mi, "elongation_I_L")) << " | "
+      << fmt(num(mi, "circularity")) << " | " << fmt(num(mi, "roundness")) << " |\n";
+  }
+  r << "\nOverlays: `shape/overlays/`.\n\n## 2. Clump templates (`clump/`)\n\n";
+  if (fs::exists(out / "clump" / "clumps.md")) {
+    std::ifstream in(out / "clump" / "clumps.md");
+    r << in.rdbuf() << "\n";
+  }
+  r << "\n## 3. Confined compression (`compress/`)\n\n";
+  const fs::path cdir = out / "compress";
+  if (fs::exists(cdir / "summary.json")) {
+    const json s = read_json(cdir / "summary.json");
+    r << "```json\n" << s.dump(2).substr(0, 6000) << "\n```\n\n";
+  }
+  for (const char* png : {"stress_strain.png", "force_chains.png", "trajectories.png"})
+    if (fs::exists(cdir / png)) r << "![" << png << "](compress/" << png << ")\n\n";
+  return r.str();
+}
+
+void run_project(const RunArgs& a) {
+  apply_threads(a.common.threads);
+  fs::path project = a.project;
+  if (project.empty()) project = "samples/run/project.toml";
+  // --set compress.KEY=V goes to the compression config; every other --set to the project.
+  std::vector<std::string> project_sets, compress_sets;
+  for (const std::string& s : a.common.set)
+    (s.rfind("compress.", 0) == 0 && s.rfind("compress.config", 0) != 0 ? compress_sets : project_sets)
+        .push_back(s);
+  const Config cfg = Config::load(project, project_sets);
+  const fs::path base = fs::absolute(project).parent_path();
+  auto rel = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : base / p; };
+
+  // --- read and check everything first --------------------------------------------------
+  std::vector<fs::path> photos;
+  for (const std::string& p : cfg.strings("shape.photos")) {
+    const fs::path f = rel(p);
+    if (!fs::exists(f)) cfg.fail("shape.photos", "'" + f.string() + "' does not exist");
+    photos.push_back(f);
+  }
+  if (photos.empty()) cfg.fail("shape.photos", "give at least one photo or folder");
+  const bool scaled = cfg.has("shape.mm_per_px");
+  const double mm_per_px = cfg.number_or("shape.mm_per_px", Unit::kNone, 0.0);
+  if (scaled && !(mm_per_px > 0)) cfg.fail("shape.mm_per_px", "must be > 0 mm per pixel");
+  const long spheres = cfg.integer_or("clump.spheres", 12);
+  if (spheres < 1 || spheres > 2000) cfg.fail("clump.spheres", "expected 1 to 2000 spheres");
+  const fs::path compress_cfg = rel(cfg.string("compress.config"));
+  if (!fs::exists(compress_cfg)) cfg.fail("compress.config", "'" + compress_cfg.string() + "' does not exist");
+  cfg.check_unused();
+
+  const fs::path out = fs::absolute(a.common.out);
+  prepare_output_dir(out, true);  // stages decide themselves what to redo (manifest)
+  const fs::path manifest_path = out / "manifest.json";
+  json manifest = fs::exists(manifest_path) ? read_json(manifest_path) : json::object();
+  if (fs::exists(manifest_path) && !a.common.force && manifest.value("project", "") != fs::absolute(project).string())
+    throw std::runtime_error(out.string() + ": holds the results of another project (" +
+                             manifest.value("project", "?") + "); choose another --out or --force");
+  manifest["project"] = fs::absolute(project).string();
+  const std::string seed = std::to_string(a.common.seed);
+
+  auto up_to_date = [&](const Stage& s) {
+    return !a.common.force && manifest.contains("stages") && manifest["stages"].contains(s.name) &&
+           manifest["stages"][s.name].value("hash", "") == s.hash && fs::exists(out / s.name);
+  };
+  auto finish = [&](const Stage& s) {
+    manifest["stages"][s.name] = {{"hash", s.hash}, {"args", s.args}};
+    write_file_atomic(manifest_path, manifest.dump(2) + "\n");
+  };
+  auto run_stage = [&](Stage s) {
+    if (up_to_date(s)) {
+      std::cerr << "gangue run: [" << s.name << "] inputs unchanged (" << s.hash << "), skipped\n";
+      return;
+    }
+    run_self(s.name, s.args);
+    finish(s);
+  };
+
+  // 1. shape
+  Stage shape{"shape", "", {"shape"}};
+  for (const fs::path& p : photos) shape.args.push_back(p.string());
+  shape.args.insert(shape.args.end(), {"--out", (out / "shape").string(), "--force"});
+  if (scaled) shape.args.insert(shape.args.end(), {"--mm-per-px", std::to_string(mm_per_px)});
+  {
+    Hash h;
+    for (const fs::path& p : photos) h.add_tree(p);
+    for (const std::string& x : shape.args) h.add(x);
+    shape.hash = h.hex();
+  }
+  run_stage(shape);
+
+  // 2. clump: one template per (size class, shape class) of the library.
+  const fs::path library = out / "shape" / "library.json";
+  Stage clump{"clump", "", {"clump", "--library", library.string(), "--spheres", std::to_string(spheres),
+                            "--out", (out / "clump").string(), "--force", "--quiet"}};
+  {
+    Hash h;
+    h.add_file(library);
+    for (const std::string& x : clump.args) h.add(x);
+    clump.hash = h.hex();
+  }
+  run_stage(clump);
+
+  // 3. compress with the library's shape ratio and, per class, the template of its most
+  //    populous size class.
+  const json lib = read_json(library);
+  std::map<std::string, std::pair<int, std::string>> best;  // shape -> (count, template file)
+  for (const json& c : lib.value("classes", json::array())) {
+    const std::string shape_name = c.value("shape", "");
+    const int count = c.value("count", 0);
+    std::string name = c.value("size_class", "") + "_" + shape_name;
+    for (char& ch : name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
+    const fs::path t = out / "clump" / (name + ".json");
+    if (count > 0 && fs::exists(t) && count > best[shape_name].first) best[shape_name] = {count, t.string()};
+  }
+  std::vector<double> ratio(5, 0.0);
+  for (int k = 0; k < 5; ++k) ratio[k] = best.count(kShapeNames[k]) ? best[kShapeNames[k]].first : 0.0;
+  std::string ratio_str = "[";
+  for (int k = 0; k < 5; ++k) ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
+  ratio_str += "]";
+  Stage compress{"compress", "", {"compress", compress_cfg.string(), "--out", (out / "compress").string(),
+                                  "--force", "--seed", seed, "--set", "shapes.ratio=" + ratio_str}};
+  for (const auto& [shape_name, v] : best)
+    compress.args.insert(compress.args.end(), {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
+  for (const std::string& s : compress_sets) compress.args.insert(compress.args.end(), {"--set", s.substr(9)});
+  if (a.common.threads > 0) compress.args.insert(compress.args.end(), {"--threads", std::to_string(a.common.threads)});
+  {
+    Hash h;
+    h.add_file(compress_cfg);
+    for (const auto& [shape_name, v] : best) h.add_file(v.second);
+    for (const std::string& x : compress.args) h.add(x);
+    compress.hash = h.hex();
+  }
+  run_stage(compress);
+
+  // 4. report
+  write_file_atomic(out / "report.md", make_report(out, project.string()));
+  std::cout << "gangue run: done; report in " << (out / "report.md").string() << "\n";
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "photographs -> shape library -> clump templates -> compression test -> report");
+  cmd->add_option("project", args->project, "project file (TOML, docs/run.md); default: the samples")
+      ->check(CLI::ExistingFile);
+  add_common_options(*cmd, args->common, "out/run");
+  cmd->callback([args] { run_project(*args); });
+}
+
+}  // namespace pipelines
