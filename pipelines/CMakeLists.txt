@@ -6,11 +6,22 @@ add_library(gangue_pipelines
   scenario.cpp
   dem_output.cpp
   dem_main.cpp
+  grading.cpp
+  grade_main.cpp
+  shape_templates.cpp
+  particle_factory.cpp
+  compress_spec.cpp
+  compression.cpp
+  analysis.cpp
+  plots.cpp
+  vtk_output.cpp
+  compress_report.cpp
+  compress_main.cpp
 )
 target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_pipelines
   PUBLIC gangue::shape gangue::clump gangue::dem CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE gangue_warnings tomlplusplus::tomlplusplus)
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(gangue main.cpp)
 target_link_libraries(gangue PRIVATE gangue_pipelines gangue_warnings)

@@ -25,5 +25,7 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
 void apply_threads(int threads);
 
 void register_dem_command(CLI::App& app);
+void register_grade_command(CLI::App& app);
+void register_compress_command(CLI::App& app);
 
 }  // namespace pipelines

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "gangue 0.1.0");
   pipelines::register_dem_command(app);
+  pipelines::register_grade_command(app);
+  pipelines::register_compress_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
