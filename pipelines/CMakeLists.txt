@@ -17,6 +17,8 @@ add_library(gangue_pipelines
   vtk_output.cpp
   compress_report.cpp
   compress_main.cpp
+  sweep.cpp
+  sweep_main.cpp
 )
 target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_pipelines

@@ -129,7 +129,8 @@ std::vector<std::pair<double, double>> read_experimental_csv(const std::filesyst
     if (head[k] == "strain") ie = k;
   }
   if (is < 0 || ie < 0)
-    throw std::invalid_argument(f.string() + ": line 1: need columns 'stress_MPa' (or 'stress_Pa') and 'strain'");
+    throw std::invalid_argument(
+        f.string() + ": line 1: need columns 'stress_MPa' (or 'stress_Pa') and 'strain'");
   std::vector<std::pair<double, double>> out;
   int ln = 1;
   while (std::getline(in, line)) {
@@ -170,8 +171,8 @@ ExperimentComparison compare_with_experiment(const std::vector<CurvePoint>& curv
   return c;
 }
 
-MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve,
-                            const std::vector<double>& breaks, int typical_points) {
+MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vector<double>& breaks,
+                            int typical_points) {
   MacroAnalysis m;
   if (curve.empty()) return m;
   std::vector<double> limits{0.0};
@@ -188,9 +189,10 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve,
     iv.strain_hi = k + 2 == limits.size() && limits[k + 1] == final_stress
                        ? curve.back().strain
                        : strain_at_stress(curve, iv.stress_hi);
-    iv.modulus = (std::isfinite(iv.strain_lo) && std::isfinite(iv.strain_hi) && iv.strain_hi > iv.strain_lo)
-                     ? (iv.stress_hi - iv.stress_lo) / (iv.strain_hi - iv.strain_lo)
-                     : kNaN;
+    iv.modulus =
+        (std::isfinite(iv.strain_lo) && std::isfinite(iv.strain_hi) && iv.strain_hi > iv.strain_lo)
+            ? (iv.stress_hi - iv.stress_lo) / (iv.strain_hi - iv.strain_lo)
+            : kNaN;
     m.moduli.push_back(iv);
   }
   m.tangent = tangent_modulus(curve, 0.005);
@@ -293,7 +295,8 @@ MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, doub
     }
     if (!(total > 0)) continue;
     const double vol = run.particles.particles[b].volume;
-    for (int bin = 0; bin < height_bins; ++bin) m.porosity_by_height[bin] += vol * share[bin] / total;
+    for (int bin = 0; bin < height_bins; ++bin)
+      m.porosity_by_height[bin] += vol * share[bin] / total;
   }
   for (double& v : m.porosity_by_height) v = 1.0 - v / (run.area * dz);
   return m;

@@ -72,19 +72,20 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve,
 struct MicroState {
   std::string label;
   double strain = 0, stress = 0, height = 0;  ///< [-], [Pa], platen height [m]
-  long chains = 0;          ///< particle-particle contacts carrying a compressive force
-  long strong = 0, weak = 0;  ///< force > / <= strong_fraction x max
-  double max_force = 0;     ///< largest particle-particle contact force [N]
-  double max_wall_force = 0;  ///< largest particle-wall contact force [N]
-  double mean_force = 0;    ///< [N]
+  long chains = 0;                      ///< particle-particle contacts carrying a compressive force
+  long strong = 0, weak = 0;            ///< force > / <= strong_fraction x max
+  double max_force = 0;                 ///< largest particle-particle contact force [N]
+  double max_wall_force = 0;            ///< largest particle-wall contact force [N]
+  double mean_force = 0;                ///< [N]
   long chains_by_third[3] = {0, 0, 0};  ///< lower, middle, upper third of the height
   long strong_by_third[3] = {0, 0, 0};
   double max_force_by_third[3] = {0, 0, 0};
   double coordination = 0;  ///< mean number of touching particles per particle [-]
   /// Resultant contact force of each particle: mean |cos| of its angle to the vertical, and
   /// the fractions mostly vertical (|Fz| > |F_radial|) and pointing outward radially.
-  double resultant_mean_abs_cos = 0, resultant_vertical_fraction = 0, resultant_outward_fraction = 0;
-  double resultant_mean = 0;  ///< mean magnitude [N]
+  double resultant_mean_abs_cos = 0, resultant_vertical_fraction = 0,
+         resultant_outward_fraction = 0;
+  double resultant_mean = 0;               ///< mean magnitude [N]
   std::vector<double> porosity_by_height;  ///< bottom to top, equal slices of the height
 };
 
@@ -100,8 +101,8 @@ struct MotionStats {
 };
 
 /// Statistics of one snapshot. body_volume: solid volume per body [m^3].
-MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run,
-                         double strong_fraction, int height_bins);
+MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, double strong_fraction,
+                         int height_bins);
 MotionStats analyse_motion(const StateSnapshot& a, const StateSnapshot& b);
 /// Rotation angle [rad] taking orientation a to b, in [0, pi].
 double rotation_angle(const dem::Quat& a, const dem::Quat& b);

@@ -27,5 +27,6 @@ void apply_threads(int threads);
 void register_dem_command(CLI::App& app);
 void register_grade_command(CLI::App& app);
 void register_compress_command(CLI::App& app);
+void register_sweep_command(CLI::App& app);
 
 }  // namespace pipelines

@@ -13,7 +13,9 @@
 namespace pipelines {
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 void put(std::ostream& o, double v) {
   char buf[32];
@@ -94,7 +96,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
   }
   std::vector<MotionStats> motion;
   for (std::size_t k = 1; k < states.size(); ++k) {
-    MotionStats ms = analyse_motion(run.snapshots[states[k - 1].second], run.snapshots[states[k].second]);
+    MotionStats ms =
+        analyse_motion(run.snapshots[states[k - 1].second], run.snapshots[states[k].second]);
     ms.from = states[k - 1].first;
     ms.to = states[k].first;
     motion.push_back(ms);
@@ -169,7 +172,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     j["strain_at"][key] = num(strain_at_stress(run.curve, s));
   }
   for (const TypicalPoint& t : rep.macro.typical)
-    j["typical_points"].push_back({{"name", t.name}, {"strain", t.strain}, {"stress_MPa", t.stress * 1e-6}});
+    j["typical_points"].push_back(
+        {{"name", t.name}, {"strain", t.strain}, {"stress_MPa", t.stress * 1e-6}});
   if (rep.macro.experiment) {
     const ExperimentComparison& e = *rep.macro.experiment;
     j["experiment"]["file"] = spec.analysis.experimental.string();
@@ -194,9 +198,18 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
                         {"max_wall_contact_force_N", m.max_wall_force},
                         {"mean_contact_force_N", m.mean_force},
                         {"coordination_number", m.coordination},
-                        {"chains_by_third", {{"lower", m.chains_by_third[0]}, {"middle", m.chains_by_third[1]}, {"upper", m.chains_by_third[2]}}},
-                        {"strong_by_third", {{"lower", m.strong_by_third[0]}, {"middle", m.strong_by_third[1]}, {"upper", m.strong_by_third[2]}}},
-                        {"max_force_by_third_N", {{"lower", m.max_force_by_third[0]}, {"middle", m.max_force_by_third[1]}, {"upper", m.max_force_by_third[2]}}},
+                        {"chains_by_third",
+                         {{"lower", m.chains_by_third[0]},
+                          {"middle", m.chains_by_third[1]},
+                          {"upper", m.chains_by_third[2]}}},
+                        {"strong_by_third",
+                         {{"lower", m.strong_by_third[0]},
+                          {"middle", m.strong_by_third[1]},
+                          {"upper", m.strong_by_third[2]}}},
+                        {"max_force_by_third_N",
+                         {{"lower", m.max_force_by_third[0]},
+                          {"middle", m.max_force_by_third[1]},
+                          {"upper", m.max_force_by_third[2]}}},
                         {"resultant_force",
                          {{"mean_N", m.resultant_mean},
                           {"mean_abs_cos_to_vertical", m.resultant_mean_abs_cos},
@@ -214,13 +227,27 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     auto third = [](const double* v) {
       return nlohmann::json{{"lower", v[0]}, {"middle", v[1]}, {"upper", v[2]}};
     };
-    j["motion"].push_back({{"from", m.from},
-                           {"to", m.to},
-                           {"max_displacement_mm", third(std::array<double, 3>{m.max_displacement[0] * 1e3, m.max_displacement[1] * 1e3, m.max_displacement[2] * 1e3}.data())},
-                           {"mean_displacement_mm", third(std::array<double, 3>{m.mean_displacement[0] * 1e3, m.mean_displacement[1] * 1e3, m.mean_displacement[2] * 1e3}.data())},
-                           {"mean_vertical_displacement_mm", third(std::array<double, 3>{m.mean_vertical_displacement[0] * 1e3, m.mean_vertical_displacement[1] * 1e3, m.mean_vertical_displacement[2] * 1e3}.data())},
-                           {"max_rotation_deg", third(std::array<double, 3>{m.max_rotation[0] * 180 / M_PI, m.max_rotation[1] * 180 / M_PI, m.max_rotation[2] * 180 / M_PI}.data())},
-                           {"mean_angular_speed_rad_s", third(m.mean_angular_speed)}});
+    j["motion"].push_back(
+        {{"from", m.from},
+         {"to", m.to},
+         {"max_displacement_mm",
+          third(std::array<double, 3>{m.max_displacement[0] * 1e3, m.max_displacement[1] * 1e3,
+                                      m.max_displacement[2] * 1e3}
+                    .data())},
+         {"mean_displacement_mm",
+          third(std::array<double, 3>{m.mean_displacement[0] * 1e3, m.mean_displacement[1] * 1e3,
+                                      m.mean_displacement[2] * 1e3}
+                    .data())},
+         {"mean_vertical_displacement_mm",
+          third(std::array<double, 3>{m.mean_vertical_displacement[0] * 1e3,
+                                      m.mean_vertical_displacement[1] * 1e3,
+                                      m.mean_vertical_displacement[2] * 1e3}
+                    .data())},
+         {"max_rotation_deg", third(std::array<double, 3>{m.max_rotation[0] * 180 / M_PI,
+                                                          m.max_rotation[1] * 180 / M_PI,
+                                                          m.max_rotation[2] * 180 / M_PI}
+                                        .data())},
+         {"mean_angular_speed_rad_s", third(m.mean_angular_speed)}});
   }
 
   // --- plots and VTK ----------------------------------------------------------------------
@@ -231,8 +258,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     state_names.push_back(name);
   }
   if (spec.output.plots) {
-    const double slab = spec.analysis.section_thickness > 0 ? spec.analysis.section_thickness
-                                                            : 2.0 * run.mean_size;
+    const double slab =
+        spec.analysis.section_thickness > 0 ? spec.analysis.section_thickness : 2.0 * run.mean_size;
     j["files"]["plots"] = write_compression_plots(run, rep.macro, state_idx, state_names,
                                                   spec.analysis.strong_fraction, slab, out);
   }
@@ -250,7 +277,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
                 ps.particles.size(), ps.n_spheres, ps.mass, run.bed.height * 1e3, run.bed.porosity,
                 run.bed.dry_density);
   t << buf;
-  std::snprintf(buf, sizeof buf, "loading: %s; inertial number max %.2g, kinetic/elastic max %.2g\n",
+  std::snprintf(buf, sizeof buf,
+                "loading: %s; inertial number max %.2g, kinetic/elastic max %.2g\n",
                 run.stop_reason.c_str(), i_max, ratio_max);
   t << buf;
   for (const ModulusInterval& m : rep.macro.moduli) {
@@ -260,8 +288,9 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
   }
   t << "  state      strain   stress[MPa]  chains  strong  max force[N]  coord\n";
   for (const MicroState& m : rep.micro) {
-    std::snprintf(buf, sizeof buf, "  %-10s %.4f   %9.3f  %6ld  %6ld  %12.1f  %.2f\n", m.label.c_str(),
-                  m.strain, m.stress * 1e-6, m.chains, m.strong, m.max_force, m.coordination);
+    std::snprintf(buf, sizeof buf, "  %-10s %.4f   %9.3f  %6ld  %6ld  %12.1f  %.2f\n",
+                  m.label.c_str(), m.strain, m.stress * 1e-6, m.chains, m.strong, m.max_force,
+                  m.coordination);
     t << buf;
   }
   t << "results in " << out.string() << "\n";

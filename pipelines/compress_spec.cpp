@@ -40,8 +40,9 @@ std::array<double, kShapeClasses> read_library_shape_ratio(const std::filesystem
   try {
     if (r.is_array()) {
       if (r.size() != kShapeClasses)
-        throw std::invalid_argument(file.string() + ": shape_ratio has " + std::to_string(r.size()) +
-                                    " entries; expected 5 (ellipsoid, cone, sheet, prism, cylinder)");
+        throw std::invalid_argument(
+            file.string() + ": shape_ratio has " + std::to_string(r.size()) +
+            " entries; expected 5 (ellipsoid, cone, sheet, prism, cylinder)");
       for (int k = 0; k < kShapeClasses; ++k) out[k] = r[k].get<double>();
     } else if (r.is_object()) {
       for (auto it = r.begin(); it != r.end(); ++it) {
@@ -86,8 +87,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
     validate(f.grading);
   } catch (const std::invalid_argument& e) {
     const std::string key = !(f.grading.n > 0 && f.grading.n <= 1) ? "grading.n"
-                            : cfg.has("grading.sieves")             ? "grading.sieves"
-                                                                    : "grading.d_max";
+                            : cfg.has("grading.sieves")            ? "grading.sieves"
+                                                                   : "grading.d_max";
     cfg.fail(key, e.what());
   }
   f.cutoff = cfg.number_or("grading.cutoff", Unit::kLength, 0.005);
@@ -142,7 +143,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
     sh.elongation = cfg.number_or(key + ".elongation", Unit::kNone, sh.elongation);
     if (!(sh.elongation >= 1)) cfg.fail(key + ".elongation", "L/I must be >= 1");
     sh.flatness = cfg.number_or(key + ".flatness", Unit::kNone, sh.flatness);
-    if (!(sh.flatness > 0 && sh.flatness <= 1)) cfg.fail(key + ".flatness", "S/I must be in (0, 1]");
+    if (!(sh.flatness > 0 && sh.flatness <= 1))
+      cfg.fail(key + ".flatness", "S/I must be in (0, 1]");
     if (cfg.has(key + ".template")) {
       try {
         sh.file_template = read_template_json(relative_to(cfg, cfg.string(key + ".template")));
@@ -163,8 +165,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
         longest = std::max(longest, f.shapes[k].elongation * f.grading.d_max);
     if (longest >= s.drum.diameter)
       cfg.fail("drum.diameter", "the drum is too small for the largest particle: L = " +
-                                    std::to_string(longest * 1e3) + " mm (D = " +
-                                    std::to_string(f.grading.d_max * 1e3) +
+                                    std::to_string(longest * 1e3) +
+                                    " mm (D = " + std::to_string(f.grading.d_max * 1e3) +
                                     " mm x the largest elongation) must be below the diameter");
   }
 
@@ -185,7 +187,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
   l.rate = positive(cfg, "compression.rate", Unit::kVelocity, l.rate);
   l.target_stress = positive(cfg, "compression.target_stress", Unit::kPressure, l.target_stress);
   l.max_strain = cfg.number_or("compression.max_strain", Unit::kNone, l.max_strain);
-  if (!(l.max_strain > 0 && l.max_strain < 1)) cfg.fail("compression.max_strain", "expected a value in (0, 1)");
+  if (!(l.max_strain > 0 && l.max_strain < 1))
+    cfg.fail("compression.max_strain", "expected a value in (0, 1)");
   l.record_strain = positive(cfg, "compression.record_strain", Unit::kNone, l.record_strain);
   l.snapshot_strain = positive(cfg, "compression.snapshot_strain", Unit::kNone, l.snapshot_strain);
 
@@ -195,21 +198,25 @@ CompressSpec read_compress_spec(const Config& cfg) {
   for (double v : a.stresses)
     if (!(v > 0)) cfg.fail("analysis.stresses", "stresses must be > 0");
   std::sort(a.stresses.begin(), a.stresses.end());
-  if (cfg.has("analysis.moduli_breaks")) a.moduli_breaks = cfg.numbers("analysis.moduli_breaks", Unit::kPressure);
+  if (cfg.has("analysis.moduli_breaks"))
+    a.moduli_breaks = cfg.numbers("analysis.moduli_breaks", Unit::kPressure);
   for (std::size_t k = 0; k < a.moduli_breaks.size(); ++k)
     if (!(a.moduli_breaks[k] > 0) || (k > 0 && !(a.moduli_breaks[k] > a.moduli_breaks[k - 1])))
       cfg.fail("analysis.moduli_breaks", "expected ascending stresses > 0");
   a.typical_points = static_cast<int>(cfg.integer_or("analysis.typical_points", 4));
-  if (a.typical_points < 1 || a.typical_points > 10) cfg.fail("analysis.typical_points", "expected 1..10");
+  if (a.typical_points < 1 || a.typical_points > 10)
+    cfg.fail("analysis.typical_points", "expected 1..10");
   if (cfg.has("analysis.experimental")) {
     a.experimental = relative_to(cfg, cfg.string("analysis.experimental"));
     if (!std::filesystem::exists(a.experimental))
       cfg.fail("analysis.experimental", "file not found: " + a.experimental.string());
   }
   a.strong_fraction = cfg.number_or("analysis.strong_fraction", Unit::kNone, a.strong_fraction);
-  if (!(a.strong_fraction > 0 && a.strong_fraction < 1)) cfg.fail("analysis.strong_fraction", "expected (0, 1)");
+  if (!(a.strong_fraction > 0 && a.strong_fraction < 1))
+    cfg.fail("analysis.strong_fraction", "expected (0, 1)");
   a.section_thickness = cfg.number_or("analysis.section_thickness", Unit::kLength, 0.0);
-  if (a.section_thickness < 0) cfg.fail("analysis.section_thickness", "must be >= 0 (0 = automatic)");
+  if (a.section_thickness < 0)
+    cfg.fail("analysis.section_thickness", "must be >= 0 (0 = automatic)");
   a.height_bins = static_cast<int>(cfg.integer_or("analysis.height_bins", 10));
   if (a.height_bins < 1 || a.height_bins > 100) cfg.fail("analysis.height_bins", "expected 1..100");
 

@@ -69,8 +69,7 @@ double bed_height_columns(const std::vector<dem::Vec3>& pos, const std::vector<d
   return sum / n;
 }
 
-CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
-                               const ProgressFn& progress) {
+DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& progress) {
   auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
@@ -137,7 +136,8 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
 
   // --- deposition until the kinetic energy is negligible --------------------------------
   const auto t_dep = Clock::now();
-  const int n_check = std::max(1, static_cast<int>(std::lround(spec.deposition.check_interval / sys.dt())));
+  const int n_check =
+      std::max(1, static_cast<int>(std::lround(spec.deposition.check_interval / sys.dt())));
   auto last_print = Clock::now();
   bool settled = false;
   while (sys.time() < spec.deposition.max_time) {
@@ -149,7 +149,8 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
               sys.time(), run.bed.rms_speed, spec.deposition.settle_speed, seconds_since(t_dep)));
       last_print = Clock::now();
     }
-    if (sys.time() >= spec.deposition.min_time && run.bed.rms_speed < spec.deposition.settle_speed) {
+    if (sys.time() >= spec.deposition.min_time &&
+        run.bed.rms_speed < spec.deposition.settle_speed) {
       settled = true;
       break;
     }
@@ -169,11 +170,24 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
     run.bed.top_max = std::max(run.bed.top_max, sys.sphere_position()[s].z + run.sphere_radius[s]);
   run.bed.porosity = 1.0 - ps.volume / (run.area * run.bed.height);
   run.bed.dry_density = ps.mass / (run.area * run.bed.height);
-  say(fmt("deposition: settled at t = %.3f s; bed height %.1f mm, porosity %.3f, dry density %.0f kg/m^3",
+  say(
+      fmt("deposition: settled at t = %.3f s; bed height %.1f mm, porosity %.3f, dry density %.0f "
+          "kg/m^3",
           run.bed.time, run.bed.height * 1e3, run.bed.porosity, run.bed.dry_density));
   if (run.bed.top_max > spec.drum.height)
     run.warnings.push_back("the bed top (" + std::to_string(run.bed.top_max * 1e3) +
                            " mm) is above the drum height; the virtual extension holds it");
+  return DepositedBed{std::move(sys), std::move(run)};
+}
+
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const ProgressFn& progress) {
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  dem::System& sys = bed.system;
+  CompressionRun run = std::move(bed.run);
+  const ParticleSet& ps = run.particles;
+  auto last_print = Clock::now();
 
   // --- loading ----------------------------------------------------------------------------
   const double h0 = run.bed.top_max;  // the platen touches the highest particle
@@ -181,8 +195,7 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
   sys.set_wall_position(run.platen_wall, {0, 0, h0});
   sys.set_wall_velocity(run.platen_wall, {0, 0, -spec.loading.rate});
   const LoadingSpec& L = spec.loading;
-  const long record_every =
-      std::max(1L, std::lround(L.record_strain * h0 / (L.rate * sys.dt())));
+  const long record_every = std::max(1L, std::lround(L.record_strain * h0 / (L.rate * sys.dt())));
   const long step0 = sys.step_count();
   const double time0 = sys.time();
   const double rho = spec.materials.material(spec.particle_material).density;
@@ -203,7 +216,8 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
     p.contacts = sys.n_pair_contacts();
     return p;
   };
-  run.curve.push_back(point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
+  run.curve.push_back(
+      point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
   run.snapshots.push_back(take_snapshot(sys, "initial", 0, 0, 0, run.curve.back().stress, h0));
   double next_snapshot = L.snapshot_strain;
   std::size_t next_user = 0;
@@ -224,9 +238,11 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
                                             p.strain, p.stress, p.platen_z));
       while (next_snapshot <= p.strain) next_snapshot += L.snapshot_strain;
     }
-    while (next_user < spec.analysis.stresses.size() && p.stress >= spec.analysis.stresses[next_user]) {
-      run.snapshots.push_back(take_snapshot(sys, fmt("stress %g MPa", spec.analysis.stresses[next_user] * 1e-6),
-                                            p.step, p.time, p.strain, p.stress, p.platen_z));
+    while (next_user < spec.analysis.stresses.size() &&
+           p.stress >= spec.analysis.stresses[next_user]) {
+      run.snapshots.push_back(
+          take_snapshot(sys, fmt("stress %g MPa", spec.analysis.stresses[next_user] * 1e-6), p.step,
+                        p.time, p.strain, p.stress, p.platen_z));
       ++next_user;
     }
     const double wall = seconds_since(t_load);
@@ -242,19 +258,21 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
     }
     if (p.stress >= L.target_stress) {
       run.target_reached = true;
-      run.stop_reason = fmt("target stress %.3g MPa reached at strain %.4f", L.target_stress * 1e-6, p.strain);
+      run.stop_reason =
+          fmt("target stress %.3g MPa reached at strain %.4f", L.target_stress * 1e-6, p.strain);
       break;
     }
     if (p.strain >= L.max_strain) {
-      run.stop_reason = fmt("target stress %.3g MPa NOT reached: stopped at the strain limit %.3f "
-                            "with stress %.3f MPa; results kept",
-                            L.target_stress * 1e-6, L.max_strain, p.stress * 1e-6);
+      run.stop_reason =
+          fmt("target stress %.3g MPa NOT reached: stopped at the strain limit %.3f "
+              "with stress %.3f MPa; results kept",
+              L.target_stress * 1e-6, L.max_strain, p.stress * 1e-6);
       break;
     }
   }
   const CurvePoint& last = run.curve.back();
-  run.snapshots.push_back(take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress,
-                                        last.platen_z));
+  run.snapshots.push_back(
+      take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
   run.loading_steps = sys.step_count() - step0;
   run.loading_wall_seconds = seconds_since(t_load);
   run.walls = sys.walls();
@@ -263,6 +281,11 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
       run.warnings.push_back(w);
   say("loading: " + run.stop_reason);
   return run;
+}
+
+CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
+                               const ProgressFn& progress) {
+  return load_bed(deposit_bed(spec, seed, progress), spec, progress);
 }
 
 }  // namespace pipelines

@@ -15,16 +15,16 @@ namespace pipelines {
 
 /// The packed bed after deposition.
 struct BedState {
-  double time = 0;           ///< deposition time simulated [s]
+  double time = 0;  ///< deposition time simulated [s]
   long steps = 0;
-  double wall_seconds = 0;   ///< [s]
-  double rms_speed = 0;      ///< at the end [m/s]
+  double wall_seconds = 0;  ///< [s]
+  double rms_speed = 0;     ///< at the end [m/s]
   /// Bed height [m]: the mean over a grid of 10 x 10 columns (those inside 0.8 drum radius)
   /// of the highest sphere top in each column.
   double height = 0;
-  double top_max = 0;        ///< highest sphere top [m]
-  double porosity = 0;       ///< 1 - solid volume / (drum area x height) [-]
-  double dry_density = 0;    ///< particle mass / (drum area x height) [kg/m^3]
+  double top_max = 0;      ///< highest sphere top [m]
+  double porosity = 0;     ///< 1 - solid volume / (drum area x height) [-]
+  double dry_density = 0;  ///< particle mass / (drum area x height) [kg/m^3]
 };
 
 /// One row of stress_strain.csv; forces averaged over the steps since the previous row.
@@ -60,16 +60,16 @@ struct CompressionRun {
   BedState bed;
   std::vector<CurvePoint> curve;
   std::vector<StateSnapshot> snapshots;
-  double drum_radius = 0;          ///< [m]
-  double area = 0;                 ///< drum cross-section [m^2]
-  double initial_height = 0;       ///< platen height at first touch, H0 [m]
-  double mean_size = 0;            ///< mean sieve size by number [m]
+  double drum_radius = 0;     ///< [m]
+  double area = 0;            ///< drum cross-section [m^2]
+  double initial_height = 0;  ///< platen height at first touch, H0 [m]
+  double mean_size = 0;       ///< mean sieve size by number [m]
   double dt = 0, rayleigh_time = 0;
   int n_spheres = 0;
   std::vector<double> sphere_radius;
   std::vector<int32_t> sphere_body;
   std::vector<int32_t> body_first_sphere, body_sphere_count;
-  std::vector<dem::Wall> walls;    ///< as at the end of the run
+  std::vector<dem::Wall> walls;  ///< as at the end of the run
   int platen_wall = 0, floor_wall = 0, drum_wall = 0;
   bool target_reached = false;
   std::string stop_reason;
@@ -81,8 +81,24 @@ struct CompressionRun {
 /// Receives progress lines (the library never prints).
 using ProgressFn = std::function<void(const std::string&)>;
 
-/// Runs the whole test. \throws std::runtime_error (placement impossible, deposition never
-/// settles), dem::SimulationError (numerical failure).
+/// A deposited bed: the system (platen still parked at the top) and the run so far.
+struct DepositedBed {
+  dem::System system;
+  CompressionRun run;
+};
+
+/// Factory, placement and deposition until the rms speed is below settle_speed.
+/// \throws std::runtime_error (placement impossible, deposition never settles),
+/// dem::SimulationError (numerical failure).
+DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed,
+                         const ProgressFn& progress = {});
+
+/// Loads a deposited bed (a copy may be loaded several times, e.g. at two rates) with
+/// spec.loading. \throws dem::SimulationError.
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec,
+                        const ProgressFn& progress = {});
+
+/// deposit_bed then load_bed.
 CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
                                const ProgressFn& progress = {});
 

@@ -19,9 +19,8 @@ struct GradeArgs {
 
 /// A size given in mm unless it carries a unit ("40", "40 mm", "4 cm").
 double size_arg(const std::string& text, const std::string& what) {
-  const std::string t = text.find_first_not_of("0123456789.eE+- ") == std::string::npos
-                            ? text + " mm"
-                            : text;
+  const std::string t =
+      text.find_first_not_of("0123456789.eE+- ") == std::string::npos ? text + " mm" : text;
   return parse_quantity(t, Unit::kLength, what);
 }
 
@@ -32,7 +31,8 @@ void run_grade(const GradeArgs& a) {
   std::size_t start = 0;
   while (start <= a.sieves.size()) {
     const std::size_t comma = a.sieves.find(',', start);
-    const std::string item = a.sieves.substr(start, comma == std::string::npos ? comma : comma - start);
+    const std::string item =
+        a.sieves.substr(start, comma == std::string::npos ? comma : comma - start);
     g.sieves.push_back(size_arg(item, "--sieves '" + a.sieves + "'"));
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -49,8 +49,10 @@ void register_grade_command(CLI::App& app) {
   auto args = std::make_shared<GradeArgs>();
   CLI::App* cmd = app.add_subcommand("grade", "Talbol grading: passing and class percentages");
   cmd->add_option("--n", args->n, "Talbol exponent n in (0, 1]")->capture_default_str();
-  cmd->add_option("--dmax", args->d_max, "largest size D [mm, or with a unit]")->capture_default_str();
-  cmd->add_option("--sieves", args->sieves, "sieve apertures, ascending [mm]")->capture_default_str();
+  cmd->add_option("--dmax", args->d_max, "largest size D [mm, or with a unit]")
+      ->capture_default_str();
+  cmd->add_option("--sieves", args->sieves, "sieve apertures, ascending [mm]")
+      ->capture_default_str();
   add_common_options(*cmd, args->common, "out/grade");
   cmd->callback([args] { run_grade(*args); });
 }

@@ -33,8 +33,9 @@ void validate(const Grading& g) {
                                   "; give them ascending");
   }
   if (std::abs(g.sieves.back() - g.d_max) > 1e-9 * g.d_max)
-    throw std::invalid_argument("largest size D = " + mm(g.d_max) + " differs from the last sieve " +
-                                mm(g.sieves.back()) + "; the last sieve must be D");
+    throw std::invalid_argument("largest size D = " + mm(g.d_max) +
+                                " differs from the last sieve " + mm(g.sieves.back()) +
+                                "; the last sieve must be D");
 }
 
 double passing_percent(const Grading& g, double d) {

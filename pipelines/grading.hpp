@@ -9,9 +9,9 @@ namespace pipelines {
 
 /// A Talbol grading curve and its sieves.
 struct Grading {
-  double n = 0.4;               ///< Talbol exponent [-], in (0, 1]
-  double d_max = 0.040;         ///< D, largest particle size [m], > 0
-  std::vector<double> sieves;   ///< sieve apertures [m], ascending, > 0, last == D
+  double n = 0.4;              ///< Talbol exponent [-], in (0, 1]
+  double d_max = 0.040;        ///< D, largest particle size [m], > 0
+  std::vector<double> sieves;  ///< sieve apertures [m], ascending, > 0, last == D
 };
 
 /// Checks n in (0, 1], sieves positive and strictly ascending, D equal to the last sieve
@@ -25,10 +25,10 @@ double passing_percent(const Grading& g, double d);
 /// One sieve class: particles passing `upper` and retained on `lower` (the first class has
 /// lower = 0: everything finer than the first sieve).
 struct GradingClass {
-  double lower = 0;           ///< [m]
-  double upper = 0;           ///< [m]
-  double passing_upper = 0;   ///< P(upper) [%]
-  double mass_percent = 0;    ///< P(upper) - P(lower) [%] (exact)
+  double lower = 0;          ///< [m]
+  double upper = 0;          ///< [m]
+  double passing_upper = 0;  ///< P(upper) [%]
+  double mass_percent = 0;   ///< P(upper) - P(lower) [%] (exact)
   /// As the source study's Table 1 gives it: the difference of the passing percentages
   /// rounded to 0.01 % (e.g. n = 0.4: 75.79 - 57.43 = 18.36, where the exact value is 18.351).
   double table_percent = 0;

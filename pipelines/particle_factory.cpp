@@ -82,7 +82,8 @@ std::array<ShapeSpec, kShapeClasses> default_shapes() {
 void validate(const FactorySpec& s) {
   validate(s.grading);
   if (!(s.target_mass > 0) || !std::isfinite(s.target_mass))
-    throw std::invalid_argument("target mass = " + std::to_string(s.target_mass) + " kg; must be > 0");
+    throw std::invalid_argument("target mass = " + std::to_string(s.target_mass) +
+                                " kg; must be > 0");
   if (!(s.cutoff > 0 && s.cutoff < s.grading.d_max))
     throw std::invalid_argument("fines cut-off = " + std::to_string(s.cutoff * 1e3) +
                                 " mm; must be > 0 and below D (" +
@@ -222,7 +223,8 @@ std::vector<Placement> place_particles(const ParticleSet& set, double radius, do
   // Random order (shuffle by Fisher-Yates with our own uniform draws).
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[std::size_t(uniform01(rng) * i)]);
+  for (std::size_t i = n; i > 1; --i)
+    std::swap(order[i - 1], order[std::size_t(uniform01(rng) * i)]);
 
   std::vector<Placement> out(n);
   std::vector<dem::Vec3> world;
@@ -248,8 +250,10 @@ std::vector<Placement> place_particles(const ParticleSet& set, double radius, do
       if (zmax < zmin) continue;
       const double zcap = std::min(zmax, z_top + (zhi - zlo) + h);
       const double rho_max = std::max(0.0, radius - lat);
-      const double rho = rho_max * std::sqrt(uniform01(rng)), phi = 2 * std::numbers::pi * uniform01(rng);
-      const dem::Vec3 o{rho * std::cos(phi), rho * std::sin(phi), zmin + (zcap - zmin) * uniform01(rng)};
+      const double rho = rho_max * std::sqrt(uniform01(rng)),
+                   phi = 2 * std::numbers::pi * uniform01(rng);
+      const dem::Vec3 o{rho * std::cos(phi), rho * std::sin(phi),
+                        zmin + (zcap - zmin) * uniform01(rng)};
       if (o.z >= best_z) continue;
       bool ok = true;
       for (std::size_t s = 0; s < t.radii.size() && ok; ++s) {

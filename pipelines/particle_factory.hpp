@@ -58,11 +58,11 @@ void validate(const FactorySpec& s);
 struct Particle {
   int sieve_class = 0;  ///< index into the grading classes
   ShapeClass shape = ShapeClass::kEllipsoid;
-  double size = 0;      ///< sieve size = intermediate dimension I [m]
-  double length = 0;    ///< longest dimension L [m] (bounding box of the template)
-  double mass = 0;      ///< [kg]
-  double volume = 0;    ///< solid volume (sphere union) [m^3]
-  int tmpl = 0;         ///< index into ParticleSet::templates
+  double size = 0;    ///< sieve size = intermediate dimension I [m]
+  double length = 0;  ///< longest dimension L [m] (bounding box of the template)
+  double mass = 0;    ///< [kg]
+  double volume = 0;  ///< solid volume (sphere union) [m^3]
+  int tmpl = 0;       ///< index into ParticleSet::templates
 };
 
 /// Per sieve class: target and achieved mass.
@@ -80,7 +80,7 @@ struct ParticleSet {
   std::array<int, kShapeClasses> shape_count{};
   double mass = 0, volume = 0;  ///< totals [kg], [m^3]
   long n_spheres = 0;
-  double largest_length = 0;    ///< largest L [m]
+  double largest_length = 0;  ///< largest L [m]
 };
 
 /// Draws the particles (seeded, reproducible for a given seed and spec).

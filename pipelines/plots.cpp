@@ -70,7 +70,8 @@ struct Axes {
     return {box.x + static_cast<int>(std::lround((x - x0) / (x1 - x0) * box.width)),
             box.y + box.height - static_cast<int>(std::lround((y - y0) / (y1 - y0) * box.height))};
   }
-  void draw(cv::Mat& img, const std::string& title, const std::string& xl, const std::string& yl) const {
+  void draw(cv::Mat& img, const std::string& title, const std::string& xl,
+            const std::string& yl) const {
     for (double t : nice_ticks(x0, x1)) {
       const cv::Point p = map(t, y0);
       cv::line(img, {p.x, box.y}, {p.x, box.y + box.height}, kLight, 1);
@@ -163,11 +164,12 @@ void force_chain_plot(const CompressionRun& run, const StateSnapshot& s, const s
   std::snprintf(buf, sizeof buf, "Force chains, state %s: %.2f MPa, strain %.3f", name.c_str(),
                 s.stress * 1e-6, s.strain);
   text(img, buf, {w_px / 2, 28}, 0.55, kBlack, 1);
-  std::snprintf(buf, sizeof buf, "section |y| < %.0f mm: %ld strong (red, F > %.2f Fmax), %ld weak (blue)",
+  std::snprintf(buf, sizeof buf,
+                "section |y| < %.0f mm: %ld strong (red, F > %.2f Fmax), %ld weak (blue)",
                 0.5 * slab * 1e3, n_strong, strong_fraction, n_weak);
   text(img, buf, {w_px / 2, 50}, 0.42, kBlack, 1);
-  std::snprintf(buf, sizeof buf, "line width ~ force; Fmax = %.0f N; x [mm] from -%.0f to %.0f", fmax,
-                R * 1e3, R * 1e3);
+  std::snprintf(buf, sizeof buf, "line width ~ force; Fmax = %.0f N; x [mm] from -%.0f to %.0f",
+                fmax, R * 1e3, R * 1e3);
   text(img, buf, {w_px / 2, h_px - 40}, 0.42, kBlack, 1);
   for (double z = 0; z <= H + 1e-9; z += 0.02) {
     const cv::Point p = map(-R, z);
@@ -220,10 +222,11 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
     }
   }
   char buf[200];
-  std::snprintf(buf, sizeof buf, "Trajectories %s -> %s (section |y| < %.0f mm, x%.1f)", a.label.c_str(),
-                b.label.c_str(), 0.5 * slab * 1e3, mag);
+  std::snprintf(buf, sizeof buf, "Trajectories %s -> %s (section |y| < %.0f mm, x%.1f)",
+                a.label.c_str(), b.label.c_str(), 0.5 * slab * 1e3, mag);
   text(img, buf, {70 + panel_w / 2 - 30, 40}, 0.5, kBlack, 1);
-  text(img, "colour: mean angular speed (viridis, 0 to max)", {70 + panel_w / 2 - 30, 62}, 0.42, kBlack, 1);
+  text(img, "colour: mean angular speed (viridis, 0 to max)", {70 + panel_w / 2 - 30, 62}, 0.42,
+       kBlack, 1);
   for (int k = 0; k < 100; ++k)
     cv::line(img, {100 + 3 * k, h_px - 40}, {100 + 3 * k, h_px - 28}, viridis(k / 99.0), 3);
   text(img, "0", {100, h_px - 12}, 0.4, kBlack, 1);
@@ -279,7 +282,8 @@ void write_line_plot(const std::filesystem::path& file, const std::string& title
   save_png(img, file);
 }
 
-std::vector<std::string> write_compression_plots(const CompressionRun& run, const MacroAnalysis& macro,
+std::vector<std::string> write_compression_plots(const CompressionRun& run,
+                                                 const MacroAnalysis& macro,
                                                  const std::vector<std::size_t>& idx,
                                                  const std::vector<std::string>& names,
                                                  double strong_fraction, double slab,
@@ -296,7 +300,8 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run, cons
     Axes ax{cv::Rect(95, 55, 620, 460), 0, std::max(e1 * 1.05, 1e-3), 0, std::max(s1 * 1.08, 1e-3)};
     ax.draw(img, "Confined compression: platen stress vs strain", "strain [-]", "stress [MPa]");
     std::vector<cv::Point> pts;
-    for (const CurvePoint& p : run.curve) pts.push_back(ax.map(p.strain, std::max(0.0, p.stress * 1e-6)));
+    for (const CurvePoint& p : run.curve)
+      pts.push_back(ax.map(p.strain, std::max(0.0, p.stress * 1e-6)));
     cv::polylines(img, pts, false, kBlue, 2, cv::LINE_AA);
     for (const TypicalPoint& t : macro.typical) {
       const cv::Point p = ax.map(t.strain, t.stress * 1e-6);
@@ -314,7 +319,8 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run, cons
     ly += 30;
     for (const ModulusInterval& m : macro.moduli) {
       char b[80];
-      std::snprintf(b, sizeof b, "Es %.1f-%.1f: %.0f MPa", m.stress_lo * 1e-6, m.stress_hi * 1e-6, m.modulus * 1e-6);
+      std::snprintf(b, sizeof b, "Es %.1f-%.1f: %.0f MPa", m.stress_lo * 1e-6, m.stress_hi * 1e-6,
+                    m.modulus * 1e-6);
       text(img, b, {722, ly}, 0.36);
       ly += 18;
     }

@@ -8,7 +8,7 @@ namespace pipelines {
 namespace {
 
 constexpr std::array<std::string_view, kShapeClasses> kNames = {"ellipsoid", "cone", "sheet",
-                                                                 "prism", "cylinder"};
+                                                                "prism", "cylinder"};
 
 /// Class profile in the mid-plane: the half-thickness t (along z) at (x, y) and the half-width
 /// w (along y) at x, for half-dimensions a >= b >= c. Outside the outline t <= 0.
@@ -55,13 +55,14 @@ ShapeClass shape_from_name(std::string_view name) {
 dem::BodyTemplate make_shape_template(ShapeClass k, double L, double I, double S,
                                       const TemplateResolution& res) {
   if (!(S > 0.0 && I >= S && L >= I))
-    throw std::invalid_argument("shape '" + std::string(shape_name(k)) + "': dimensions L = " +
-                                std::to_string(L) + ", I = " + std::to_string(I) + ", S = " +
-                                std::to_string(S) + " m; need L >= I >= S > 0");
+    throw std::invalid_argument(
+        "shape '" + std::string(shape_name(k)) + "': dimensions L = " + std::to_string(L) +
+        ", I = " + std::to_string(I) + ", S = " + std::to_string(S) + " m; need L >= I >= S > 0");
   if (res.spheres_along < 1 || res.max_rows < 1 || !(res.max_spacing > 0.0) ||
       !(res.min_radius_fraction > 0.0 && res.min_radius_fraction <= 1.0))
-    throw std::invalid_argument("template resolution: spheres_along and max_rows must be >= 1, "
-                                "max_spacing > 0, min_radius_fraction in (0, 1]");
+    throw std::invalid_argument(
+        "template resolution: spheres_along and max_rows must be >= 1, "
+        "max_spacing > 0, min_radius_fraction in (0, 1]");
   const double a = 0.5 * L, b = 0.5 * I, c = 0.5 * S;
   const double r_min = res.min_radius_fraction * c;
   // Rows across I: one when the section is about round (its radius then sqrt(t w) keeps the
@@ -69,8 +70,9 @@ dem::BodyTemplate make_shape_template(ShapeClass k, double L, double I, double S
   const int ny = std::clamp(static_cast<int>(std::lround(b / c)), 1, res.max_rows);
   const Profile mid = profile(k, 0.0, 0.0, a, b, c);
   const double r_mid = ny == 1 ? std::sqrt(mid.t * mid.w) : mid.t;
-  const int nx = std::max(res.spheres_along,
-                          static_cast<int>(std::ceil((L - 2.0 * r_mid) / (res.max_spacing * r_mid))) + 1);
+  const int nx =
+      std::max(res.spheres_along,
+               static_cast<int>(std::ceil((L - 2.0 * r_mid) / (res.max_spacing * r_mid))) + 1);
   dem::BodyTemplate t;
   t.name = std::string(shape_name(k));
   for (int i = 0; i < nx; ++i) {
@@ -124,7 +126,8 @@ dem::Vec3 template_half_extents(const dem::BodyTemplate& t) {
 
 double template_bounding_radius(const dem::BodyTemplate& t) {
   double r = 0;
-  for (std::size_t s = 0; s < t.radii.size(); ++s) r = std::max(r, dem::norm(t.centers[s]) + t.radii[s]);
+  for (std::size_t s = 0; s < t.radii.size(); ++s)
+    r = std::max(r, dem::norm(t.centers[s]) + t.radii[s]);
   return r;
 }
 

@@ -17,14 +17,17 @@ void put(std::ostream& o, double v) {
 }
 
 void header(std::ostream& o, long points, long verts, long lines, long polys) {
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+       "byte_order=\"LittleEndian\">\n"
     << "<PolyData>\n<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"" << verts
-    << "\" NumberOfLines=\"" << lines << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << polys << "\">\n";
+    << "\" NumberOfLines=\"" << lines << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << polys
+    << "\">\n";
 }
 void footer(std::ostream& o) { o << "</Piece>\n</PolyData>\n</VTKFile>\n"; }
 
 template <class F>
-void array(std::ostream& o, const char* type, const char* name, int comps, std::size_t n, F&& value) {
+void array(std::ostream& o, const char* type, const char* name, int comps, std::size_t n,
+           F&& value) {
   o << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
     << "\" format=\"ascii\">\n";
   for (std::size_t k = 0; k < n; ++k) {
@@ -59,7 +62,8 @@ void write_particles_vtp(std::ostream& o, const CompressionRun& run, const State
   array(o, "Int32", "shape_class", 1, n, [&](std::size_t k) {
     o << static_cast<int>(run.particles.particles[run.sphere_body[k]].shape) << ' ';
   });
-  array(o, "Float64", "velocity", 3, n, [&](std::size_t k) { vec(o, s.body_vel[run.sphere_body[k]]); });
+  array(o, "Float64", "velocity", 3, n,
+        [&](std::size_t k) { vec(o, s.body_vel[run.sphere_body[k]]); });
   array(o, "Float64", "angular_velocity", 3, n,
         [&](std::size_t k) { vec(o, s.body_omega[run.sphere_body[k]]); });
   array(o, "Float64", "resultant_force", 3, n,
@@ -169,7 +173,8 @@ std::vector<std::string> write_vtk_series(const CompressionRun& run,
   if (contacts) kinds.push_back("contacts");
   for (const std::string& kind : kinds) {
     std::string pvd =
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+        "byte_order=\"LittleEndian\">\n<Collection>\n";
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const StateSnapshot& s = run.snapshots[frames[f]];
       char name[64];
@@ -180,8 +185,9 @@ std::vector<std::string> write_vtk_series(const CompressionRun& run,
       if (kind == "contacts") write_contacts_vtp(file.stream(), s, strong_fraction);
       file.commit();
       char line[256];
-      std::snprintf(line, sizeof line, "<DataSet timestep=\"%.9g\" part=\"0\" file=\"%s\" name=\"%s\"/>\n",
-                    s.time, name, labels[f].c_str());
+      std::snprintf(line, sizeof line,
+                    "<DataSet timestep=\"%.9g\" part=\"0\" file=\"%s\" name=\"%s\"/>\n", s.time,
+                    name, labels[f].c_str());
       pvd += line;
     }
     pvd += "</Collection>\n</VTKFile>\n";

@@ -4,7 +4,14 @@ add_executable(test_pipelines
   shape_templates_test.cpp
   particle_factory_test.cpp
   analysis_test.cpp
+  compress_spec_test.cpp
+  compression_test.cpp
+  vtk_output_test.cpp
+  plots_test.cpp
 )
-target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main)
+target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60)
+# Whole-run tests (names ending in Slow) get the `slow` label and a longer timeout.
+gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow")
+gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow"
+                     PROPERTIES LABELS slow TIMEOUT 900)

@@ -47,7 +47,8 @@ TEST(ParticleFactory, IsReproducibleAndFollowsTheShapeRatioByNumber) {
   spec.target_mass = 1.0;
   const ParticleSet a = make_particles(spec, 11), b = make_particles(spec, 11);
   ASSERT_EQ(a.particles.size(), b.particles.size());
-  for (std::size_t k = 0; k < a.particles.size(); ++k) EXPECT_EQ(a.particles[k].size, b.particles[k].size);
+  for (std::size_t k = 0; k < a.particles.size(); ++k)
+    EXPECT_EQ(a.particles[k].size, b.particles[k].size);
   const double n = static_cast<double>(a.particles.size());
   const double ratio[5] = {3, 1.2, 2.3, 1.5, 2};
   for (int k = 0; k < kShapeClasses; ++k)
@@ -67,7 +68,8 @@ TEST(ParticleFactory, SizesFollowTheTalbolCurveWithinAClass) {
     if (p.size < 0.007) below += p.mass;
   }
   const double n = 0.4;
-  const double expect = (std::pow(7.0, n) - std::pow(6.0, n)) / (std::pow(8.0, n) - std::pow(6.0, n));
+  const double expect =
+      (std::pow(7.0, n) - std::pow(6.0, n)) / (std::pow(8.0, n) - std::pow(6.0, n));
   EXPECT_NEAR(below / total, expect, 0.03);
 }
 
