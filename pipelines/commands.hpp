@@ -30,5 +30,8 @@ void register_run_command(CLI::App& app);
 void register_shape_command(CLI::App& app);
 /// `gangue clump`: surfaces -> clump templates (pipelines/clump_main.cpp).
 void register_clump_command(CLI::App& app);
+void register_grade_command(CLI::App& app);
+void register_compress_command(CLI::App& app);
+void register_sweep_command(CLI::App& app);
 
 }  // namespace pipelines

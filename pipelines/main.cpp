@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   pipelines::register_run_command(app);
   pipelines::register_shape_command(app);
   pipelines::register_clump_command(app);
+  pipelines::register_grade_command(app);
+  pipelines::register_compress_command(app);
+  pipelines::register_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
