@@ -152,12 +152,18 @@ std::string make_report(const fs::path& out, const std::string& project) {
   }
   r << "\n## 3. Confined compression (`compress/`)\n\n";
   const fs::path cdir = out / "compress";
+  json plots = json::array();
   if (fs::exists(cdir / "summary.json")) {
     const json s = read_json(cdir / "summary.json");
-    r << "```json\n" << s.dump(2).substr(0, 6000) << "\n```\n\n";
+    for (const char* k : {"sample", "bed", "moduli", "strain_at", "typical_points", "table4", "loading"})
+      if (s.contains(k)) r << "**" << k << "**\n\n```json\n" << s.at(k).dump(2) << "\n```\n\n";
+    if (s.contains("files") && s.at("files").contains("plots")) plots = s.at("files").at("plots");
+    r << "Full summary: `compress/summary.json`; ParaView: `compress/particles.pvd`, "
+         "`compress/contacts.pvd`, `compress/walls.pvd`.\n\n";
   }
-  for (const char* png : {"stress_strain.png", "force_chains.png", "trajectories.png"})
-    if (fs::exists(cdir / png)) r << "![" << png << "](compress/" << png << ")\n\n";
+  for (const json& p : plots)
+    if (p.is_string() && fs::exists(cdir / p.get<std::string>()))
+      r << "![" << p.get<std::string>() << "](compress/" << p.get<std::string>() << ")\n\n";
   return r.str();
 }
 
