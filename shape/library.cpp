@@ -104,7 +104,9 @@ Library build_library(const std::vector<LibraryParticle>& ps, const SieveClasses
     lib.notes.push_back(
         "thickness unknown for some particles: sheets cannot be told apart from the class their "
         "plan outline resembles; their share is in those classes");
-  for (const auto& [key, members] : cells) {
+  for (const auto& cell : cells) {
+    const auto& key = cell.first;
+    const auto& members = cell.second;  // a named reference: lambdas below capture it
     LibraryEntry e;
     const int sc = members.front()->size_class;
     e.size_class = sieve.name(sc);
