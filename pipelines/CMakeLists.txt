@@ -15,6 +15,7 @@ add_library(gangue_pipelines
   particle_factory.cpp
   compress_spec.cpp
   compression.cpp
+  checkpoint.cpp
   analysis.cpp
   plots.cpp
   vtk_output.cpp

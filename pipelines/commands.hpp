@@ -5,10 +5,19 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace pipelines {
+
+/// Ends the program with `code` after printing what() (e.g. 130 after an interrupted run
+/// wrote its checkpoint); main() turns it into the exit status.
+class CommandExit : public std::runtime_error {
+ public:
+  CommandExit(const std::string& what, int code) : std::runtime_error(what), code(code) {}
+  int code;
+};
 
 /// Options every subcommand that writes results accepts.
 struct CommonOptions {

@@ -223,6 +223,14 @@ CompressSpec read_compress_spec(const Config& cfg) {
   s.output.plots = cfg.boolean_or("output.plots", true);
   s.output.vtk = cfg.boolean_or("output.vtk", true);
   s.output.vtk_contacts = cfg.boolean_or("output.vtk_contacts", true);
+
+  CheckpointSpec& c = s.checkpoint;
+  c.wall_interval = cfg.number_or("checkpoint.wall_interval", Unit::kTime, c.wall_interval);
+  if (!(c.wall_interval >= 0))
+    cfg.fail("checkpoint.wall_interval", "must be >= 0 (0 = no periodic checkpoints)");
+  c.step_interval = cfg.integer_or("checkpoint.step_interval", c.step_interval);
+  if (c.step_interval < 0)
+    cfg.fail("checkpoint.step_interval", "must be >= 0 (0 = no step-based checkpoints)");
   cfg.check_unused();
   return s;
 }

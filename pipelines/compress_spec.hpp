@@ -57,6 +57,12 @@ struct OutputSpec {
   bool vtk_contacts = true;
 };
 
+/// Checkpoints (`gangue compress --resume`); both intervals may be active.
+struct CheckpointSpec {
+  double wall_interval = 600;  ///< wall-clock time between checkpoint files [s]; 0 = never
+  long step_interval = 0;      ///< simulated steps between checkpoint files; 0 = never
+};
+
 struct CompressSpec {
   FactorySpec factory;
   DrumSpec drum;
@@ -68,6 +74,7 @@ struct CompressSpec {
   LoadingSpec loading;
   AnalysisSpec analysis;
   OutputSpec output;
+  CheckpointSpec checkpoint;
 };
 
 /// Reads and validates the whole configuration; refuses unknown keys.

@@ -1,9 +1,12 @@
 #include "pipelines/compression.hpp"
 
+#include "pipelines/checkpoint.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -44,6 +47,58 @@ StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, lo
   return s;
 }
 
+/// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
+/// a stop request into RunInterrupted once the checkpoint is on disk.
+class Checkpointer {
+ public:
+  Checkpointer(const RunControl* control, const CheckpointSpec& spec, long step_now)
+      : c_(control), spec_(spec), last_step_(step_now), last_wall_(Clock::now()) {}
+
+  void at_boundary(const dem::System& sys, const CompressionRun& run, const RunCursor& cursor,
+                   const std::function<void(const std::string&)>& say) {
+    if (!c_) return;
+    const bool stop = c_->stop_requested && c_->stop_requested();
+    const bool by_steps =
+        spec_.step_interval > 0 && sys.step_count() - last_step_ >= spec_.step_interval;
+    const bool by_wall =
+        spec_.wall_interval > 0 && seconds_since(last_wall_) >= spec_.wall_interval;
+    if (!stop && !by_steps && !by_wall) return;
+    const std::string where =
+        std::string(cursor.phase == RunCursor::Phase::kDeposition ? "deposition" : "loading") +
+        " step " + std::to_string(sys.step_count()) + fmt(", t = %.4f s", sys.time());
+    if (c_->checkpoint_file.empty()) {
+      if (stop) throw RunInterrupted("interrupted during " + where + " (no checkpoint file)", {});
+      return;
+    }
+    CompressCheckpoint ck;
+    ck.identity = c_->identity;
+    ck.cursor = cursor;
+    ck.dem = sys.raw_state();
+    ck.bed = run.bed;
+    ck.initial_height = run.initial_height;
+    ck.curve = run.curve;
+    ck.snapshots = run.snapshots;
+    ck.warnings = run.warnings;
+    for (const std::string& w : sys.warnings())
+      if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
+        ck.warnings.push_back(w);
+    write_checkpoint(c_->checkpoint_file, ck);
+    last_step_ = sys.step_count();
+    last_wall_ = Clock::now();
+    if (stop)
+      throw RunInterrupted("interrupted during " + where + "; checkpoint written to " +
+                               c_->checkpoint_file.string(),
+                           c_->checkpoint_file);
+    if (say) say("checkpoint at " + where + ": " + c_->checkpoint_file.string());
+  }
+
+ private:
+  const RunControl* c_;
+  CheckpointSpec spec_;
+  long last_step_;
+  Clock::time_point last_wall_;
+};
+
 }  // namespace
 
 double bed_height_columns(const std::vector<dem::Vec3>& pos, const std::vector<double>& rad,
@@ -69,10 +124,11 @@ double bed_height_columns(const std::vector<dem::Vec3>& pos, const std::vector<d
   return sum / n;
 }
 
-DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& progress) {
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
+namespace {
+
+/// Factory, placement and the system (walls, clumps), nothing stepped yet. Deterministic in
+/// (spec, seed): a resumed run rebuilds exactly this and restores its saved state over it.
+DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& say) {
   CompressionRun run;
   run.drum_radius = 0.5 * spec.drum.diameter;
   run.area = std::numbers::pi * run.drum_radius * run.drum_radius;
@@ -133,13 +189,22 @@ DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const Pro
   run.body_sphere_count = sys.body_sphere_count();
   say(fmt("system: dt = %.3g s (%.2f x the smallest Rayleigh time %.3g s)", sys.dt(),
           sys.dt() / sys.rayleigh_time_min(), sys.rayleigh_time_min()));
+  return DepositedBed{std::move(sys), std::move(run)};
+}
 
-  // --- deposition until the kinetic energy is negligible --------------------------------
+/// Deposition under gravity from the system's current time until the rms speed is below
+/// settle_speed, then the bed statistics.
+void settle(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say, Checkpointer& ck,
+            RunCursor& cursor) {
+  dem::System& sys = bed.system;
+  CompressionRun& run = bed.run;
+  const ParticleSet& ps = run.particles;
   const auto t_dep = Clock::now();
   const int n_check =
       std::max(1, static_cast<int>(std::lround(spec.deposition.check_interval / sys.dt())));
   auto last_print = Clock::now();
   bool settled = false;
+  double counted = 0;  // wall seconds of this session already added to the cursor
   while (sys.time() < spec.deposition.max_time) {
     sys.step(n_check);
     const dem::Energy e = sys.energy();
@@ -154,6 +219,9 @@ DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const Pro
       settled = true;
       break;
     }
+    cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+    counted = seconds_since(t_dep);
+    ck.at_boundary(sys, run, cursor, say);
   }
   if (!settled) {
     std::ostringstream s;
@@ -164,7 +232,8 @@ DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const Pro
   }
   run.bed.time = sys.time();
   run.bed.steps = sys.step_count();
-  run.bed.wall_seconds = seconds_since(t_dep);
+  cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+  run.bed.wall_seconds = cursor.deposition_wall_seconds;
   run.bed.height = bed_height_columns(sys.sphere_position(), run.sphere_radius, run.drum_radius);
   for (int s = 0; s < sys.n_spheres(); ++s)
     run.bed.top_max = std::max(run.bed.top_max, sys.sphere_position()[s].z + run.sphere_radius[s]);
@@ -177,27 +246,29 @@ DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const Pro
   if (run.bed.top_max > spec.drum.height)
     run.warnings.push_back("the bed top (" + std::to_string(run.bed.top_max * 1e3) +
                            " mm) is above the drum height; the virtual extension holds it");
-  return DepositedBed{std::move(sys), std::move(run)};
+  cursor.phase = RunCursor::Phase::kLoading;
 }
 
-CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const ProgressFn& progress) {
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
+/// Loading by the platen. Fresh (`resumed` false): the platen is put on the highest particle
+/// and the initial state stored; resumed: everything so far comes from the checkpoint.
+CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn& say,
+                    Checkpointer& ck, RunCursor& cursor, bool resumed) {
   dem::System& sys = bed.system;
   CompressionRun run = std::move(bed.run);
   const ParticleSet& ps = run.particles;
   auto last_print = Clock::now();
 
   // --- loading ----------------------------------------------------------------------------
-  const double h0 = run.bed.top_max;  // the platen touches the highest particle
-  run.initial_height = h0;
-  sys.set_wall_position(run.platen_wall, {0, 0, h0});
+  if (!resumed) {
+    run.initial_height = run.bed.top_max;  // the platen touches the highest particle
+    sys.set_wall_position(run.platen_wall, {0, 0, run.initial_height});
+  }
+  const double h0 = run.initial_height;
   sys.set_wall_velocity(run.platen_wall, {0, 0, -spec.loading.rate});
   const LoadingSpec& L = spec.loading;
   const long record_every = std::max(1L, std::lround(L.record_strain * h0 / (L.rate * sys.dt())));
-  const long step0 = sys.step_count();
-  const double time0 = sys.time();
+  const long step0 = run.bed.steps;  // loading starts where deposition ended
+  const double time0 = run.bed.time;
   const double rho = spec.materials.material(spec.particle_material).density;
   auto point_now = [&](double f_platen, double f_floor) {
     CurvePoint p;
@@ -216,12 +287,17 @@ CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const Progre
     p.contacts = sys.n_pair_contacts();
     return p;
   };
-  run.curve.push_back(
-      point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
-  run.snapshots.push_back(take_snapshot(sys, "initial", 0, 0, 0, run.curve.back().stress, h0));
-  double next_snapshot = L.snapshot_strain;
-  std::size_t next_user = 0;
+  if (!resumed) {
+    run.curve.push_back(
+        point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
+    run.snapshots.push_back(take_snapshot(sys, "initial", 0, 0, 0, run.curve.back().stress, h0));
+    cursor.next_snapshot = L.snapshot_strain;
+    cursor.next_user = 0;
+  }
+  double& next_snapshot = cursor.next_snapshot;
+  std::uint64_t& next_user = cursor.next_user;
   const auto t_load = Clock::now();
+  double counted = 0;  // wall seconds of this session already added to the cursor
   last_print = t_load;
   double last_print_stress = 0, last_print_wall = 0;
   while (true) {
@@ -269,12 +345,16 @@ CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const Progre
               L.target_stress * 1e-6, L.max_strain, p.stress * 1e-6);
       break;
     }
+    cursor.loading_wall_seconds += wall - counted;
+    counted = wall;
+    ck.at_boundary(sys, run, cursor, say);
   }
+  cursor.loading_wall_seconds += seconds_since(t_load) - counted;
   const CurvePoint& last = run.curve.back();
   run.snapshots.push_back(
       take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
   run.loading_steps = sys.step_count() - step0;
-  run.loading_wall_seconds = seconds_since(t_load);
+  run.loading_wall_seconds = cursor.loading_wall_seconds;
   run.walls = sys.walls();
   for (const std::string& w : sys.warnings())
     if (std::find(run.warnings.begin(), run.warnings.end(), w) == run.warnings.end())
@@ -283,9 +363,62 @@ CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const Progre
   return run;
 }
 
+ProgressFn sayer(const ProgressFn& progress) {
+  return [progress](const std::string& s) {
+    if (progress) progress(s);
+  };
+}
+
+}  // namespace
+
+DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& progress,
+                         const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, seed, say);
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  settle(bed, spec, say, ck, cursor);
+  return bed;
+}
+
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const ProgressFn& progress,
+                        const RunControl* control) {
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  cursor.phase = RunCursor::Phase::kLoading;
+  cursor.deposition_wall_seconds = bed.run.bed.wall_seconds;
+  return load(std::move(bed), spec, sayer(progress), ck, cursor, false);
+}
+
 CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
-                               const ProgressFn& progress) {
-  return load_bed(deposit_bed(spec, seed, progress), spec, progress);
+                               const ProgressFn& progress, const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, seed, say);
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  settle(bed, spec, say, ck, cursor);
+  return load(std::move(bed), spec, say, ck, cursor, false);
+}
+
+CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckpoint& saved,
+                                  const ProgressFn& progress, const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, saved.identity.seed, say);
+  bed.system.restore(saved.dem);
+  CompressionRun& run = bed.run;
+  run.bed = saved.bed;
+  run.initial_height = saved.initial_height;
+  run.curve = saved.curve;
+  run.snapshots = saved.snapshots;
+  run.warnings = saved.warnings;
+  RunCursor cursor = saved.cursor;
+  say(fmt("resumed at step %.0f, t = %.4f s", double(bed.system.step_count()), bed.system.time()));
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  if (cursor.phase == RunCursor::Phase::kDeposition) {
+    settle(bed, spec, say, ck, cursor);
+    return load(std::move(bed), spec, say, ck, cursor, false);
+  }
+  return load(std::move(bed), spec, say, ck, cursor, true);
 }
 
 }  // namespace pipelines

@@ -3,7 +3,10 @@
 /// top platen under displacement control, recording the stress-strain curve, quasi-static
 /// checks (inertial number, kinetic / elastic energy) and states for the micro analysis.
 
+#include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -81,6 +84,34 @@ struct CompressionRun {
 /// Receives progress lines (the library never prints).
 using ProgressFn = std::function<void(const std::string&)>;
 
+/// Identity of the run a checkpoint belongs to (written into every checkpoint; a resume
+/// refuses a configuration whose resolved text hashes differently).
+struct RunIdentity {
+  std::string config_file;             ///< absolute path of the configuration
+  std::vector<std::string> overrides;  ///< --set key=value, in order
+  std::uint64_t config_hash = 0;       ///< FNV-1a of Config::resolved_toml()
+  std::uint64_t seed = 0;
+};
+
+/// Checkpointing and interruption of a run. Checkpoints are taken between deposition checks
+/// and between curve rows, every spec.checkpoint interval, and when stop_requested() is true
+/// (then the run throws RunInterrupted after writing it).
+struct RunControl {
+  std::filesystem::path checkpoint_file;  ///< empty: never write a checkpoint
+  RunIdentity identity;
+  std::function<bool()> stop_requested;  ///< polled at every checkpoint opportunity
+};
+
+/// Thrown after the checkpoint was written because stop_requested() returned true.
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(const std::string& what, std::filesystem::path checkpoint)
+      : std::runtime_error(what), checkpoint(std::move(checkpoint)) {}
+  std::filesystem::path checkpoint;
+};
+
+struct CompressCheckpoint;
+
 /// A deposited bed: the system (platen still parked at the top) and the run so far.
 struct DepositedBed {
   dem::System system;
@@ -91,16 +122,25 @@ struct DepositedBed {
 /// \throws std::runtime_error (placement impossible, deposition never settles),
 /// dem::SimulationError (numerical failure).
 DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed,
-                         const ProgressFn& progress = {});
+                         const ProgressFn& progress = {}, const RunControl* control = nullptr);
 
 /// Loads a deposited bed (a copy may be loaded several times, e.g. at two rates) with
 /// spec.loading. \throws dem::SimulationError.
 CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec,
-                        const ProgressFn& progress = {});
+                        const ProgressFn& progress = {}, const RunControl* control = nullptr);
 
 /// deposit_bed then load_bed.
 CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
-                               const ProgressFn& progress = {});
+                               const ProgressFn& progress = {},
+                               const RunControl* control = nullptr);
+
+/// Continues a run from a checkpoint: rebuilds the particles and the system from `spec` and
+/// the checkpoint's seed, restores the saved state and goes on where it stopped. With the
+/// same thread count the result is bitwise the uninterrupted run's.
+/// \throws std::runtime_error (the checkpoint does not match the system), RunInterrupted.
+CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckpoint& ck,
+                                  const ProgressFn& progress = {},
+                                  const RunControl* control = nullptr);
 
 /// Bed height by the column rule of BedState::height [m].
 double bed_height_columns(const std::vector<dem::Vec3>& sphere_pos,

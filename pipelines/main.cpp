@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const pipelines::CommandExit& e) {
+    std::cerr << "gangue: " << e.what() << "\n";
+    return e.code;
   } catch (const std::exception& e) {
     std::cerr << "gangue: error: " << e.what() << "\n";
     return 1;

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +24,7 @@
 
 #include "pipelines/commands.hpp"
 #include "pipelines/config.hpp"
+#include "pipelines/hash.hpp"
 #include "pipelines/output.hpp"
 
 extern char** environ;
@@ -34,39 +37,14 @@ namespace {
 
 constexpr const char* kShapeNames[5] = {"ellipsoid", "cone", "sheet", "prism", "cylinder"};
 
-/// FNV-1a 64-bit: the content hash of a stage's inputs (not cryptographic; it only has to
-/// notice a change).
-struct Hash {
-  std::uint64_t h = 1469598103934665603ULL;
-  void add(std::string_view s) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-    h = (h ^ 0xff) * 1099511628211ULL;  // separator, so "ab"+"c" != "a"+"bc"
-  }
-  void add_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw std::runtime_error(p.string() + ": cannot read (an input of gangue run)");
-    std::ostringstream s;
-    s << in.rdbuf();
-    add(p.filename().string());
-    add(s.str());
-  }
-  void add_tree(const fs::path& p) {
-    if (fs::is_directory(p)) {
-      std::vector<fs::path> files;
-      for (const auto& e : fs::recursive_directory_iterator(p))
-        if (e.is_regular_file()) files.push_back(e.path());
-      std::sort(files.begin(), files.end());
-      for (const fs::path& f : files) add_file(f);
-    } else {
-      add_file(p);
-    }
-  }
-  std::string hex() const {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
-  }
-};
+// The running stage's process: SIGINT / SIGTERM reaching `gangue run` are passed on to it
+// once (it runs in its own process group, so a Ctrl-C from the terminal reaches it only
+// through us and the compress stage gets exactly one request to checkpoint and stop).
+volatile pid_t g_child = 0;
+
+extern "C" void forward_signal(int sig) {
+  if (g_child > 0) kill(g_child, sig);
+}
 
 /// Runs this executable with `args` (a subcommand) and waits; throws naming the stage.
 void run_self(const std::string& stage, const std::vector<std::string>& args) {
@@ -78,11 +56,37 @@ void run_self(const std::string& stage, const std::vector<std::string>& args) {
   std::cerr << "gangue run: [" << stage << "] gangue";
   for (std::size_t i = 1; i < full.size(); ++i) std::cerr << " " << full[i];
   std::cerr << "\n";
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  struct sigaction sa {}, old_int {}, old_term {};
+  sa.sa_handler = forward_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
+  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (rc == 0) {
+    g_child = pid;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    g_child = 0;
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  if (rc != 0) throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (code == 128 + SIGINT || code == 128 + SIGTERM)
+    throw CommandExit("run: the " + stage + " stage was interrupted" +
+                          (stage == "compress"
+                               ? "; its checkpoint is kept: run the same gangue run again to "
+                                 "resume it"
+                               : "; run the same gangue run again to redo it"),
+                      code);
+  if (code != 0)
     throw std::runtime_error("gangue run: the " + stage +
                              " stage failed (see its message above); later stages not run");
 }
@@ -220,7 +224,21 @@ void run_project(const RunArgs& a) {
       std::cerr << "gangue run: [" << s.name << "] inputs unchanged (" << s.hash << "), skipped\n";
       return;
     }
-    run_self(s.name, s.args);
+    // An interrupted compress stage with the same inputs continues from its checkpoint.
+    const bool resume = s.name == "compress" && !a.common.force &&
+                        manifest.value("started", json::object()).value(s.name, "") == s.hash &&
+                        fs::exists(out / s.name / "checkpoint.bin");
+    manifest["started"][s.name] = s.hash;
+    write_file_atomic(manifest_path, manifest.dump(2) + "\n");
+    if (resume) {
+      std::vector<std::string> args = {"compress", "--resume", (out / s.name).string()};
+      if (a.common.threads > 0) args.insert(args.end(), {"--threads", std::to_string(a.common.threads)});
+      std::cerr << "gangue run: [" << s.name << "] resuming the interrupted run from its checkpoint\n";
+      run_self(s.name, args);
+    } else {
+      run_self(s.name, s.args);
+    }
+    manifest["started"].erase(s.name);
     finish(s);
   };
 

@@ -8,9 +8,12 @@ add_executable(test_pipelines
   compression_test.cpp
   vtk_output_test.cpp
   plots_test.cpp
+  checkpoint_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
-target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           GANGUE_BIN="$<TARGET_FILE:gangue>")
+add_dependencies(test_pipelines gangue)  # the CLI tests run the executable
 # Whole-run tests (names ending in Slow) get the `slow` label and a longer timeout.
 gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow")
 gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow"
