@@ -5,9 +5,6 @@
 #include "pipelines/checkpoint.hpp"
 
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,13 +19,15 @@
 #include "pipelines/compress_spec.hpp"
 #include "pipelines/compression.hpp"
 #include "pipelines/config.hpp"
-
-extern char** environ;
+#include "subprocess_util.hpp"
 
 namespace pipelines {
 namespace {
 
 namespace fs = std::filesystem;
+using test_subprocess::slurp;
+using test_subprocess::spawn;
+using test_subprocess::wait_for;
 
 const fs::path kCiSample = fs::path(GANGUE_SOURCE_DIR) / "samples" / "compress" / "ci.toml";
 
@@ -258,34 +257,6 @@ TEST(CompressCheckpoint, IntervalKeysAreCheckedWithUnits) {
 }
 
 // --- the command line -----------------------------------------------------------------------
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-/// Exit status, or 128 + signal for a process killed by a signal.
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> compress_args(const fs::path& out, bool periodic) {
   std::vector<std::string> a = {GANGUE_BIN, "compress", kCiSample.string(), "--out", out.string(),
