@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pipelines/csv.hpp"
 #include "pipelines/output.hpp"
 #include "pipelines/plots.hpp"
 #include "pipelines/vtk_output.hpp"
@@ -15,12 +16,6 @@ namespace {
 
 nlohmann::json num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-void put(std::ostream& o, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  o << buf;
 }
 
 /// The analysis states: the typical points (nearest stored state), the user stresses, the
@@ -59,29 +54,9 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
          "kinetic_J,elastic_J,kinetic_elastic_ratio,inertial_number,contacts\n";
     for (std::size_t k = 0; k < run.curve.size(); ++k) {
       const CurvePoint& p = run.curve[k];
-      o << p.step << ',';
-      put(o, p.time);
-      o << ',';
-      put(o, p.platen_z);
-      o << ',';
-      put(o, p.strain);
-      o << ',';
-      put(o, p.stress * 1e-6);
-      o << ',';
-      put(o, p.stress_bottom * 1e-6);
-      o << ',';
-      put(o, rep.macro.tangent[k] * 1e-6);
-      o << ',';
-      put(o, p.porosity);
-      o << ',';
-      put(o, p.kinetic);
-      o << ',';
-      put(o, p.elastic);
-      o << ',';
-      put(o, p.elastic > 0 ? p.kinetic / p.elastic : 0.0);
-      o << ',';
-      put(o, p.inertial_number);
-      o << ',' << p.contacts << '\n';
+      csv_row(o, p.step, p.time, p.platen_z, p.strain, p.stress * 1e-6, p.stress_bottom * 1e-6,
+              rep.macro.tangent[k] * 1e-6, p.porosity, p.kinetic, p.elastic,
+              p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts);
     }
     f.commit();
   }
