@@ -11,9 +11,8 @@ namespace pipelines {
 
 /// A file written to "<dir>/.<name>.tmp<pid>", flushed to disk (fsync) and renamed into place
 /// by commit(), so after a kill or a power cut the final name holds the old or the complete
-/// new content. Destroyed
-/// without commit() (an exception, an early return) it removes the temporary, so a reader
-/// never finds a truncated file under the final name.
+/// new content. Destroyed without commit() (an exception, an early return) it removes the
+/// temporary, so a reader never finds a truncated file under the final name.
 class AtomicFile {
  public:
   /// \throws std::runtime_error naming the path when it cannot be created.
