@@ -81,9 +81,11 @@ void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& ou
   control.checkpoint_file = out / kCheckpointName;
   control.identity = identity;
   control.stop_requested = [] { return g_signal != 0; };
-  SignalGuard guard;
   CompressionRun run;
   try {
+    // Only the simulation turns a signal into a checkpoint; while the results are written a
+    // signal ends the process as usual (each result file is atomic, the checkpoint stays).
+    const SignalGuard guard;
     run = resume_from ? resume_compression(spec, *resume_from, progress, &control)
                       : run_compression(spec, identity.seed, progress, &control);
   } catch (const RunInterrupted& e) {
