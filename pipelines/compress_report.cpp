@@ -69,13 +69,18 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     m.label = name;
     rep.micro.push_back(m);
   }
+  // Motion between consecutive distinct stored states (a typical point and a requested
+  // stress may fall on the same state: no zero-length interval).
   std::vector<MotionStats> motion;
+  std::size_t prev = 0;
   for (std::size_t k = 1; k < states.size(); ++k) {
+    if (states[k].second == states[prev].second) continue;
     MotionStats ms =
-        analyse_motion(run.snapshots[states[k - 1].second], run.snapshots[states[k].second]);
-    ms.from = states[k - 1].first;
+        analyse_motion(run.snapshots[states[prev].second], run.snapshots[states[k].second]);
+    ms.from = states[prev].first;
     ms.to = states[k].first;
     motion.push_back(ms);
+    prev = k;
   }
 
   // --- summary.json -----------------------------------------------------------------------

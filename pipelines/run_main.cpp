@@ -120,6 +120,96 @@ std::string fmt(double v, int prec = 3) {
   return s.str();
 }
 
+/// The compression section of report.md from compress/summary.json: sample, bed, loading,
+/// moduli, typical points, force chains (strong > fraction x max force) and motion, as tables.
+std::string compression_tables(const json& s) {
+  std::ostringstream r;
+  auto num = [](const json& o, const char* k) {
+    return o.is_object() && o.contains(k) && o.at(k).is_number() ? o.at(k).get<double>() : NAN;
+  };
+  const json none = json::object();
+  const json& sample = s.contains("sample") ? s.at("sample") : none;
+  const json& bed = s.contains("bed") ? s.at("bed") : none;
+  const json& load = s.contains("loading") ? s.at("loading") : none;
+  r << "**Sample**: " << sample.value("particles", 0) << " particles (" << sample.value("spheres", 0)
+    << " spheres), " << fmt(num(sample, "mass_kg")) << " kg, mean sieve size "
+    << fmt(num(sample, "mean_size_mm")) << " mm, longest particle "
+    << fmt(num(sample, "largest_length_mm")) << " mm.\n\n";
+  if (sample.contains("shape_count")) {
+    r << "| shape |";
+    for (const char* k : kShapeNames) r << " " << k << " |";
+    r << "\n|---|---|---|---|---|---|\n| particles |";
+    for (const char* k : kShapeNames) r << " " << sample.at("shape_count").value(k, 0) << " |";
+    r << "\n\n";
+  }
+  r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles |\n"
+       "|---|---|---|---|---|---|\n";
+  for (const json& c : sample.value("classes", json::array())) {
+    const json range = c.value("resolved_mm", json::array());
+    const bool empty = c.value("count", 0) == 0;
+    r << "| "
+      << (range.size() == 2 && !empty
+              ? fmt(range[0].get<double>()) + "–" + fmt(range[1].get<double>())
+              : std::string("(not resolved)"))
+      << " | " << fmt(num(c, "table_percent"), 4) << " | " << fmt(num(c, "target_kg")) << " | "
+      << fmt(num(c, "mass_kg")) << " | " << fmt(num(c, "percent"), 4) << " | "
+      << c.value("count", 0) << " |\n";
+  }
+  r << "\n**Bed after deposition**: height " << fmt(num(bed, "height_mm")) << " mm (highest top "
+    << fmt(num(bed, "top_max_mm")) << " mm), porosity " << fmt(num(bed, "porosity")) << ", dry density "
+    << fmt(num(bed, "dry_density_kg_m3"), 4) << " kg/m³, settled after "
+    << fmt(num(bed, "deposition_time_s")) << " s simulated.\n\n";
+  r << "**Loading**: " << load.value("stop_reason", "") << "; final stress "
+    << fmt(num(load, "final_stress_MPa")) << " MPa at strain " << fmt(num(load, "final_strain"))
+    << ", final porosity " << fmt(num(load, "final_porosity")) << ", platen at "
+    << fmt(num(load, "rate_m_s")) << " m/s from H0 = " << fmt(num(load, "initial_height_mm"))
+    << " mm";
+  if (load.contains("quasi_static"))
+    r << "; inertial number ≤ " << fmt(num(load.at("quasi_static"), "inertial_number_max"))
+      << ", kinetic / elastic energy ≤ "
+      << fmt(num(load.at("quasi_static"), "kinetic_elastic_ratio_max"));
+  r << ".\n\n";
+  if (s.contains("moduli")) {
+    r << "| compression modulus E_s | stress MPa | strain | E_s MPa |\n|---|---|---|---|\n";
+    for (const json& m : s.at("moduli")) {
+      const json st = m.value("stress_MPa", json::array()), sn = m.value("strain", json::array());
+      if (st.size() != 2 || sn.size() != 2) continue;
+      r << "| | " << fmt(st[0].get<double>()) << "–" << fmt(st[1].get<double>()) << " | "
+        << fmt(sn[0].get<double>()) << "–" << fmt(sn[1].get<double>()) << " | "
+        << fmt(num(m, "modulus_MPa")) << " |\n";
+    }
+    r << "\n";
+  }
+  if (s.contains("states")) {
+    r << "Force chains (particle–particle contacts in compression; strong: |F| above the "
+         "strong fraction of the largest force):\n\n"
+         "| state | strain | stress MPa | chains | strong | weak | max force N | mean force N | "
+         "coordination |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& m : s.at("states"))
+      r << "| " << m.value("state", "") << " | " << fmt(num(m, "strain")) << " | "
+        << fmt(num(m, "stress_MPa")) << " | " << m.value("force_chains", 0) << " | "
+        << m.value("strong_chains", 0) << " | " << m.value("weak_chains", 0) << " | "
+        << fmt(num(m, "max_contact_force_N"), 4) << " | " << fmt(num(m, "mean_contact_force_N"))
+        << " | " << fmt(num(m, "coordination_number")) << " |\n";
+    r << "\n";
+  }
+  if (s.contains("motion")) {
+    r << "Motion between states (mean displacement / mean angular speed, lower | middle | upper "
+         "third):\n\n| from → to | displacement mm | angular speed rad/s |\n|---|---|---|\n";
+    for (const json& m : s.at("motion")) {
+      auto thirds = [&](const char* k) {
+        const json& t = m.contains(k) ? m.at(k) : json::object();
+        return fmt(num(t, "lower")) + " \\| " + fmt(num(t, "middle")) + " \\| " +
+               fmt(num(t, "upper"));
+      };
+      r << "| " << m.value("from", "") << " → " << m.value("to", "") << " | "
+        << thirds("mean_displacement_mm") << " | " << thirds("mean_angular_speed_rad_s") << " |\n";
+    }
+    r << "\n";
+  }
+  return r.str();
+}
+
 /// report.md: the shape statistics, the templates, the compression results, the pictures.
 std::string make_report(const fs::path& out, const std::string& project) {
   std::ostringstream r;
@@ -159,8 +249,7 @@ std::string make_report(const fs::path& out, const std::string& project) {
   json plots = json::array();
   if (fs::exists(cdir / "summary.json")) {
     const json s = read_json(cdir / "summary.json");
-    for (const char* k : {"sample", "bed", "moduli", "strain_at", "typical_points", "table4", "loading"})
-      if (s.contains(k)) r << "**" << k << "**\n\n```json\n" << s.at(k).dump(2) << "\n```\n\n";
+    r << compression_tables(s);
     if (s.contains("files") && s.at("files").contains("plots")) plots = s.at("files").at("plots");
     r << "Full summary: `compress/summary.json`; ParaView: `compress/particles.pvd`, "
          "`compress/contacts.pvd`, `compress/walls.pvd`.\n\n";

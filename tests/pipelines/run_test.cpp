@@ -65,6 +65,12 @@ TEST(GangueRun, TinyProjectReportSkipAndResumeSlow) {
   const std::string report = slurp(straight / "report.md");
   EXPECT_NE(report.find("Confined compression"), std::string::npos);
   EXPECT_NE(report.find("stress_strain.png"), std::string::npos) << "the curve plot is linked";
+  // Readable tables, not JSON dumps: shape statistics, templates, moduli, force chains.
+  for (const char* t : {"| size class | shape | count |", "| template |", "E_s MPa |",
+                        "| state | strain | stress MPa | chains | strong | weak |",
+                        "**Bed after deposition**", "porosity"})
+    EXPECT_NE(report.find(t), std::string::npos) << t << "\n" << report;
+  EXPECT_EQ(report.find("```json"), std::string::npos);
   const auto manifest = nlohmann::json::parse(slurp(straight / "manifest.json"));
   for (const char* s : {"shape", "clump", "compress"}) EXPECT_TRUE(manifest["stages"].contains(s));
   EXPECT_FALSE(manifest.contains("started") && !manifest["started"].empty());
