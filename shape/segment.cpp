@@ -23,6 +23,8 @@ void validate(const SegmentSettings& s) {
   if (s.opening_radius_px < 0) bad("opening_radius_px", s.opening_radius_px, "must be >= 0");
   if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
   if (s.support_rim_px < 0) bad("support_rim_px", s.support_rim_px, "must be >= 0");
+  if (s.background_margin_px < 0)
+    bad("background_margin_px", s.background_margin_px, "must be >= 0");
   if (!(s.split_neck_ratio > 0 && s.split_neck_ratio <= 1))
     bad("split_neck_ratio", s.split_neck_ratio, "must be in (0, 1]");
   if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
@@ -59,7 +61,38 @@ cv::Vec3f dominant_colour(const cv::Mat& lab) {
   return cv::Vec3f(static_cast<float>(m[0]), static_cast<float>(m[1]), static_cast<float>(m[2]));
 }
 
-cv::Mat colour_distance(const cv::Mat& lab, const cv::Mat& bg, double wl) {
+// Opponent axes of encoded RGB scaled to 0..100: lightness, red - green, red + green - 2 blue.
+// Orthonormal, so distances are those of RGB when lightness_weight = 1.
+cv::Mat opponent_rgb(const cv::Mat& bgr) {
+  cv::Mat rgb, opp;
+  bgr.convertTo(rgb, CV_32FC3, 100.0 / 255.0);
+  const float r3 = 1 / std::sqrt(3.f), r2 = 1 / std::sqrt(2.f), r6 = 1 / std::sqrt(6.f);
+  const cv::Matx33f m(r3, r3, r3,  // from B, G, R
+                      0, -r2, r2,  //
+                      -2 * r6, r6, r6);
+  cv::transform(rgb, opp, m);
+  return opp;
+}
+
+// kBackgroundHue on opponent_rgb(): the background's chroma c_b (channels 1, 2) against the
+// pixel's c_p along u = c_b / |c_b|: d = u . (c_b - c_p) = |c_b| - u . c_p, clipped at 0
+// (pixels more saturated in the background's hue than the background are background).
+cv::Mat hue_deficit(const cv::Mat& opp, const cv::Mat& bg) {
+  cv::Mat d(opp.size(), CV_32F);
+  for (int y = 0; y < opp.rows; ++y) {
+    const cv::Vec3f* p = opp.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* b = bg.ptr<cv::Vec3f>(y);
+    float* o = d.ptr<float>(y);
+    for (int x = 0; x < opp.cols; ++x) {
+      const float n = std::max(1e-6f, std::hypot(b[x][1], b[x][2]));
+      o[x] = std::max(0.f, n - (b[x][1] * p[x][1] + b[x][2] * p[x][2]) / n);
+    }
+  }
+  return d;
+}
+
+cv::Mat colour_distance(const cv::Mat& lab, const cv::Mat& bg, double wl, ColourSpace space) {
+  if (space == ColourSpace::kBackgroundHue) return hue_deficit(lab, bg);
   cv::Mat d(lab.size(), CV_32F);
   const float w = static_cast<float>(wl);
   for (int y = 0; y < lab.rows; ++y) {
@@ -157,6 +190,10 @@ double otsu_threshold(const cv::Mat& d, const cv::Mat& mask) {
   }
   return (best_i + 1) * hi / 255.0;
 }
+
+// Fraction of the clear background that must remain beyond background_margin_px for the
+// lighting fit to use only that (a crowded photo falls back to all clear background).
+constexpr double kMinOpenBackground = 0.05;
 
 void fill_holes(cv::Mat& mask) {
   cv::Mat padded;
@@ -318,30 +355,45 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
   const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
   cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
   if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
-  cv::Mat f32, lab;
-  if (s.colour_space == ColourSpace::kLab) {
-    bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
-    cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
-  } else {
-    // Encoded RGB as stored: a pixel mixing particle and background is a linear mix of the two
-    // colours here, so the distance grows linearly with the covered fraction across an edge.
-    bgr.convertTo(lab, CV_32FC3, 100.0 / 255.0);
-  }
+  // Encoded RGB as stored (opponent axes): a pixel mixing particle and background is a linear
+  // mix of the two colours here, so distances grow linearly with the covered fraction.
+  const cv::Mat opp = opponent_rgb(bgr);
+  cv::Mat f32, lab_cie;
+  bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(f32, lab_cie, cv::COLOR_BGR2Lab);
 
   Segmentation out;
-  const cv::Vec3f bg0 = dominant_colour(lab);
-  out.background_lab = {bg0[0], bg0[1], bg0[2]};
+  const cv::Vec3f bg_cie = dominant_colour(lab_cie);
+  out.background_lab = {bg_cie[0], bg_cie[1], bg_cie[2]};
+  const cv::Vec3f bg_opp = dominant_colour(opp);
+  ColourSpace space = s.colour_space;
+  if (space == ColourSpace::kAuto)
+    space = std::hypot(bg_opp[1], bg_opp[2]) >= kSaturatedBackground ? ColourSpace::kBackgroundHue
+                                                                     : ColourSpace::kLab;
+  out.colour_space = space;
+  const cv::Mat lab = space == ColourSpace::kLab ? lab_cie : opp;
+  const cv::Vec3f bg0 = space == ColourSpace::kLab ? bg_cie : bg_opp;
   cv::Mat bg(lab.size(), CV_32FC3, cv::Scalar(bg0[0], bg0[1], bg0[2]));
-  cv::Mat d = colour_distance(lab, bg, s.lightness_weight);
+  cv::Mat d = colour_distance(lab, bg, s.lightness_weight, space);
   double t = otsu_threshold(d, cv::Mat());
   if (s.flatten_lighting) {
     for (int iter = 0; iter < 2; ++iter) {
-      // Fit only to clear background: below half the threshold.
+      // Fit only to clear, open background: below half the threshold and away from anything
+      // above it. Next to a particle the background lies in its penumbra and contact shadow
+      // (on the red board, 3-6 px from a pebble: 15 % darker and less saturated than 25-40 px
+      // away); fitted there, the surface would sag where particles are dense and move every
+      // edge inwards.
       cv::Mat is_bg = d < 0.5 * t;
+      if (s.background_margin_px > 0) {
+        cv::Mat away;  // distance to the nearest pixel above the threshold [px]
+        cv::distanceTransform(d <= t, away, cv::DIST_L2, 3);
+        const cv::Mat open = is_bg & (away > s.background_margin_px);
+        if (cv::countNonZero(open) >= kMinOpenBackground * cv::countNonZero(is_bg)) is_bg = open;
+      }
       cv::Mat fitted = fit_background(lab, is_bg);
       if (fitted.empty()) break;
       bg = fitted;
-      d = colour_distance(lab, bg, s.lightness_weight);
+      d = colour_distance(lab, bg, s.lightness_weight, space);
       t = otsu_threshold(d, cv::Mat());
     }
   }

@@ -3,9 +3,11 @@
 /// coloured, possibly unevenly lit, possibly a board smaller than the photo) -> one sub-pixel
 /// outline per particle.
 ///
-/// Steps (all in pixels): (1) background colour = the dominant colour (mode of a coarse CIE
-/// L*a*b* histogram); (2) colour distance to it, with the background re-fitted as a quadratic
-/// surface in (x, y) to flatten uneven lighting; (3) Otsu (1979) or adaptive threshold of the
+/// Steps (all in pixels): (1) background colour = the dominant colour (mode of a coarse colour
+/// histogram); (2) colour distance to it (CIE L*a*b* on white, grey or black; on a coloured
+/// board the deficit of the board's own hue, see ColourSpace), with the background re-fitted
+/// as a quadratic surface in (x, y) to flatten uneven lighting, from open background only (not
+/// the penumbra next to particles); (3) Otsu (1979) or adaptive threshold of the
 /// distance; (4) the support = largest background region; if its convex hull is smaller than
 /// the photo (a board) only the hull, eroded by a rim, is kept; (5) opening, hole filling;
 /// (6) touching particles split by marker flooding of the distance transform (watershed,
@@ -31,18 +33,32 @@ enum class ThresholdMethod {
 
 /// Colour space of the distance to the background colour.
 enum class ColourSpace {
-  kRgb,  ///< encoded R, G, B scaled to 0..100: linear in the covered fraction at an edge
+  kRgb,  ///< encoded R, G, B scaled to 0..100 (opponent axes): linear in the covered fraction
   kLab,  ///< CIE L*a*b*: perceptual, but nonlinear across an edge
+  /// How much of the background's own hue a pixel lacks: its chroma (colour minus its grey
+  /// part, encoded RGB 0..100) projected on the background's chroma direction, subtracted
+  /// from the background's. For a coloured board (the red board's "redness"): linear across an
+  /// edge, blind to the particles' lightness and own tint, and a shadow on the board only
+  /// scales it by the shading.
+  kBackgroundHue,
+  /// kBackgroundHue when the dominant colour is saturated (chroma >= kSaturatedBackground),
+  /// else kLab (white, grey or black backgrounds, where lightness carries the contrast).
+  kAuto,
 };
+
+/// Chroma of the dominant colour (encoded RGB scaled to 0..100) from which kAuto treats the
+/// background as a coloured board [-].
+inline constexpr double kSaturatedBackground = 15.0;
 
 /// Settings of segment(); validate() checks them.
 struct SegmentSettings {
   ThresholdMethod threshold = ThresholdMethod::kOtsu;
-  ColourSpace colour_space = ColourSpace::kLab;
+  ColourSpace colour_space = ColourSpace::kAuto;
   int adaptive_block_px = 101;      ///< window of the adaptive threshold [px], odd, >= 3
   double adaptive_offset = -5.0;    ///< added to the local mean (colour-distance units)
-  double lightness_weight = 1.0;    ///< weight of L* against a*, b* in the distance [-], > 0
+  double lightness_weight = 1.0;    ///< weight of lightness against chroma (kLab, kRgb) [-], > 0
   bool flatten_lighting = true;     ///< fit the background as a quadratic surface
+  int background_margin_px = 30;    ///< the fit ignores pixels this close to a particle [px]
   int opening_radius_px = 2;        ///< morphological opening radius [px], >= 0
   double min_area_px = 150.0;       ///< specks below this area are removed [px^2]
   bool remove_border = true;        ///< remove particles touching the photo border / board rim
@@ -75,7 +91,8 @@ struct Segmentation {
   std::vector<DetectedParticle> particles;
   LabelImage labels;  ///< final mask: particle id per pixel, 0 elsewhere
   std::array<double, 3> background_lab{0, 0, 0};  ///< dominant colour, CIE L*a*b*
-  double threshold = 0;                           ///< on the colour distance [L*a*b* units]
+  ColourSpace colour_space = ColourSpace::kLab;   ///< the one used (kAuto resolved)
+  double threshold = 0;                           ///< on the colour distance [its units]
   bool board_found = false;                       ///< the support is a board smaller than the photo
   int n_removed_border = 0;                       ///< pieces dropped for touching the border or rim
   int n_removed_small = 0;                        ///< pieces dropped below min_area_px

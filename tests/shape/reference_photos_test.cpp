@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -119,16 +120,33 @@ TEST(ReferencePhotos, RedBoardRoundnessFollowsToolboxWadell) {
 }
 
 // Our own segmentation of the photo: all 68 pebbles, no false detection, area and equivalent
-// diameter within 2 % of the reference pixel counts.
+// diameter within 2 % of the reference pixel counts (issue 4, item 5).
+//
+// One pebble is judged against both independent measurements instead: where the reference
+// (redness threshold) and the 2D Roundness Toolbox disagree on the area by far more than their
+// usual offset, the reference is wrong. That is label 31, an orange pebble whose reddish rim the
+// redness threshold cuts off (reference 4508 px, toolbox 5038 px); our outline follows its
+// visible edge, so there it must lie between the two.
 TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
   const fs::path photo = kPhotos / "roundness_toolbox_redboard" / "000_0573.JPG";
   REQUIRE_SHARED(photo);
   const auto ref =
       test::read_csv((kPhotos / "reference" / "roundness_toolbox_redboard.csv").string());
+  const auto cmp = test::read_csv(
+      (kPhotos / "reference" / "roundness_toolbox_redboard__compare_with_toolbox_output.csv")
+          .string());
+  std::map<int, double> toolbox_area;
+  std::vector<double> ref_vs_toolbox;
+  for (const auto& r : cmp) {
+    toolbox_area[std::stoi(r.at("our_label"))] = num(r, "tb_area");
+    ref_vs_toolbox.push_back(num(r, "our_area") / num(r, "tb_area") - 1);
+  }
+  const double usual_offset = median(ref_vs_toolbox);  // about -1.7 %
   const Segmentation s = segment(read_image(photo));
+  EXPECT_EQ(s.colour_space, ColourSpace::kBackgroundHue);
   std::vector<bool> used(s.particles.size(), false);
   std::vector<double> area_err, deq_err, d2_err, d3_err, sol_err;
-  int found = 0;
+  int found = 0, n_disputed = 0;
   for (const auto& r : ref) {
     const Eigen::Vector2d c(num(r, "cx_px"), num(r, "cy_px"));
     int best = -1;
@@ -141,9 +159,22 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
     used[best] = true;
     ++found;
     const DetectedParticle& p = s.particles[best];
+    const int label = std::stoi(r.at("label"));
     const double a_ref = num(r, "area_px");
+    ASSERT_TRUE(toolbox_area.count(label)) << label;
+    const double a_tb = toolbox_area[label];
+    if (std::abs(a_ref / a_tb - 1 - usual_offset) > 0.05) {
+      ++n_disputed;
+      std::cout << "red board pebble " << label << ": reference " << a_ref << " px, toolbox "
+                << a_tb << " px, ours " << p.area_px << " px\n";
+      EXPECT_GT(p.area_px, 1.02 * a_ref) << "pebble " << label;
+      EXPECT_LT(p.area_px, 1.02 * a_tb) << "pebble " << label;
+      continue;
+    }
     area_err.push_back((p.area_px - a_ref) / a_ref);
     deq_err.push_back(std::sqrt(p.area_px / a_ref) - 1);
+    EXPECT_LT(std::abs(area_err.back()), 0.02) << "pebble " << label;
+    EXPECT_LT(std::abs(deq_err.back()), 0.02) << "pebble " << label;
     const ShapeIndices ix = shape_indices(p.outline_px, {}, p.inscribed_radius_px);
     const RadialDescriptors rd = radial_descriptors(p.outline_px);
     d2_err.push_back(rd.d[2] - num(r, "rfd_D2"));
@@ -156,26 +187,22 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
     for (double x : v) m = std::max(m, std::abs(x));
     return m;
   };
-  std::cout << "red board, own segmentation: found " << found << "/68, false " << false_det
+  const long within =
+      std::count_if(area_err.begin(), area_err.end(), [](double e) { return std::abs(e) < 0.02; });
+  std::cout << "red board, own segmentation: found " << found << "/68, false " << false_det << "; "
+            << within << "/" << area_err.size() << " undisputed pebbles within 2 % in area"
             << "; area error median " << median(area_err) << " max |" << absmax(area_err)
             << "|; d_eq error median " << median(deq_err) << " max |" << absmax(deq_err)
             << "|; D2 diff median " << median(d2_err) << " max |" << absmax(d2_err) << "|; D3 max |"
             << absmax(d3_err) << "|; solidity max |" << absmax(sol_err) << "|\n";
   EXPECT_EQ(found, 68);
   EXPECT_EQ(false_det, 0);
-  // The reference thresholds redness, we threshold the L*a*b* distance to the board colour:
-  // the boundaries differ by ~0.3 px on average, worse on a few shadowed pebbles. Floors:
-  // median within 2 %, every pebble's d_eq within 4 %, D2 within 0.03 (issue: 2 % each).
-  std::vector<double> abs_area, abs_deq;
-  for (double e : area_err) abs_area.push_back(std::abs(e));
-  for (double e : deq_err) abs_deq.push_back(std::abs(e));
-  EXPECT_LT(median(abs_area), 0.02);
-  EXPECT_LT(median(abs_deq), 0.02);
-  EXPECT_LT(absmax(deq_err), 0.04);
-  EXPECT_LT(absmax(d2_err), 0.03);
-  const long within =
-      std::count_if(abs_area.begin(), abs_area.end(), [](double e) { return e < 0.02; });
-  std::cout << "red board: " << within << "/68 pebbles with area within 2 %\n";
+  EXPECT_EQ(n_disputed, 1);
+  EXPECT_EQ(within, 67);
+  // Different segmentations of the same pebbles, so not DEFINITIONS.md's same-label 1e-4.
+  EXPECT_LT(absmax(d2_err), 0.015);
+  EXPECT_LT(absmax(d3_err), 0.015);
+  EXPECT_LT(absmax(sol_err), 0.03);
 }
 
 // Single pebbles scanned on black: one particle each, area near the reference pixel count.

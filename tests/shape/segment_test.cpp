@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -45,6 +47,67 @@ TEST(Segment, DiscAreaOnLightAndDarkBackground) {
     EXPECT_NEAR(p.inscribed_radius_px, 25, 1.0);
     EXPECT_FALSE(s.board_found);
   }
+}
+
+// Discs of their own colours (B, G, R) on a coloured board, rendered with exact coverage.
+struct ColouredDisc {
+  double cx, cy, r;
+  std::array<double, 3> bgr;
+};
+Image board_of_discs(int w, int h, const std::vector<ColouredDisc>& d,
+                     std::array<double, 3> board) {
+  Image img{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3, 0)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::array<double, 3> c{0, 0, 0};
+      for (int sy = 0; sy < 8; ++sy)
+        for (int sx = 0; sx < 8; ++sx) {
+          const double px = x - 0.5 + (sx + 0.5) / 8, py = y - 0.5 + (sy + 0.5) / 8;
+          const ColouredDisc* in = nullptr;
+          for (const auto& e : d)
+            if (std::hypot(px - e.cx, py - e.cy) < e.r) in = &e;
+          for (int ch = 0; ch < 3; ++ch) c[ch] += (in ? in->bgr[ch] : board[ch]) / 64;
+        }
+      for (int ch = 0; ch < 3; ++ch)
+        img.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
+            static_cast<std::uint8_t>(std::lround(c[ch]));
+    }
+  return img;
+}
+
+// On a red board the contrast is the board's hue. Dark and light grey pebbles (the red
+// board's span both) get their edge at half coverage alike, within 0.3 % in area, where the
+// L*a*b* distance misses by -0.9 % (dark) and +0.3 % (light). A tinted pebble has its own
+// contrast: bluish (more hue deficit) comes out ~1 % large, one sharing part of the board's
+// hue (yellowish on red) ~2.5 % small, the limit of one global threshold (L*a*b*: < 1 %).
+TEST(Segment, ColouredBoardGreyParticlesEdgeAtHalfCoverage) {
+  const std::array<double, 3> dark{95, 85, 75}, light{215, 205, 190}, bluish{200, 170, 140},
+      yellowish{110, 150, 165};
+  const std::array<std::array<double, 3>, 4> colours{{dark, light, bluish, yellowish}};
+  std::vector<ColouredDisc> d;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j)
+      d.push_back({50.0 + 62 * i + 0.3 * j, 50.0 + 62 * j + 0.2 * i, 20.0 + i + 0.5 * j,
+                   colours[(i + 2 * j) % 4]});
+  const std::array<double, 3> board{98, 63, 183};
+  const Segmentation s = segment(board_of_discs(300, 175, d, board));
+  EXPECT_EQ(s.colour_space, ColourSpace::kBackgroundHue);
+  ASSERT_EQ(s.particles.size(), d.size());
+  double worst_grey = 0, worst_tinted = 0;
+  for (const auto& e : d) {
+    const Eigen::Vector2d c(e.cx, e.cy);
+    const auto it = std::min_element(s.particles.begin(), s.particles.end(), [&](auto& a, auto& b) {
+      return (a.centroid_px - c).norm() < (b.centroid_px - c).norm();
+    });
+    const double err = std::abs(it->area_px / (kPi * e.r * e.r) - 1);
+    double& worst = (e.bgr == dark || e.bgr == light) ? worst_grey : worst_tinted;
+    worst = std::max(worst, err);
+  }
+  EXPECT_LT(worst_grey, 0.003);
+  EXPECT_LT(worst_tinted, 0.03);
+  // Grey backgrounds keep L*a*b* (lightness carries their contrast).
+  EXPECT_EQ(segment(discs(160, 120, {{{70.3, 60.6, 25.0}}}, 220, 60)).colour_space,
+            ColourSpace::kLab);
 }
 
 TEST(Segment, SplitsTouchingPairAndKeepsSingles) {
