@@ -195,11 +195,14 @@ double otsu_threshold(const cv::Mat& d, const cv::Mat& mask) {
 // lighting fit to use only that (a crowded photo falls back to all clear background).
 constexpr double kMinOpenBackground = 0.05;
 
-void fill_holes(cv::Mat& mask) {
+// Fills background not reachable from the photo's edge; background_connectivity 4 suits
+// 8-connected particles, 8 suits 4-connected ones (one-pixel diagonal gaps stay open).
+void fill_holes(cv::Mat& mask, int background_connectivity = 4) {
   cv::Mat padded;
   cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   cv::Mat flood = padded.clone();
-  cv::floodFill(flood, cv::Point(0, 0), 255);
+  cv::floodFill(flood, cv::Point(0, 0), 255, nullptr, cv::Scalar(), cv::Scalar(),
+                background_connectivity);
   cv::Mat holes = ~flood;
   padded |= holes;
   mask = padded(cv::Rect(1, 1, mask.cols, mask.rows)).clone();
@@ -346,6 +349,113 @@ Outline trace_piece(const cv::Mat& field, const cv::Mat& labels, int id, const c
   return o;
 }
 
+// Components of fg -> pieces (watershed split) -> pieces dropped at the border / support rim
+// or below min_area_px -> outlines traced at `level` in `field`; fills out.particles, labels
+// and the counters.
+void pieces_to_particles(const cv::Mat& fg, const cv::Mat& support, const cv::Mat& d, double t,
+                         const SegmentSettings& s, Segmentation& out, int connectivity = 8) {
+  // Components -> pieces (split), in one label image.
+  cv::Mat cc, stats, cents;
+  const int n_cc = cv::connectedComponentsWithStats(fg, cc, stats, cents, connectivity, CV_32S);
+  cv::Mat labels = cv::Mat::zeros(fg.size(), CV_32S);
+  int next = 0;
+  std::vector<bool> split_flag{false};
+  for (int i = 1; i < n_cc; ++i) {
+    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < s.min_area_px) {
+      ++out.n_removed_small;
+      continue;
+    }
+    const cv::Rect pbox =
+        (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
+    cv::Mat comp = (cc(pbox) == i);
+    cv::Mat pieces;
+    int k = 1;
+    if (s.split_touching) {
+      k = split_component(comp, s.split_neck_ratio, pieces);
+    } else {
+      pieces = cv::Mat::zeros(comp.size(), CV_32S);
+      pieces.setTo(1, comp);
+    }
+    cv::Mat dst = labels(pbox);
+    for (int y = 0; y < pieces.rows; ++y)
+      for (int x = 0; x < pieces.cols; ++x)
+        if (const int p = pieces.at<int>(y, x)) dst.at<int>(y, x) = next + p;
+    for (int p = 0; p < k; ++p) split_flag.push_back(k > 1);
+    out.n_split += k - 1;
+    next += k;
+  }
+
+  // Drop pieces touching the border/rim or too small; renumber the rest 1..n.
+  cv::Mat outside = ~support;
+  cv::dilate(outside, outside, cv::Mat());
+  outside.row(0).setTo(255);
+  outside.row(outside.rows - 1).setTo(255);
+  outside.col(0).setTo(255);
+  outside.col(outside.cols - 1).setTo(255);
+  std::vector<int> count(next + 1, 0);
+  std::vector<bool> at_border(next + 1, false);
+  std::vector<cv::Rect> boxes(next + 1);
+  std::vector<bool> has_box(next + 1, false);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (!l) continue;
+      ++count[l];
+      if (outside.at<std::uint8_t>(y, x)) at_border[l] = true;
+      if (!has_box[l]) {
+        boxes[l] = cv::Rect(x, y, 1, 1);
+        has_box[l] = true;
+      } else {
+        boxes[l] |= cv::Rect(x, y, 1, 1);
+      }
+    }
+  std::vector<int> new_id(next + 1, 0);
+  int n_keep = 0;
+  for (int l = 1; l <= next; ++l) {
+    if (s.remove_border && at_border[l]) {
+      ++out.n_removed_border;
+      continue;
+    }
+    if (count[l] < s.min_area_px) {
+      ++out.n_removed_small;
+      continue;
+    }
+    new_id[l] = ++n_keep;
+  }
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x)
+      if (int& l = labels.at<int>(y, x); l) l = new_id[l];
+
+  cv::Mat dist;
+  for (int l = 1; l <= next; ++l) {
+    const int id = new_id[l];
+    if (!id) continue;
+    DetectedParticle p;
+    p.id = id;
+    p.pixel_count = count[l];
+    p.was_split = split_flag[l];
+    Outline o = trace_piece(d, labels, id, boxes[l], t);
+    if (o.rows() < 3) continue;
+    o = smooth_gaussian(o, s.smoothing_sigma_px);
+    p.outline_px = o;
+    p.area_px = area(o);
+    p.centroid_px = centroid(o);
+    const cv::Rect r =
+        (boxes[l] + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
+    cv::Mat mine = (labels(r) == id);
+    cv::distanceTransform(mine, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    double mx = 0;
+    cv::minMaxLoc(dist, nullptr, &mx);
+    p.inscribed_radius_px = std::max(0.0, mx - 0.5);
+    out.particles.push_back(std::move(p));
+  }
+  out.labels.width = labels.cols;
+  out.labels.height = labels.rows;
+  out.labels.labels.assign(labels.ptr<int>(), labels.ptr<int>() + labels.total());
+}
+
 }  // namespace
 
 Segmentation segment(const Image& image, const SegmentSettings& s) {
@@ -446,106 +556,125 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
             cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
   fill_holes(fg);
 
-  // Components -> pieces (split), in one label image.
-  cv::Mat cc, stats, cents;
-  const int n_cc = cv::connectedComponentsWithStats(fg, cc, stats, cents, 8, CV_32S);
-  cv::Mat labels = cv::Mat::zeros(fg.size(), CV_32S);
-  int next = 0;
-  std::vector<bool> split_flag{false};
-  for (int i = 1; i < n_cc; ++i) {
-    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
-    if (stats.at<int>(i, cv::CC_STAT_AREA) < s.min_area_px) {
-      ++out.n_removed_small;
-      continue;
-    }
-    const cv::Rect pbox =
-        (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
-    cv::Mat comp = (cc(pbox) == i);
-    cv::Mat pieces;
-    int k = 1;
-    if (s.split_touching) {
-      k = split_component(comp, s.split_neck_ratio, pieces);
-    } else {
-      pieces = cv::Mat::zeros(comp.size(), CV_32S);
-      pieces.setTo(1, comp);
-    }
-    cv::Mat dst = labels(pbox);
-    for (int y = 0; y < pieces.rows; ++y)
-      for (int x = 0; x < pieces.cols; ++x)
-        if (const int p = pieces.at<int>(y, x)) dst.at<int>(y, x) = next + p;
-    for (int p = 0; p < k; ++p) split_flag.push_back(k > 1);
-    out.n_split += k - 1;
-    next += k;
-  }
+  pieces_to_particles(fg, support, d, t, s, out);
+  return out;
+}
 
-  // Drop pieces touching the border/rim or too small; renumber the rest 1..n.
-  cv::Mat outside = ~support;
-  cv::dilate(outside, outside, cv::Mat());
-  outside.row(0).setTo(255);
-  outside.row(outside.rows - 1).setTo(255);
-  outside.col(0).setTo(255);
-  outside.col(outside.cols - 1).setTo(255);
-  std::vector<int> count(next + 1, 0);
-  std::vector<bool> at_border(next + 1, false);
-  std::vector<cv::Rect> boxes(next + 1);
-  std::vector<bool> has_box(next + 1, false);
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) {
-      const int l = labels.at<int>(y, x);
-      if (!l) continue;
-      ++count[l];
-      if (outside.at<std::uint8_t>(y, x)) at_border[l] = true;
-      if (!has_box[l]) {
-        boxes[l] = cv::Rect(x, y, 1, 1);
-        has_box[l] = true;
-      } else {
-        boxes[l] |= cv::Rect(x, y, 1, 1);
+void validate(const PackedBedSettings& s) {
+  auto bad = [](const std::string& field, double v, const std::string& rule) {
+    throw std::invalid_argument("packed-bed setting " + field + " = " + std::to_string(v) + ": " +
+                                rule);
+  };
+  if (!(s.blur_sigma_px > 0)) bad("blur_sigma_px", s.blur_sigma_px, "must be > 0");
+  if (!(s.flat_gradient > 0)) bad("flat_gradient", s.flat_gradient, "must be > 0");
+  if (!(s.min_edge_contrast >= 0)) bad("min_edge_contrast", s.min_edge_contrast, "must be >= 0");
+  if (s.opening_radius_px < 0) bad("opening_radius_px", s.opening_radius_px, "must be >= 0");
+  if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
+  if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
+}
+
+Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
+  validate(s);
+  if (image.width <= 0 || image.height <= 0 || image.data.empty())
+    throw std::invalid_argument("segment_packed: empty image");
+  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
+  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
+  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat g8, grey;
+  cv::cvtColor(bgr, g8, cv::COLOR_BGR2GRAY);
+  g8.convertTo(grey, CV_32F);
+  cv::GaussianBlur(grey, grey, cv::Size(), s.blur_sigma_px);
+  cv::Mat gx, gy, grad;
+  cv::Sobel(grey, gx, CV_32F, 1, 0);
+  cv::Sobel(grey, gy, CV_32F, 0, 1);
+  cv::magnitude(gx, gy, grad);
+
+  // Markers: flat patches (gradient below flat_gradient x its Otsu threshold), eroded so that
+  // a marker stays clear of the edges; then watershed of the colour photo from them.
+  cv::Mat flat = grad < s.flat_gradient * otsu_threshold(grad, cv::Mat());
+  cv::erode(flat, flat, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  cv::Mat regions;
+  const int n = cv::connectedComponents(flat, regions, 8, CV_32S);
+  cv::watershed(bgr, regions);
+
+  // Per region: pixel count, interior gradient, gradient along its watershed line, box.
+  std::vector<double> count(n, 0), inner(n, 0), line_sum(n, 0), line_n(n, 0);
+  std::vector<cv::Rect> box(n);
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      const int l = regions.at<int>(y, x);
+      if (l > 0) {
+        box[l] = count[l]++ ? box[l] | cv::Rect(x, y, 1, 1) : cv::Rect(x, y, 1, 1);
+        inner[l] += grad.at<float>(y, x);
+        continue;
+      }
+      if (l != -1) continue;
+      std::array<int, 8> seen{};
+      int n_seen = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = regions.at<int>(y + dy, x + dx);
+          if (m > 0 && std::find(seen.begin(), seen.begin() + n_seen, m) == seen.begin() + n_seen)
+            seen[n_seen++] = m;
+        }
+      for (int k = 0; k < n_seen; ++k) {
+        line_sum[seen[k]] += grad.at<float>(y, x);
+        line_n[seen[k]] += 1;
       }
     }
-  std::vector<int> new_id(next + 1, 0);
-  int n_keep = 0;
-  for (int l = 1; l <= next; ++l) {
-    if (s.remove_border && at_border[l]) {
-      ++out.n_removed_border;
-      continue;
+  // A grain is bounded by a sharp outline and smooth inside; the patches of the sandy matrix
+  // between grains are bounded by the same texture they contain.
+  std::vector<bool> grain(n, false);
+  for (int l = 1; l < n; ++l)
+    grain[l] = count[l] > 0 && line_n[l] > 0 &&
+               line_sum[l] / line_n[l] >= s.min_edge_contrast * inner[l] / count[l];
+  cv::Mat fg = cv::Mat::zeros(regions.size(), CV_8U);
+  for (int y = 0; y < regions.rows; ++y)
+    for (int x = 0; x < regions.cols; ++x)
+      if (const int l = regions.at<int>(y, x); l > 0 && grain[l]) fg.at<std::uint8_t>(y, x) = 255;
+  // A watershed line pixel next to one grain only is that grain's edge pixel; one next to two
+  // grains, or next to another grain's edge pixel, stays background, and components are
+  // 4-connected, so neighbouring grains stay apart.
+  cv::Mat owner = cv::Mat::zeros(regions.size(), CV_32S);
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      if (regions.at<int>(y, x) != -1) continue;
+      int o = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = regions.at<int>(y + dy, x + dx);
+          if (m <= 0 || !grain[m] || m == o) continue;
+          o = o ? -1 : m;
+        }
+      owner.at<int>(y, x) = std::max(o, 0);
     }
-    if (count[l] < s.min_area_px) {
-      ++out.n_removed_small;
-      continue;
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      const int o = owner.at<int>(y, x);
+      if (!o) continue;
+      bool alone = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = owner.at<int>(y + dy, x + dx);
+          alone &= m == 0 || m == o;
+        }
+      if (alone) fg.at<std::uint8_t>(y, x) = 255;
     }
-    new_id[l] = ++n_keep;
-  }
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x)
-      if (int& l = labels.at<int>(y, x); l) l = new_id[l];
+  if (const int r = s.opening_radius_px; r > 0)
+    cv::morphologyEx(fg, fg, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  fill_holes(fg, 8);
 
-  cv::Mat dist;
-  for (int l = 1; l <= next; ++l) {
-    const int id = new_id[l];
-    if (!id) continue;
-    DetectedParticle p;
-    p.id = id;
-    p.pixel_count = count[l];
-    p.was_split = split_flag[l];
-    Outline o = trace_piece(d, labels, id, boxes[l], t);
-    if (o.rows() < 3) continue;
-    o = smooth_gaussian(o, s.smoothing_sigma_px);
-    p.outline_px = o;
-    p.area_px = area(o);
-    p.centroid_px = centroid(o);
-    const cv::Rect r =
-        (boxes[l] + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, fg.cols, fg.rows);
-    cv::Mat mine = (labels(r) == id);
-    cv::distanceTransform(mine, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    double mx = 0;
-    cv::minMaxLoc(dist, nullptr, &mx);
-    p.inscribed_radius_px = std::max(0.0, mx - 0.5);
-    out.particles.push_back(std::move(p));
-  }
-  out.labels.width = labels.cols;
-  out.labels.height = labels.rows;
-  out.labels.labels.assign(labels.ptr<int>(), labels.ptr<int>() + labels.total());
+  SegmentSettings ps;
+  ps.min_area_px = s.min_area_px;
+  ps.opening_radius_px = s.opening_radius_px;
+  ps.remove_border = s.remove_border;
+  ps.split_touching = false;  // the watershed has already split them
+  ps.smoothing_sigma_px = s.smoothing_sigma_px;
+  Segmentation out;
+  cv::Mat field;
+  fg.convertTo(field, CV_32F, 1.0 / 255.0);
+  pieces_to_particles(fg, cv::Mat(fg.size(), CV_8U, cv::Scalar(255)), field, 0.5, ps, out, 4);
   return out;
 }
 

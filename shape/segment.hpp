@@ -102,6 +102,31 @@ struct Segmentation {
 /// Segments a photograph. \throws std::invalid_argument for an empty image or bad settings.
 Segmentation segment(const Image& image, const SegmentSettings& settings = {});
 
+/// Settings of segment_packed(); validate() checks them.
+struct PackedBedSettings {
+  double blur_sigma_px = 1.0;       ///< Gaussian blur of the grey image before the gradient [px]
+  double flat_gradient = 0.7;       ///< markers: gradient < this x its Otsu threshold [-], > 0
+  double min_edge_contrast = 2.2;   ///< grain: outline gradient >= this x interior gradient [-]
+  int opening_radius_px = 2;        ///< morphological opening radius [px], >= 0
+  double min_area_px = 30.0;        ///< smaller regions are removed [px^2]
+  bool remove_border = true;        ///< remove grains touching the photo border
+  double smoothing_sigma_px = 0.7;  ///< Gaussian smoothing of the outline along its arc [px]
+};
+
+/// \throws std::invalid_argument naming the field and its value.
+void validate(const PackedBedSettings& s);
+
+/// Segments a photograph of a packed bed (grains touching each other and a sandy matrix, no
+/// plain background): watershed of the photo from flat-gradient markers (Beucher & Meyer
+/// 1993); a region is a grain when the gradient along its watershed line is at least
+/// min_edge_contrast times the mean gradient inside it (a grain is smooth within a sharp
+/// outline; matrix patches are as rough inside as along their edges). Outlines at the region
+/// edges (marching squares on the mask). Far below segment() on plain backgrounds: on the
+/// imagegrains gravel tiles 0.53 precision, 0.22 recall at IoU >= 0.5 (segment(): 0.12,
+/// 0.08). A grain of the matrix's own colour takes in matrix pixels along its edge.
+/// \throws std::invalid_argument for an empty image or bad settings.
+Segmentation segment_packed(const Image& image, const PackedBedSettings& settings = {});
+
 /// How particles_from_labels() traces outlines.
 enum class OutlineMethod {
   kPixelCentres,  ///< OpenCV's 8-connected contour through boundary pixel centres (as the

@@ -165,7 +165,7 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
     const double a_tb = toolbox_area[label];
     if (std::abs(a_ref / a_tb - 1 - usual_offset) > 0.05) {
       ++n_disputed;
-      std::cout << "red board pebble " << label << ": reference " << a_ref << " px, toolbox "
+      std::cout << std::setprecision(6) << "red board pebble " << label << ": reference " << a_ref << " px, toolbox "
                 << a_tb << " px, ours " << p.area_px << " px\n";
       EXPECT_GT(p.area_px, 1.02 * a_ref) << "pebble " << label;
       EXPECT_LT(p.area_px, 1.02 * a_tb) << "pebble " << label;
@@ -189,7 +189,7 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
   };
   const long within =
       std::count_if(area_err.begin(), area_err.end(), [](double e) { return std::abs(e) < 0.02; });
-  std::cout << "red board, own segmentation: found " << found << "/68, false " << false_det << "; "
+  std::cout << std::setprecision(3) << "red board, own segmentation: found " << found << "/68, false " << false_det << "; "
             << within << "/" << area_err.size() << " undisputed pebbles within 2 % in area"
             << "; area error median " << median(area_err) << " max |" << absmax(area_err)
             << "|; d_eq error median " << median(deq_err) << " max |" << absmax(deq_err)
@@ -226,31 +226,44 @@ TEST(ReferencePhotos, PebbleScansOneParticleEach) {
 }
 
 // Packed gravel tiles (not a plain background): detection precision / recall against the
-// hand-made instance masks at IoU >= 0.5. Reported; the floor only guards regressions.
+// hand-made instance masks at IoU >= 0.5, for the plain-background segment() (reported) and
+// segment_packed() (floors at what it reaches: far from the red board's quality).
 TEST(ReferencePhotos, GravelTilesPrecisionRecall) {
   const fs::path dir = kPhotos / "imagegrains_FH";
   REQUIRE_SHARED(dir);
-  int n_truth = 0, n_det = 0, n_match = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".jpg") continue;
-    const fs::path mask = dir / (e.path().stem().string() + "_mask.tif");
-    const LabelImage truth = read_label_image(mask);
-    SegmentSettings st;
-    st.min_area_px = 30;
-    const Segmentation s = segment(read_image(e.path()), st);
+  struct Count {
+    int truth = 0, det = 0, match = 0;
+  } plain, packed;
+  auto score = [](const LabelImage& truth, const Segmentation& s, Count& c) {
     const auto m = test::match_labels(truth, s.labels);
     std::set<int> used;
     for (const auto& x : m)
       if (x.iou >= 0.5 && !used.count(x.detection)) used.insert(x.detection);
-    n_truth += static_cast<int>(m.size());
-    n_det += static_cast<int>(s.particles.size());
-    n_match += static_cast<int>(used.size());
+    c.truth += static_cast<int>(m.size());
+    c.det += static_cast<int>(s.particles.size());
+    c.match += static_cast<int>(used.size());
+  };
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".jpg") continue;
+    const LabelImage truth = read_label_image(dir / (e.path().stem().string() + "_mask.tif"));
+    const Image photo = read_image(e.path());
+    SegmentSettings st;
+    st.min_area_px = 30;
+    score(truth, segment(photo, st), plain);
+    score(truth, segment_packed(photo), packed);
   }
-  const double recall = double(n_match) / n_truth, precision = n_det ? double(n_match) / n_det : 0;
-  std::cout << "gravel tiles: " << n_truth << " hand-labelled grains, " << n_det << " detections, "
-            << n_match << " matched (IoU >= 0.5): precision " << precision << ", recall " << recall
-            << "\n";
-  EXPECT_GT(n_truth, 0);
+  auto report = [](const char* what, const Count& c) {
+    const double p = c.det ? double(c.match) / c.det : 0, r = double(c.match) / c.truth;
+    std::cout << std::setprecision(3) << "gravel tiles, " << what << ": " << c.truth << " hand-labelled grains, " << c.det
+              << " detections, " << c.match << " matched (IoU >= 0.5): precision " << p
+              << ", recall " << r << "\n";
+    return std::pair{p, r};
+  };
+  report("segment (plain background)", plain);
+  const auto [precision, recall] = report("segment_packed", packed);
+  ASSERT_GT(packed.truth, 0);
+  EXPECT_GE(precision, 0.50);
+  EXPECT_GE(recall, 0.20);
 }
 
 }  // namespace

@@ -110,6 +110,41 @@ TEST(Segment, ColouredBoardGreyParticlesEdgeAtHalfCoverage) {
             ColourSpace::kLab);
 }
 
+// A packed bed: smooth grains of different greys touching each other in a rough matrix
+// (uniform noise). Watershed regions with sharp outlines are kept, matrix patches are not.
+// Grains of the matrix's own grey (100..180) take in matrix pixels along their edge (the
+// colour watershed floods by similarity): up to +30 % in area here.
+TEST(Segment, PackedBedFindsTouchingGrainsInARoughMatrix) {
+  const int w = 200, h = 200;
+  std::vector<std::array<double, 3>> grains;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) grains.push_back({50.0 + 48 * i, 50.0 + 48 * j + (i % 2) * 6, 24});
+  Image img{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3, 0)};
+  std::uint32_t rng = 12345;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      rng = rng * 1664525u + 1013904223u;
+      double v = 100 + 80.0 * (rng >> 24) / 255.0;  // matrix: 100..180, rough
+      for (std::size_t k = 0; k < grains.size(); ++k)
+        if (std::hypot(x - grains[k][0], y - grains[k][1]) < grains[k][2])
+          v = 60 + 20.0 * k;  // grains: smooth, each its own grey
+      for (int ch = 0; ch < 3; ++ch)
+        img.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] = static_cast<std::uint8_t>(v);
+    }
+  const Segmentation s = segment_packed(img);
+  int found = 0;
+  for (const auto& g : grains)
+    for (const auto& p : s.particles)
+      if ((p.centroid_px - Eigen::Vector2d(g[0], g[1])).norm() < 3 &&
+          p.area_px > 0.9 * kPi * g[2] * g[2] && p.area_px < 1.35 * kPi * g[2] * g[2])
+        ++found;
+  EXPECT_GE(found, 8);
+  EXPECT_LE(s.particles.size(), grains.size() + 2);
+  PackedBedSettings bad;
+  bad.min_edge_contrast = -1;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
 TEST(Segment, SplitsTouchingPairAndKeepsSingles) {
   // Two discs just touching (distance = r1 + r2) and one apart.
   const Segmentation s = segment(
