@@ -20,6 +20,7 @@
 #include "shape/library.hpp"
 #include "shape/measure.hpp"
 #include "shape/overlay.hpp"
+#include "shape/scale.hpp"
 #include "shape/segment.hpp"
 
 namespace pipelines {
@@ -33,6 +34,7 @@ struct ShapeArgs {
   std::string sieve_mm = "0,10,20,30,40";
   std::string thickness_csv;
   std::string threshold = "otsu";
+  std::string bed = "plain";
   CommonOptions common;
   bool quiet = false;
 };
@@ -104,28 +106,6 @@ void apply_overrides(const std::vector<std::string>& sets, shape::SegmentSetting
     it->second(v);
   }
   shape::validate(s);
-}
-
-// A sidecar "<photo>.scale" or "<stem>.scale" holding "mm_per_px = X" or just X.
-std::optional<double> read_scale_sidecar(const fs::path& photo) {
-  for (const fs::path& c : {fs::path(photo.string() + ".scale"),
-                            photo.parent_path() / (photo.stem().string() + ".scale")}) {
-    std::error_code ec;
-    if (!fs::is_regular_file(c, ec)) continue;
-    std::ifstream in(c);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto eq = text.find('=');
-    const std::string num = eq == std::string::npos ? text : text.substr(eq + 1);
-    try {
-      const double v = std::stod(num);
-      if (!(v > 0)) throw std::invalid_argument("");
-      return v;
-    } catch (const std::exception&) {
-      throw std::invalid_argument(c.string() + ": expected 'mm_per_px = <positive number>', got '" +
-                                  text.substr(0, 60) + "'");
-    }
-  }
-  return std::nullopt;
 }
 
 // thickness CSV: photo,id,thickness_mm (photo = file name or stem). Key "stem#id" -> mm.
@@ -228,6 +208,8 @@ void run_shape(const ShapeArgs& a) {
   else if (a.threshold != "otsu")
     throw std::invalid_argument("--threshold '" + a.threshold + "': expected otsu or adaptive");
   apply_overrides(a.common.set, seg);
+  if (a.bed != "plain" && a.bed != "packed")
+    throw std::invalid_argument("--bed '" + a.bed + "': expected plain or packed");
   const shape::SieveClasses sieve = shape::parse_sieve_mm(a.sieve_mm);
   if (a.mm_per_px < 0 || !std::isfinite(a.mm_per_px))
     throw std::invalid_argument("--mm-per-px " + std::to_string(a.mm_per_px) + ": must be > 0");
@@ -277,9 +259,10 @@ void run_shape(const ShapeArgs& a) {
     pr["photo"] = photo.string();
     try {
       const shape::Image img = shape::read_image(photo);
-      const shape::Segmentation s = shape::segment(img, seg);
+      const shape::Segmentation s =
+          a.bed == "packed" ? shape::segment_packed(img) : shape::segment(img, seg);
       double mmpx = a.mm_per_px;
-      if (!(mmpx > 0)) mmpx = read_scale_sidecar(photo).value_or(0.0);
+      if (!(mmpx > 0)) mmpx = shape::read_scale_sidecar(photo).value_or(0.0);
       if (!(mmpx > 0))
         problem(photo.string() + ": no scale (give --mm-per-px or a " + photo.stem().string() +
                 ".scale file with 'mm_per_px = X'); sizes in px only, size class 'unscaled'");
@@ -431,6 +414,10 @@ void register_shape_command(CLI::App& app) {
   cmd->add_option("--thickness", args->thickness_csv,
                   "CSV photo,id,thickness_mm (third dimension S)");
   cmd->add_option("--threshold", args->threshold, "otsu or adaptive")->capture_default_str();
+  cmd->add_option("--bed", args->bed,
+                  "plain (particles apart on a background) or packed (touching grains in a "
+                  "matrix, no background)")
+      ->capture_default_str();
   add_common_options(*cmd, args->common, "out/shape");
   cmd->add_flag("-q,--quiet", args->quiet, "no summary output");
   cmd->callback([args] { run_shape(*args); });

@@ -3,6 +3,7 @@ add_library(shape
   image.cpp
   contour.cpp
   segment.cpp
+  scale.cpp
   fourier_descriptors.cpp
   indices.cpp
   measure.cpp

@@ -674,7 +674,11 @@ Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
   Segmentation out;
   cv::Mat field;
   fg.convertTo(field, CV_32F, 1.0 / 255.0);
-  pieces_to_particles(fg, cv::Mat(fg.size(), CV_8U, cv::Scalar(255)), field, 0.5, ps, out, 4);
+  // The watershed marks the photo's outermost pixels as lines: a grain cut by the photo's
+  // edge ends one pixel inside it, so the support stops one pixel short.
+  cv::Mat support(fg.size(), CV_8U, cv::Scalar(0));
+  support(cv::Rect(1, 1, std::max(0, fg.cols - 2), std::max(0, fg.rows - 2))).setTo(255);
+  pieces_to_particles(fg, support, field, 0.5, ps, out, 4);
   return out;
 }
 

@@ -2,6 +2,7 @@ add_executable(test_shape
   image_test.cpp
   contour_test.cpp
   segment_test.cpp
+  scale_test.cpp
   fourier_descriptors_test.cpp
   indices_test.cpp
   measure_test.cpp

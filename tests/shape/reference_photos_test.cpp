@@ -165,8 +165,8 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
     const double a_tb = toolbox_area[label];
     if (std::abs(a_ref / a_tb - 1 - usual_offset) > 0.05) {
       ++n_disputed;
-      std::cout << std::setprecision(6) << "red board pebble " << label << ": reference " << a_ref << " px, toolbox "
-                << a_tb << " px, ours " << p.area_px << " px\n";
+      std::cout << std::setprecision(6) << "red board pebble " << label << ": reference " << a_ref
+                << " px, toolbox " << a_tb << " px, ours " << p.area_px << " px\n";
       EXPECT_GT(p.area_px, 1.02 * a_ref) << "pebble " << label;
       EXPECT_LT(p.area_px, 1.02 * a_tb) << "pebble " << label;
       continue;
@@ -189,8 +189,9 @@ TEST(ReferencePhotos, RedBoardSegmentationFindsAll68) {
   };
   const long within =
       std::count_if(area_err.begin(), area_err.end(), [](double e) { return std::abs(e) < 0.02; });
-  std::cout << std::setprecision(3) << "red board, own segmentation: found " << found << "/68, false " << false_det << "; "
-            << within << "/" << area_err.size() << " undisputed pebbles within 2 % in area"
+  std::cout << std::setprecision(3) << "red board, own segmentation: found " << found
+            << "/68, false " << false_det << "; " << within << "/" << area_err.size()
+            << " undisputed pebbles within 2 % in area"
             << "; area error median " << median(area_err) << " max |" << absmax(area_err)
             << "|; d_eq error median " << median(deq_err) << " max |" << absmax(deq_err)
             << "|; D2 diff median " << median(d2_err) << " max |" << absmax(d2_err) << "|; D3 max |"
@@ -250,13 +251,15 @@ TEST(ReferencePhotos, GravelTilesPrecisionRecall) {
     SegmentSettings st;
     st.min_area_px = 30;
     score(truth, segment(photo, st), plain);
-    score(truth, segment_packed(photo), packed);
+    PackedBedSettings pk;
+    pk.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
+    score(truth, segment_packed(photo, pk), packed);
   }
   auto report = [](const char* what, const Count& c) {
     const double p = c.det ? double(c.match) / c.det : 0, r = double(c.match) / c.truth;
-    std::cout << std::setprecision(3) << "gravel tiles, " << what << ": " << c.truth << " hand-labelled grains, " << c.det
-              << " detections, " << c.match << " matched (IoU >= 0.5): precision " << p
-              << ", recall " << r << "\n";
+    std::cout << std::setprecision(3) << "gravel tiles, " << what << ": " << c.truth
+              << " hand-labelled grains, " << c.det << " detections, " << c.match
+              << " matched (IoU >= 0.5): precision " << p << ", recall " << r << "\n";
     return std::pair{p, r};
   };
   report("segment (plain background)", plain);
