@@ -466,22 +466,31 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
   cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
   if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
   // Encoded RGB as stored (opponent axes): a pixel mixing particle and background is a linear
-  // mix of the two colours here, so distances grow linearly with the covered fraction.
-  const cv::Mat opp = opponent_rgb(bgr);
-  cv::Mat f32, lab_cie;
-  bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
-  cv::cvtColor(f32, lab_cie, cv::COLOR_BGR2Lab);
+  // mix of the two colours here, so distances grow linearly with the covered fraction. The
+  // choice of space needs only the dominant colours, taken on a subsample.
+  const double f = std::min(1.0, 256.0 / std::max(bgr.cols, bgr.rows));
+  cv::Mat sample, sample_f32, sample_lab;
+  cv::resize(bgr, sample, cv::Size(), f, f, cv::INTER_NEAREST);
+  sample.convertTo(sample_f32, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(sample_f32, sample_lab, cv::COLOR_BGR2Lab);
 
   Segmentation out;
-  const cv::Vec3f bg_cie = dominant_colour(lab_cie);
+  const cv::Vec3f bg_cie = dominant_colour(sample_lab);
   out.background_lab = {bg_cie[0], bg_cie[1], bg_cie[2]};
-  const cv::Vec3f bg_opp = dominant_colour(opp);
+  const cv::Vec3f bg_opp = dominant_colour(opponent_rgb(sample));
   ColourSpace space = s.colour_space;
   if (space == ColourSpace::kAuto)
     space = std::hypot(bg_opp[1], bg_opp[2]) >= kSaturatedBackground ? ColourSpace::kBackgroundHue
                                                                      : ColourSpace::kLab;
   out.colour_space = space;
-  const cv::Mat lab = space == ColourSpace::kLab ? lab_cie : opp;
+  cv::Mat lab;
+  if (space == ColourSpace::kLab) {
+    cv::Mat f32;
+    bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
+    cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
+  } else {
+    lab = opponent_rgb(bgr);
+  }
   const cv::Vec3f bg0 = space == ColourSpace::kLab ? bg_cie : bg_opp;
   cv::Mat bg(lab.size(), CV_32FC3, cv::Scalar(bg0[0], bg0[1], bg0[2]));
   cv::Mat d = colour_distance(lab, bg, s.lightness_weight, space);

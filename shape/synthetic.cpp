@@ -25,13 +25,23 @@ class Rng {
   double uniform() { return (next() >> 11) * (1.0 / 9007199254740992.0); }
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   int integer(int a, int b) { return a + static_cast<int>(uniform() * (b - a + 1)) % (b - a + 1); }
+  /// Box-Muller, both values of each pair used (the sensor noise of every pixel is drawn).
   double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+    const double r = std::sqrt(-2 * std::log(u1));
+    spare_ = r * std::sin(2 * kPi * u2);
+    has_spare_ = true;
+    return r * std::cos(2 * kPi * u2);
   }
 
  private:
   std::uint64_t s_;
+  double spare_ = 0;
+  bool has_spare_ = false;
 };
 
 Outline from_points(const std::vector<Eigen::Vector2d>& v) {
@@ -288,7 +298,7 @@ Image render(int w, int h, const std::vector<Outline>& outlines, const Look& loo
       for (int ch = 0; ch < 3; ++ch) {
         const double v = img.at<cv::Vec3f>(y, x)[ch] + s.noise_sigma * rng.normal();
         out.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
-            static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+            static_cast<std::uint8_t>(std::clamp(v + 0.5, 0.0, 255.0));  // rounded, as lround
       }
   return out;
 }
