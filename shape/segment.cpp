@@ -23,6 +23,8 @@ void validate(const SegmentSettings& s) {
   if (s.opening_radius_px < 0) bad("opening_radius_px", s.opening_radius_px, "must be >= 0");
   if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
   if (s.support_rim_px < 0) bad("support_rim_px", s.support_rim_px, "must be >= 0");
+  if (s.background_margin_px < 0)
+    bad("background_margin_px", s.background_margin_px, "must be >= 0");
   if (!(s.split_neck_ratio > 0 && s.split_neck_ratio <= 1))
     bad("split_neck_ratio", s.split_neck_ratio, "must be in (0, 1]");
   if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
@@ -59,7 +61,38 @@ cv::Vec3f dominant_colour(const cv::Mat& lab) {
   return cv::Vec3f(static_cast<float>(m[0]), static_cast<float>(m[1]), static_cast<float>(m[2]));
 }
 
-cv::Mat colour_distance(const cv::Mat& lab, const cv::Mat& bg, double wl) {
+// Opponent axes of encoded RGB scaled to 0..100: lightness, red - green, red + green - 2 blue.
+// Orthonormal, so distances are those of RGB when lightness_weight = 1.
+cv::Mat opponent_rgb(const cv::Mat& bgr) {
+  cv::Mat rgb, opp;
+  bgr.convertTo(rgb, CV_32FC3, 100.0 / 255.0);
+  const float r3 = 1 / std::sqrt(3.f), r2 = 1 / std::sqrt(2.f), r6 = 1 / std::sqrt(6.f);
+  const cv::Matx33f m(r3, r3, r3,  // from B, G, R
+                      0, -r2, r2,  //
+                      -2 * r6, r6, r6);
+  cv::transform(rgb, opp, m);
+  return opp;
+}
+
+// kBackgroundHue on opponent_rgb(): the background's chroma c_b (channels 1, 2) against the
+// pixel's c_p along u = c_b / |c_b|: d = u . (c_b - c_p) = |c_b| - u . c_p, clipped at 0
+// (pixels more saturated in the background's hue than the background are background).
+cv::Mat hue_deficit(const cv::Mat& opp, const cv::Mat& bg) {
+  cv::Mat d(opp.size(), CV_32F);
+  for (int y = 0; y < opp.rows; ++y) {
+    const cv::Vec3f* p = opp.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* b = bg.ptr<cv::Vec3f>(y);
+    float* o = d.ptr<float>(y);
+    for (int x = 0; x < opp.cols; ++x) {
+      const float n = std::max(1e-6f, std::hypot(b[x][1], b[x][2]));
+      o[x] = std::max(0.f, n - (b[x][1] * p[x][1] + b[x][2] * p[x][2]) / n);
+    }
+  }
+  return d;
+}
+
+cv::Mat colour_distance(const cv::Mat& lab, const cv::Mat& bg, double wl, ColourSpace space) {
+  if (space == ColourSpace::kBackgroundHue) return hue_deficit(lab, bg);
   cv::Mat d(lab.size(), CV_32F);
   const float w = static_cast<float>(wl);
   for (int y = 0; y < lab.rows; ++y) {
@@ -158,11 +191,18 @@ double otsu_threshold(const cv::Mat& d, const cv::Mat& mask) {
   return (best_i + 1) * hi / 255.0;
 }
 
-void fill_holes(cv::Mat& mask) {
+// Fraction of the clear background that must remain beyond background_margin_px for the
+// lighting fit to use only that (a crowded photo falls back to all clear background).
+constexpr double kMinOpenBackground = 0.05;
+
+// Fills background not reachable from the photo's edge; background_connectivity 4 suits
+// 8-connected particles, 8 suits 4-connected ones (one-pixel diagonal gaps stay open).
+void fill_holes(cv::Mat& mask, int background_connectivity = 4) {
   cv::Mat padded;
   cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   cv::Mat flood = padded.clone();
-  cv::floodFill(flood, cv::Point(0, 0), 255);
+  cv::floodFill(flood, cv::Point(0, 0), 255, nullptr, cv::Scalar(), cv::Scalar(),
+                background_connectivity);
   cv::Mat holes = ~flood;
   padded |= holes;
   mask = padded(cv::Rect(1, 1, mask.cols, mask.rows)).clone();
@@ -309,94 +349,14 @@ Outline trace_piece(const cv::Mat& field, const cv::Mat& labels, int id, const c
   return o;
 }
 
-}  // namespace
-
-Segmentation segment(const Image& image, const SegmentSettings& s) {
-  validate(s);
-  if (image.width <= 0 || image.height <= 0 || image.data.empty())
-    throw std::invalid_argument("segment: empty image");
-  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
-  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
-  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
-  cv::Mat f32, lab;
-  if (s.colour_space == ColourSpace::kLab) {
-    bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
-    cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
-  } else {
-    // Encoded RGB as stored: a pixel mixing particle and background is a linear mix of the two
-    // colours here, so the distance grows linearly with the covered fraction across an edge.
-    bgr.convertTo(lab, CV_32FC3, 100.0 / 255.0);
-  }
-
-  Segmentation out;
-  const cv::Vec3f bg0 = dominant_colour(lab);
-  out.background_lab = {bg0[0], bg0[1], bg0[2]};
-  cv::Mat bg(lab.size(), CV_32FC3, cv::Scalar(bg0[0], bg0[1], bg0[2]));
-  cv::Mat d = colour_distance(lab, bg, s.lightness_weight);
-  double t = otsu_threshold(d, cv::Mat());
-  if (s.flatten_lighting) {
-    for (int iter = 0; iter < 2; ++iter) {
-      // Fit only to clear background: below half the threshold.
-      cv::Mat is_bg = d < 0.5 * t;
-      cv::Mat fitted = fit_background(lab, is_bg);
-      if (fitted.empty()) break;
-      bg = fitted;
-      d = colour_distance(lab, bg, s.lightness_weight);
-      t = otsu_threshold(d, cv::Mat());
-    }
-  }
-  cv::Mat fg;
-  if (s.threshold == ThresholdMethod::kOtsu) {
-    fg = d > t;
-  } else {
-    cv::Mat d8;
-    d.convertTo(d8, CV_8U, 255.0 / std::max(1e-6, 3 * t));
-    cv::adaptiveThreshold(d8, fg, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
-                          s.adaptive_block_px, s.adaptive_offset * 255.0 / std::max(1e-6, 3 * t));
-    fg &= (d > 0.5 * t);
-  }
-  out.threshold = t;
-
-  // Support: the largest background region, or its convex hull if that is a board.
-  cv::Mat support(fg.size(), CV_8U, cv::Scalar(255));
-  {
-    cv::Mat bgmask = ~fg, cc, stats, cents;
-    const int n = cv::connectedComponentsWithStats(bgmask, cc, stats, cents, 8, CV_32S);
-    int best = 0, best_area = 0;
-    for (int i = 1; i < n; ++i)
-      if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
-        best_area = stats.at<int>(i, cv::CC_STAT_AREA);
-        best = i;
-      }
-    if (best) {
-      std::vector<std::vector<cv::Point>> contours;
-      cv::findContours(cc == best, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-      std::vector<cv::Point> pts, hull;
-      for (const auto& c : contours) pts.insert(pts.end(), c.begin(), c.end());
-      cv::convexHull(pts, hull);
-      if (cv::contourArea(hull) < 0.9 * fg.total()) {
-        support.setTo(0);
-        cv::fillConvexPoly(support, hull, cv::Scalar(255));
-        if (s.support_rim_px > 0)
-          cv::erode(
-              support, support,
-              cv::getStructuringElement(
-                  cv::MORPH_ELLIPSE, cv::Size(2 * s.support_rim_px + 1, 2 * s.support_rim_px + 1)));
-        out.board_found = true;
-      }
-    }
-  }
-  fg &= support;
-  if (s.opening_radius_px > 0)
-    cv::morphologyEx(
-        fg, fg, cv::MORPH_OPEN,
-        cv::getStructuringElement(
-            cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
-  fill_holes(fg);
-
+// Components of fg -> pieces (watershed split) -> pieces dropped at the border / support rim
+// or below min_area_px -> outlines traced at `level` in `field`; fills out.particles, labels
+// and the counters.
+void pieces_to_particles(const cv::Mat& fg, const cv::Mat& support, const cv::Mat& d, double t,
+                         const SegmentSettings& s, Segmentation& out, int connectivity = 8) {
   // Components -> pieces (split), in one label image.
   cv::Mat cc, stats, cents;
-  const int n_cc = cv::connectedComponentsWithStats(fg, cc, stats, cents, 8, CV_32S);
+  const int n_cc = cv::connectedComponentsWithStats(fg, cc, stats, cents, connectivity, CV_32S);
   cv::Mat labels = cv::Mat::zeros(fg.size(), CV_32S);
   int next = 0;
   std::vector<bool> split_flag{false};
@@ -494,6 +454,240 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
   out.labels.width = labels.cols;
   out.labels.height = labels.rows;
   out.labels.labels.assign(labels.ptr<int>(), labels.ptr<int>() + labels.total());
+}
+
+}  // namespace
+
+Segmentation segment(const Image& image, const SegmentSettings& s) {
+  validate(s);
+  if (image.width <= 0 || image.height <= 0 || image.data.empty())
+    throw std::invalid_argument("segment: empty image");
+  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
+  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
+  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
+  // Encoded RGB as stored (opponent axes): a pixel mixing particle and background is a linear
+  // mix of the two colours here, so distances grow linearly with the covered fraction. The
+  // choice of space needs only the dominant colours, taken on a subsample.
+  const double f = std::min(1.0, 256.0 / std::max(bgr.cols, bgr.rows));
+  cv::Mat sample, sample_f32, sample_lab;
+  cv::resize(bgr, sample, cv::Size(), f, f, cv::INTER_NEAREST);
+  sample.convertTo(sample_f32, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(sample_f32, sample_lab, cv::COLOR_BGR2Lab);
+
+  Segmentation out;
+  const cv::Vec3f bg_cie = dominant_colour(sample_lab);
+  out.background_lab = {bg_cie[0], bg_cie[1], bg_cie[2]};
+  const cv::Vec3f bg_opp = dominant_colour(opponent_rgb(sample));
+  ColourSpace space = s.colour_space;
+  if (space == ColourSpace::kAuto)
+    space = std::hypot(bg_opp[1], bg_opp[2]) >= kSaturatedBackground ? ColourSpace::kBackgroundHue
+                                                                     : ColourSpace::kLab;
+  out.colour_space = space;
+  cv::Mat lab;
+  if (space == ColourSpace::kLab) {
+    cv::Mat f32;
+    bgr.convertTo(f32, CV_32FC3, 1.0 / 255.0);
+    cv::cvtColor(f32, lab, cv::COLOR_BGR2Lab);
+  } else {
+    lab = opponent_rgb(bgr);
+  }
+  const cv::Vec3f bg0 = space == ColourSpace::kLab ? bg_cie : bg_opp;
+  cv::Mat bg(lab.size(), CV_32FC3, cv::Scalar(bg0[0], bg0[1], bg0[2]));
+  cv::Mat d = colour_distance(lab, bg, s.lightness_weight, space);
+  double t = otsu_threshold(d, cv::Mat());
+  if (s.flatten_lighting) {
+    for (int iter = 0; iter < 2; ++iter) {
+      // Fit only to clear, open background: below half the threshold and away from anything
+      // above it. Next to a particle the background lies in its penumbra and contact shadow
+      // (on the red board, 3-6 px from a pebble: 15 % darker and less saturated than 25-40 px
+      // away); fitted there, the surface would sag where particles are dense and move every
+      // edge inwards.
+      cv::Mat is_bg = d < 0.5 * t;
+      if (s.background_margin_px > 0) {
+        cv::Mat away;  // distance to the nearest pixel above the threshold [px]
+        cv::distanceTransform(d <= t, away, cv::DIST_L2, 3);
+        const cv::Mat open = is_bg & (away > s.background_margin_px);
+        if (cv::countNonZero(open) >= kMinOpenBackground * cv::countNonZero(is_bg)) is_bg = open;
+      }
+      cv::Mat fitted = fit_background(lab, is_bg);
+      if (fitted.empty()) break;
+      bg = fitted;
+      d = colour_distance(lab, bg, s.lightness_weight, space);
+      t = otsu_threshold(d, cv::Mat());
+    }
+  }
+  cv::Mat fg;
+  if (s.threshold == ThresholdMethod::kOtsu) {
+    fg = d > t;
+  } else {
+    cv::Mat d8;
+    d.convertTo(d8, CV_8U, 255.0 / std::max(1e-6, 3 * t));
+    cv::adaptiveThreshold(d8, fg, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
+                          s.adaptive_block_px, s.adaptive_offset * 255.0 / std::max(1e-6, 3 * t));
+    fg &= (d > 0.5 * t);
+  }
+  out.threshold = t;
+
+  // Support: the largest background region, or its convex hull if that is a board.
+  cv::Mat support(fg.size(), CV_8U, cv::Scalar(255));
+  {
+    cv::Mat bgmask = ~fg, cc, stats, cents;
+    const int n = cv::connectedComponentsWithStats(bgmask, cc, stats, cents, 8, CV_32S);
+    int best = 0, best_area = 0;
+    for (int i = 1; i < n; ++i)
+      if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
+        best_area = stats.at<int>(i, cv::CC_STAT_AREA);
+        best = i;
+      }
+    if (best) {
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(cc == best, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      std::vector<cv::Point> pts, hull;
+      for (const auto& c : contours) pts.insert(pts.end(), c.begin(), c.end());
+      cv::convexHull(pts, hull);
+      if (cv::contourArea(hull) < 0.9 * fg.total()) {
+        support.setTo(0);
+        cv::fillConvexPoly(support, hull, cv::Scalar(255));
+        if (s.support_rim_px > 0)
+          cv::erode(
+              support, support,
+              cv::getStructuringElement(
+                  cv::MORPH_ELLIPSE, cv::Size(2 * s.support_rim_px + 1, 2 * s.support_rim_px + 1)));
+        out.board_found = true;
+      }
+    }
+  }
+  fg &= support;
+  if (s.opening_radius_px > 0)
+    cv::morphologyEx(
+        fg, fg, cv::MORPH_OPEN,
+        cv::getStructuringElement(
+            cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
+  fill_holes(fg);
+
+  pieces_to_particles(fg, support, d, t, s, out);
+  return out;
+}
+
+void validate(const PackedBedSettings& s) {
+  auto bad = [](const std::string& field, double v, const std::string& rule) {
+    throw std::invalid_argument("packed-bed setting " + field + " = " + std::to_string(v) + ": " +
+                                rule);
+  };
+  if (!(s.blur_sigma_px > 0)) bad("blur_sigma_px", s.blur_sigma_px, "must be > 0");
+  if (!(s.flat_gradient > 0)) bad("flat_gradient", s.flat_gradient, "must be > 0");
+  if (!(s.min_edge_contrast >= 0)) bad("min_edge_contrast", s.min_edge_contrast, "must be >= 0");
+  if (s.opening_radius_px < 0) bad("opening_radius_px", s.opening_radius_px, "must be >= 0");
+  if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
+  if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
+}
+
+Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
+  validate(s);
+  if (image.width <= 0 || image.height <= 0 || image.data.empty())
+    throw std::invalid_argument("segment_packed: empty image");
+  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
+  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
+  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat g8, grey;
+  cv::cvtColor(bgr, g8, cv::COLOR_BGR2GRAY);
+  g8.convertTo(grey, CV_32F);
+  cv::GaussianBlur(grey, grey, cv::Size(), s.blur_sigma_px);
+  cv::Mat gx, gy, grad;
+  cv::Sobel(grey, gx, CV_32F, 1, 0);
+  cv::Sobel(grey, gy, CV_32F, 0, 1);
+  cv::magnitude(gx, gy, grad);
+
+  // Markers: flat patches (gradient below flat_gradient x its Otsu threshold), eroded so that
+  // a marker stays clear of the edges; then watershed of the colour photo from them.
+  cv::Mat flat = grad < s.flat_gradient * otsu_threshold(grad, cv::Mat());
+  cv::erode(flat, flat, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  cv::Mat regions;
+  const int n = cv::connectedComponents(flat, regions, 8, CV_32S);
+  cv::watershed(bgr, regions);
+
+  // Per region: pixel count, interior gradient, gradient along its watershed line, box.
+  std::vector<double> count(n, 0), inner(n, 0), line_sum(n, 0), line_n(n, 0);
+  std::vector<cv::Rect> box(n);
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      const int l = regions.at<int>(y, x);
+      if (l > 0) {
+        box[l] = count[l]++ ? box[l] | cv::Rect(x, y, 1, 1) : cv::Rect(x, y, 1, 1);
+        inner[l] += grad.at<float>(y, x);
+        continue;
+      }
+      if (l != -1) continue;
+      std::array<int, 8> seen{};
+      int n_seen = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = regions.at<int>(y + dy, x + dx);
+          if (m > 0 && std::find(seen.begin(), seen.begin() + n_seen, m) == seen.begin() + n_seen)
+            seen[n_seen++] = m;
+        }
+      for (int k = 0; k < n_seen; ++k) {
+        line_sum[seen[k]] += grad.at<float>(y, x);
+        line_n[seen[k]] += 1;
+      }
+    }
+  // A grain is bounded by a sharp outline and smooth inside; the patches of the sandy matrix
+  // between grains are bounded by the same texture they contain.
+  std::vector<bool> grain(n, false);
+  for (int l = 1; l < n; ++l)
+    grain[l] = count[l] > 0 && line_n[l] > 0 &&
+               line_sum[l] / line_n[l] >= s.min_edge_contrast * inner[l] / count[l];
+  cv::Mat fg = cv::Mat::zeros(regions.size(), CV_8U);
+  for (int y = 0; y < regions.rows; ++y)
+    for (int x = 0; x < regions.cols; ++x)
+      if (const int l = regions.at<int>(y, x); l > 0 && grain[l]) fg.at<std::uint8_t>(y, x) = 255;
+  // A watershed line pixel next to one grain only is that grain's edge pixel; one next to two
+  // grains, or next to another grain's edge pixel, stays background, and components are
+  // 4-connected, so neighbouring grains stay apart.
+  cv::Mat owner = cv::Mat::zeros(regions.size(), CV_32S);
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      if (regions.at<int>(y, x) != -1) continue;
+      int o = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = regions.at<int>(y + dy, x + dx);
+          if (m <= 0 || !grain[m] || m == o) continue;
+          o = o ? -1 : m;
+        }
+      owner.at<int>(y, x) = std::max(o, 0);
+    }
+  for (int y = 1; y + 1 < regions.rows; ++y)
+    for (int x = 1; x + 1 < regions.cols; ++x) {
+      const int o = owner.at<int>(y, x);
+      if (!o) continue;
+      bool alone = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int m = owner.at<int>(y + dy, x + dx);
+          alone &= m == 0 || m == o;
+        }
+      if (alone) fg.at<std::uint8_t>(y, x) = 255;
+    }
+  if (const int r = s.opening_radius_px; r > 0)
+    cv::morphologyEx(fg, fg, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  fill_holes(fg, 8);
+
+  SegmentSettings ps;
+  ps.min_area_px = s.min_area_px;
+  ps.opening_radius_px = s.opening_radius_px;
+  ps.remove_border = s.remove_border;
+  ps.split_touching = false;  // the watershed has already split them
+  ps.smoothing_sigma_px = s.smoothing_sigma_px;
+  Segmentation out;
+  cv::Mat field;
+  fg.convertTo(field, CV_32F, 1.0 / 255.0);
+  // The watershed marks the photo's outermost pixels as lines: a grain cut by the photo's
+  // edge ends one pixel inside it, so the support stops one pixel short.
+  cv::Mat support(fg.size(), CV_8U, cv::Scalar(0));
+  support(cv::Rect(1, 1, std::max(0, fg.cols - 2), std::max(0, fg.rows - 2))).setTo(255);
+  pieces_to_particles(fg, support, field, 0.5, ps, out, 4);
   return out;
 }
 
