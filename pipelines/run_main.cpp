@@ -26,6 +26,7 @@
 #include "pipelines/config.hpp"
 #include "pipelines/hash.hpp"
 #include "pipelines/output.hpp"
+#include "shape/scale.hpp"
 
 extern char** environ;
 
@@ -284,6 +285,15 @@ void run_project(const RunArgs& a) {
   const bool scaled = cfg.has("shape.mm_per_px");
   const double mm_per_px = cfg.number_or("shape.mm_per_px", Unit::kNone, 0.0);
   if (scaled && !(mm_per_px > 0)) cfg.fail("shape.mm_per_px", "must be > 0 mm per pixel");
+  const std::string marker = cfg.string_or("shape.marker", "");
+  if (!marker.empty()) {
+    if (scaled) cfg.fail("shape.marker", "give shape.marker or shape.mm_per_px, not both");
+    try {
+      shape::parse_scale_marker(marker);
+    } catch (const std::invalid_argument& e) {
+      cfg.fail("shape.marker", e.what());
+    }
+  }
   const long spheres = cfg.integer_or("clump.spheres", 12);
   if (spheres < 1 || spheres > 2000) cfg.fail("clump.spheres", "expected 1 to 2000 spheres");
   const fs::path compress_cfg = rel(cfg.string("compress.config"));
@@ -336,6 +346,7 @@ void run_project(const RunArgs& a) {
   for (const fs::path& p : photos) shape.args.push_back(p.string());
   shape.args.insert(shape.args.end(), {"--out", (out / "shape").string(), "--force"});
   if (scaled) shape.args.insert(shape.args.end(), {"--mm-per-px", std::to_string(mm_per_px)});
+  if (!marker.empty()) shape.args.insert(shape.args.end(), {"--marker", marker});
   {
     Hash h;
     for (const fs::path& p : photos) h.add_tree(p);

@@ -35,6 +35,7 @@ struct ShapeArgs {
   std::string thickness_csv;
   std::string threshold = "otsu";
   std::string bed = "plain";
+  std::string marker;  ///< "disc:D_MM" / "square:S_MM": a known-size object in every photo
   CommonOptions common;
   bool quiet = false;
 };
@@ -213,6 +214,18 @@ void run_shape(const ShapeArgs& a) {
   const shape::SieveClasses sieve = shape::parse_sieve_mm(a.sieve_mm);
   if (a.mm_per_px < 0 || !std::isfinite(a.mm_per_px))
     throw std::invalid_argument("--mm-per-px " + std::to_string(a.mm_per_px) + ": must be > 0");
+  std::optional<shape::ScaleMarker> marker;
+  if (!a.marker.empty()) {
+    if (a.mm_per_px > 0)
+      throw std::invalid_argument("--marker " + a.marker + " and --mm-per-px " +
+                                  std::to_string(a.mm_per_px) +
+                                  ": give one of them (the marker sets each photo's scale)");
+    try {
+      marker = shape::parse_scale_marker(a.marker);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--marker: ") + e.what());
+    }
+  }
   std::map<std::string, double> thickness;
   if (!a.thickness_csv.empty()) thickness = read_thickness_csv(a.thickness_csv);
 
@@ -259,9 +272,29 @@ void run_shape(const ShapeArgs& a) {
     pr["photo"] = photo.string();
     try {
       const shape::Image img = shape::read_image(photo);
-      const shape::Segmentation s =
+      shape::Segmentation s =
           a.bed == "packed" ? shape::segment_packed(img) : shape::segment(img, seg);
       double mmpx = a.mm_per_px;
+      std::vector<shape::OverlayItem> items;
+      if (marker) {
+        // The marker is not a particle: it sets the scale and leaves the particle list.
+        std::vector<shape::Outline> outlines;
+        for (const auto& p : s.particles) outlines.push_back(p.outline_px);
+        try {
+          const shape::MarkerMatch m = shape::find_scale_marker(outlines, *marker);
+          const shape::DetectedParticle& mp = s.particles[static_cast<std::size_t>(m.index)];
+          mmpx = m.mm_per_px;
+          pr["marker"] = {{"id", mp.id},
+                          {"likeness", m.score},
+                          {"next_best_likeness", m.runner_up},
+                          {"mm_per_px", m.mm_per_px}};
+          items.push_back({mp.outline_px, mp.id, "scale marker", 5});
+          s.particles.erase(s.particles.begin() + m.index);
+        } catch (const std::invalid_argument& e) {
+          problem(photo.string() + ": --marker " + a.marker + ": " + e.what() +
+                  "; the photo's scale falls back to its .scale file, if any");
+        }
+      }
       if (!(mmpx > 0)) mmpx = shape::read_scale_sidecar(photo).value_or(0.0);
       if (!(mmpx > 0))
         problem(photo.string() + ": no scale (give --mm-per-px or a " + photo.stem().string() +
@@ -288,7 +321,6 @@ void run_shape(const ShapeArgs& a) {
           pairing.clear();
         }
       }
-      std::vector<shape::OverlayItem> items;
       for (std::size_t k = 0; k < s.particles.size(); ++k) {
         const shape::DetectedParticle& p = s.particles[k];
         Row r;
@@ -410,6 +442,9 @@ void register_shape_command(CLI::App& app) {
       ->required();
   cmd->add_option("--mm-per-px", args->mm_per_px,
                   "scale for every photo [mm/px] (else a NAME.scale sidecar: mm_per_px = X)");
+  cmd->add_option("--marker", args->marker,
+                  "a known-size object in every photo sets its scale: disc:DIAMETER_MM or "
+                  "square:SIDE_MM (e.g. a 2-euro coin: disc:25.75); it is not counted as a particle");
   cmd->add_option("--sieve-mm", args->sieve_mm, "sieve class edges [mm]")->capture_default_str();
   cmd->add_option("--thickness", args->thickness_csv,
                   "CSV photo,id,thickness_mm (third dimension S)");

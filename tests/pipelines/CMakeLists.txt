@@ -10,6 +10,7 @@ add_executable(test_pipelines
   plots_test.cpp
   checkpoint_test.cpp
   run_test.cpp
+  shape_cli_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
