@@ -179,8 +179,10 @@ void write_particles_csv(std::ostream& o, const std::vector<Row>& rows,
     const shape::ShapeIndices mm = shape::to_metres(px, sc ? r.mm_per_px * 1e-3 : NAN);
     auto L = [&](double m) { return sc ? fmt(m * 1e3, 5) : std::string(); };
     std::string ctap;
-    for (shape::ShapeClass c : r.cls.cannot_tell_apart)
-      ctap += (ctap.empty() ? "" : "|") + shape::to_string(c);
+    for (shape::ShapeClass c : r.cls.cannot_tell_apart) {
+      if (!ctap.empty()) ctap += '|';
+      ctap += shape::to_string(c);  // appended, not "a" + b: GCC 12 -Wrestrict false alarm
+    }
     o << csv_quote(r.photo) << ',' << r.id << ',' << csv_quote(sieve.name(r.size_class)) << ','
       << (sc ? fmt(r.mm_per_px, 6) : "") << ',' << (sc ? fmt(mm.area * 1e6, 6) : "") << ','
       << L(mm.equivalent_diameter) << ',' << L(mm.length) << ',' << L(mm.width) << ','
