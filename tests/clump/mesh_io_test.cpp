@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "clump/mass_properties.hpp"
 #include "test_util.hpp"
@@ -52,6 +54,52 @@ TEST(MeshIo, OpenMeshFileIsRefusedNamingTheFile) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("open_box.stl"), std::string::npos) << e.what();
+  }
+}
+
+// Our PLY (ASCII, binary little- and big-endian) and OFF readers give the same solid as the
+// exporter's own round trip, from a file or from memory.
+TEST(MeshIo, PlyAndOffReadersKeepTheSolid) {
+  const TriMesh box = testing::box(1, 2, 3);
+  auto header = [&](const std::string& format) {
+    return "ply\nformat " + format + " 1.0\ncomment a box\nelement vertex " +
+           std::to_string(box.V.rows()) +
+           "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\n"
+           "element face " +
+           std::to_string(box.F.rows()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  };
+  auto raw = [](auto value, bool big) {
+    std::string b(reinterpret_cast<const char*>(&value), sizeof value);
+    if (big) std::reverse(b.begin(), b.end());
+    return b;
+  };
+  std::ostringstream ascii;
+  ascii << header("ascii");
+  std::string le = header("binary_little_endian"), be = header("binary_big_endian");
+  for (Eigen::Index i = 0; i < box.V.rows(); ++i) {
+    ascii << box.V(i, 0) << ' ' << box.V(i, 1) << ' ' << box.V(i, 2) << " 7\n";
+    for (int c = 0; c < 3; ++c) le += raw(box.V(i, c), false), be += raw(box.V(i, c), true);
+    le += char(7), be += char(7);
+  }
+  std::ostringstream off;
+  off << "OFF\n# a box\n" << box.V.rows() << ' ' << box.F.rows() << " 0\n";
+  for (Eigen::Index i = 0; i < box.V.rows(); ++i)
+    off << box.V(i, 0) << ' ' << box.V(i, 1) << ' ' << box.V(i, 2) << "\n";
+  for (Eigen::Index t = 0; t < box.F.rows(); ++t) {
+    ascii << "3 " << box.F(t, 0) << ' ' << box.F(t, 1) << ' ' << box.F(t, 2) << "\n";
+    off << "3 " << box.F(t, 0) << ' ' << box.F(t, 1) << ' ' << box.F(t, 2) << "\n";
+    le += char(3), be += char(3);
+    for (int c = 0; c < 3; ++c) le += raw(box.F(t, c), false), be += raw(box.F(t, c), true);
+  }
+  for (const auto& [name, bytes] : {std::pair<std::string, std::string>{"a.ply", ascii.str()},
+                                    {"le.ply", le},
+                                    {"be.ply", be},
+                                    {"box.off", off.str()}}) {
+    const TriMesh m = load_mesh(temp_file(name, bytes));
+    EXPECT_EQ(m.V.rows(), 8) << name;
+    EXPECT_NEAR(mesh_mass_properties(m).volume, 6.0, 1e-12) << name;
+    const TriMesh mem = read_mesh_from_memory(bytes, fs::path(name).extension().string(), name);
+    EXPECT_EQ(mem.F, read_mesh(temp_file(name, bytes)).F) << name;
   }
 }
 
