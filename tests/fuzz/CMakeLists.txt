@@ -9,3 +9,23 @@ target_link_libraries(fuzz_config PRIVATE gangue::dem gangue_warnings tomlpluspl
                       nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# Mesh readers (CGAL for PLY/OBJ/OFF, assimp for STL) and the checks/repair that follow them.
+add_executable(fuzz_mesh fuzz_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/clump/mesh.cpp
+  ${PROJECT_SOURCE_DIR}/clump/mesh_io.cpp)
+target_include_directories(fuzz_mesh PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_mesh PRIVATE gangue_warnings Eigen3::Eigen CGAL::CGAL assimp::assimp)
+target_compile_options(fuzz_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# Image decoding (OpenCV), then segmentation and label tracing of small images.
+add_executable(fuzz_image fuzz_image.cpp
+  ${PROJECT_SOURCE_DIR}/shape/image.cpp
+  ${PROJECT_SOURCE_DIR}/shape/segment.cpp
+  ${PROJECT_SOURCE_DIR}/shape/contour.cpp)
+target_include_directories(fuzz_image PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_image PRIVATE gangue_warnings Eigen3::Eigen opencv_core opencv_imgproc
+                      opencv_imgcodecs)
+target_compile_options(fuzz_image PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_image PRIVATE -fsanitize=fuzzer,address,undefined)
