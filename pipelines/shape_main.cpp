@@ -266,8 +266,22 @@ void run_shape(const ShapeArgs& a) {
     else
       plans.push_back(p);
 
-  prepare_output_dir(a.common.out, a.common.force);
-  fs::create_directories(a.common.out / "overlays");
+  if (plans.empty()) {
+    std::string why;
+    for (const std::string& p : problems) why += "; " + p;
+    throw std::invalid_argument("no photographs to process" + why +
+                                "; expected image files (png, jpg, tif, bmp) or folders of them");
+  }
+  // An occupied results folder is refused now, before any work; the folder itself is created
+  // only once a photo has been processed, so a run in which every photo fails leaves nothing.
+  if (fs::exists(a.common.out)) prepare_output_dir(a.common.out, a.common.force);
+  bool out_ready = false;
+  auto make_out = [&] {
+    if (out_ready) return;
+    prepare_output_dir(a.common.out, a.common.force);
+    fs::create_directories(a.common.out / "overlays");
+    out_ready = true;
+  };
 
   std::vector<Row> rows;
   nlohmann::json photo_report = nlohmann::json::array();
@@ -349,6 +363,7 @@ void run_shape(const ShapeArgs& a) {
       if (mmpx > 0) title << ", " << mmpx << " mm/px";
       const shape::Image ov = shape::draw_overlay(img, items, title.str());
       const std::vector<std::uint8_t> png = shape::encode_png(ov);
+      make_out();
       write_file_atomic(a.common.out / "overlays" / (photo.stem().string() + ".png"),
                         std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
       pr["status"] = "ok";
@@ -368,6 +383,12 @@ void run_shape(const ShapeArgs& a) {
     photo_report.push_back(pr);
   }
 
+  if (n_ok == 0) {
+    std::string why;
+    for (const std::string& p : problems) why += "; " + p;
+    throw std::runtime_error("no photo could be processed" + why + "; nothing written");
+  }
+  make_out();
   AtomicFile csv(a.common.out / "particles.csv");
   write_particles_csv(csv.stream(), rows, sieve);
   csv.commit();
@@ -413,7 +434,6 @@ void run_shape(const ShapeArgs& a) {
       std::cout << (k ? " : " : "") << fmt(lib.shape_ratio[k] * 10, 3);
     std::cout << "\n";
   }
-  if (n_ok == 0) throw std::runtime_error("no photo could be processed");
 }
 
 }  // namespace
