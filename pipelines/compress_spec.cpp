@@ -159,15 +159,31 @@ CompressSpec read_compress_spec(const Config& cfg) {
   s.drum.height = positive(cfg, "drum.height", Unit::kLength, 0.200);
   {
     // The longest particle (the largest sieve size times the most elongated class) must fit.
+    // A template file is scaled so that its intermediate extent is the sieve size, so its
+    // elongation is its longest over its intermediate bounding-box extent.
     double longest = 0;
-    for (int k = 0; k < kShapeClasses; ++k)
-      if (f.shape_ratio[k] > 0 && !f.shapes[k].file_template)
-        longest = std::max(longest, f.shapes[k].elongation * f.grading.d_max);
+    std::string longest_class;
+    for (int k = 0; k < kShapeClasses; ++k) {
+      if (!(f.shape_ratio[k] > 0)) continue;
+      double elongation = f.shapes[k].elongation;
+      if (f.shapes[k].file_template) {
+        const dem::Vec3 e = template_half_extents(*f.shapes[k].file_template);
+        double ext[3] = {e.x, e.y, e.z};
+        std::sort(ext, ext + 3);
+        elongation = ext[1] > 0 ? ext[2] / ext[1] : 1.0;
+      }
+      if (elongation * f.grading.d_max > longest) {
+        longest = elongation * f.grading.d_max;
+        longest_class = std::string(shape_name(ShapeClass(k))) +
+                        (f.shapes[k].file_template ? " (template file)" : "");
+      }
+    }
     if (longest >= s.drum.diameter)
-      cfg.fail("drum.diameter", "the drum is too small for the largest particle: L = " +
-                                    std::to_string(longest * 1e3) +
-                                    " mm (D = " + std::to_string(f.grading.d_max * 1e3) +
-                                    " mm x the largest elongation) must be below the diameter");
+      cfg.fail(
+          "drum.diameter",
+          "the drum is too small for the largest particle: L = " + std::to_string(longest * 1e3) +
+              " mm (D = " + std::to_string(f.grading.d_max * 1e3) + " mm x the elongation " +
+              "of the " + longest_class + " class) must be below the diameter");
   }
 
   // --- deposition and loading -----------------------------------------------------------
