@@ -84,6 +84,12 @@ std::string describe(const toml::node& n) {
     s << "(a table)";
   else if (n.is_array())
     s << *n.as_array();
+  else if (n.is_floating_point()) {
+    // Shortest text that reads back as the same double: 0.3, not toml++'s 0.29999999999999999.
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, n.as_floating_point()->get());
+    s << std::string_view(buf, static_cast<std::size_t>(r.ptr - buf));
+  }
   else
     n.visit([&](auto&& v) { s << v; });
   return s.str();

@@ -37,7 +37,14 @@ void run_grade(const GradeArgs& a) {
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  validate(g);  // before anything is written
+  try {
+    validate(g);  // before anything is written
+  } catch (const std::invalid_argument& e) {
+    const bool n_bad = !(g.n > 0 && g.n <= 1);
+    throw std::invalid_argument(
+        (n_bad ? "--n " + std::to_string(a.n) : "--sieves '" + a.sieves + "' --dmax " + a.d_max) +
+        ": " + e.what());
+  }
   prepare_output_dir(a.common.out, a.common.force);
   write_file_atomic(a.common.out / "grading.json", grading_json(g));
   std::cout << grading_table_text(g);
