@@ -8,9 +8,13 @@ add_executable(test_pipelines
   compression_test.cpp
   vtk_output_test.cpp
   plots_test.cpp
+  bad_input_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
-target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bad_input_test.cpp runs the gangue binary as a user would.
+add_dependencies(test_pipelines gangue)
+target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           GANGUE_BIN="$<TARGET_FILE:gangue>")
 # Whole-run tests (names ending in Slow) get the `slow` label and a longer timeout.
 gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow")
 gtest_discover_tests(test_pipelines DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow"
