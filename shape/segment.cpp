@@ -136,7 +136,9 @@ double otsu_threshold(const cv::Mat& d, const cv::Mat& mask) {
     const float* row = d.ptr<float>(y);
     for (int x = 0; x < d.cols; ++x)
       if (mask.empty() || mask.at<std::uint8_t>(y, x)) {
-        hist[std::min(255, static_cast<int>(row[x] / hi * 255.0))] += 1;
+        // Clamp before the cast: hi comes from a subsample, so an unsampled pixel may lie far
+        // above it (and a distance over 1e-6 x 2^31 would overflow int).
+        hist[static_cast<int>(std::min(255.0, row[x] / hi * 255.0))] += 1;
         total += 1;
       }
   }
