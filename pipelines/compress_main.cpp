@@ -72,7 +72,8 @@ std::uint64_t hash_of(const std::string& text) {
 /// Runs (fresh or resumed), writes the results and removes the checkpoint they supersede.
 /// An interruption exits with 128 + the signal number after the checkpoint is written.
 void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& out,
-             const RunIdentity& identity, const CompressCheckpoint* resume_from) {
+             const RunIdentity& identity, const CompressCheckpoint* resume_from,
+             bool fresh_dir = false) {
   const bool quiet = a.quiet;
   const ProgressFn progress = [quiet](const std::string& s) {
     if (!quiet) std::cerr << "gangue compress: " << s << "\n";
@@ -92,6 +93,18 @@ void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& ou
     throw CommandExit(std::string("compress: ") + e.what() +
                           "; continue with: gangue compress --resume " + out.string(),
                       128 + static_cast<int>(g_signal));
+  } catch (const dem::SimulationError& e) {
+    // Keep the last checkpoint (the state before the failure can be inspected or resumed
+    // with a build that fixes it) but say which configuration failed.
+    throw std::runtime_error(identity.config_file + ": the simulation failed: " + e.what());
+  } catch (const std::runtime_error& e) {
+    // Placement impossible or deposition never settled: the configuration cannot succeed
+    // as it is, so nothing of this run stays in the folder.
+    std::error_code ec;
+    fs::remove(out / kCheckpointName, ec);
+    if (!resume_from) fs::remove(out / "config.resolved.toml", ec);
+    if (fresh_dir) fs::remove(out, ec);  // only if empty
+    throw std::runtime_error(identity.config_file + ": " + e.what());
   }
   const CompressReport report =
       write_compress_results(spec, run, identity.config_file, out);
@@ -134,6 +147,7 @@ void run_compress(const CompressArgs& a) {
   // Read and check everything before anything is written.
   const Config cfg = Config::load(a.config, a.common.set);
   const CompressSpec spec = read_compress_spec(cfg);
+  const bool fresh_dir = !fs::exists(a.common.out);
   prepare_output_dir(a.common.out, a.common.force);
   const std::string resolved = cfg.resolved_toml();
   write_file_atomic(a.common.out / "config.resolved.toml", resolved);
@@ -144,7 +158,7 @@ void run_compress(const CompressArgs& a) {
   identity.overrides = a.common.set;
   identity.config_hash = hash_of(resolved);
   identity.seed = a.common.seed;
-  execute(a, spec, a.common.out, identity, nullptr);
+  execute(a, spec, a.common.out, identity, nullptr, fresh_dir);
 }
 
 }  // namespace

@@ -382,6 +382,12 @@ void run_project(const RunArgs& a) {
   }
   std::vector<double> ratio(5, 0.0);
   for (int k = 0; k < 5; ++k) ratio[k] = best.count(kShapeNames[k]) ? best[kShapeNames[k]].first : 0.0;
+  if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
+    throw std::runtime_error(library.string() +
+                             ": no shape class has both counted particles and a clump template "
+                             "in " + (out / "clump").string() +
+                             "; the compress stage needs at least one (see " +
+                             (out / "shape" / "report.json").string() + ": were particles found?)");
   std::string ratio_str = "[";
   for (int k = 0; k < 5; ++k) ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
   ratio_str += "]";

@@ -342,5 +342,12 @@ TEST_F(BadInput, TargetStressNeverReachedEndsClearlyAndKeepsTheResults) {
   EXPECT_GT(rows, 5) << "the curve up to the strain limit is kept";
 }
 
+// A deposition that cannot settle in the time allowed: the message names the config file and
+// the keys to change, and no half-made results folder is left behind.
+TEST_F(BadInput, DepositionThatNeverSettlesNamesTheConfigAndLeavesNoFolder) {
+  const Result r = compress({"deposition.max_time=\"0.03 s\"", "deposition.settle_speed=\"0.1 mm/s\""});
+  expect_refused(r, {"tiny.toml", "deposition.max_time", "settle_speed"}, out());
+}
+
 }  // namespace
 }  // namespace pipelines
