@@ -1,5 +1,8 @@
 #include "shape/image.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
@@ -25,6 +28,12 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& file) {
 
 cv::Mat decode(const std::filesystem::path& file, int flags) {
   const std::vector<std::uint8_t> bytes = read_bytes(file);
+  const auto [w, h] = declared_image_size(bytes);
+  if (w > 0 && h > 0 && (w > kMaxImagePixels / h))
+    throw std::invalid_argument(file.string() + ": the header declares " + std::to_string(w) +
+                                " x " + std::to_string(h) + " px, more than the " +
+                                std::to_string(kMaxImagePixels / 1000000) +
+                                " Mpx this reader accepts (corrupt header, or resize the photo)");
   cv::Mat m;
   try {
     m = cv::imdecode(bytes, flags);
@@ -37,7 +46,85 @@ cv::Mat decode(const std::filesystem::path& file, int flags) {
   return m;
 }
 
+std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) |
+         (std::uint32_t(b[at + 2]) << 8) | b[at + 3];
+}
+std::uint32_t le32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return (std::uint32_t(b[at + 3]) << 24) | (std::uint32_t(b[at + 2]) << 16) |
+         (std::uint32_t(b[at + 1]) << 8) | b[at];
+}
+
 }  // namespace
+
+std::pair<long long, long long> declared_image_size(const std::vector<std::uint8_t>& b) {
+  const std::size_t n = b.size();
+  // PNG: signature, then the IHDR chunk: width and height big-endian at bytes 16 and 20.
+  static const std::uint8_t png[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+  if (n >= 24 && std::equal(png, png + 8, b.begin())) return {be32(b, 16), be32(b, 20)};
+  // BMP: "BM", width and height (signed; negative height = top-down) at 18 and 22.
+  if (n >= 26 && b[0] == 'B' && b[1] == 'M') {
+    const auto w = static_cast<std::int32_t>(le32(b, 18));
+    const auto h = static_cast<std::int32_t>(le32(b, 22));
+    return {std::llabs(w), std::llabs(h)};
+  }
+  // JPEG: walk the markers to the first start-of-frame (SOF0..SOF15 except DHT/JPG/DAC).
+  if (n >= 4 && b[0] == 0xff && b[1] == 0xd8) {
+    std::size_t at = 2;
+    while (at + 9 <= n) {
+      if (b[at] != 0xff) return {0, 0};
+      const std::uint8_t m = b[at + 1];
+      if (m == 0xff) {  // fill byte
+        ++at;
+        continue;
+      }
+      const std::size_t len = (std::size_t(b[at + 2]) << 8) | b[at + 3];
+      if (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc)
+        return {(long long)(b[at + 7]) << 8 | b[at + 8], (long long)(b[at + 5]) << 8 | b[at + 6]};
+      if (len < 2) return {0, 0};
+      at += 2 + len;
+    }
+    return {0, 0};
+  }
+  // TIFF: byte order, 42, offset of the first IFD; tags 256 (width) and 257 (height).
+  if (n >= 8 && ((b[0] == 'I' && b[1] == 'I') || (b[0] == 'M' && b[1] == 'M'))) {
+    const bool le = b[0] == 'I';
+    auto u16 = [&](std::size_t at) -> std::uint32_t {
+      return le ? (std::uint32_t(b[at + 1]) << 8 | b[at]) : (std::uint32_t(b[at]) << 8 | b[at + 1]);
+    };
+    auto u32 = [&](std::size_t at) { return le ? le32(b, at) : be32(b, at); };
+    if (u16(2) != 42) return {0, 0};
+    const std::size_t ifd = u32(4);
+    if (ifd + 2 > n) return {0, 0};
+    const std::size_t count = u16(ifd);
+    long long w = 0, h = 0;
+    for (std::size_t k = 0; k < count && ifd + 2 + 12 * (k + 1) <= n; ++k) {
+      const std::size_t e = ifd + 2 + 12 * k;
+      const std::uint32_t tag = u16(e), type = u16(e + 2);
+      const long long v = type == 3 ? u16(e + 8) : (type == 4 ? u32(e + 8) : 0);
+      if (tag == 256) w = v;
+      if (tag == 257) h = v;
+    }
+    return {w, h};
+  }
+  // PNM: "P1".."P6", whitespace and comments, width, height (ASCII).
+  if (n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') {
+    std::size_t at = 2;
+    long long dims[2] = {0, 0};
+    for (long long& d : dims) {
+      while (at < n && (std::isspace(b[at]) || b[at] == '#')) {
+        if (b[at] == '#')
+          while (at < n && b[at] != '\n') ++at;
+        else
+          ++at;
+      }
+      if (at >= n || !std::isdigit(b[at])) return {0, 0};
+      while (at < n && std::isdigit(b[at]) && d < (1LL << 40)) d = d * 10 + (b[at++] - '0');
+    }
+    return {dims[0], dims[1]};
+  }
+  return {0, 0};
+}
 
 Image read_image(const std::filesystem::path& file) {
   cv::Mat m = decode(file, cv::IMREAD_COLOR);

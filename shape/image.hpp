@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 namespace shape {
@@ -24,9 +25,19 @@ struct LabelImage {
   std::vector<std::int32_t> labels;  ///< width * height values
 };
 
+/// Largest image the readers accept [px]: 2^28 (268 Mpx, 0.8 GB in colour). A header that
+/// declares more is refused before anything is allocated (OpenCV itself would allocate up to
+/// 2^30 px for a 20-byte file claiming so).
+inline constexpr long long kMaxImagePixels = 1LL << 28;
+
+/// Width and height a PNG, JPEG, BMP, TIFF or PNM (PBM/PGM/PPM) header declares, without
+/// decoding; {0, 0} when the format is not one of those or the header is cut short.
+std::pair<long long, long long> declared_image_size(const std::vector<std::uint8_t>& bytes);
+
 /// Reads a photograph as a 3-channel BGR image (an alpha channel is dropped, grey is expanded).
 /// \throws std::runtime_error naming the file when it cannot be opened or read;
-/// \throws std::invalid_argument naming the file when its content is not a decodable image.
+/// \throws std::invalid_argument naming the file when its content is not a decodable image
+/// or its header declares more than kMaxImagePixels.
 Image read_image(const std::filesystem::path& file);
 
 /// Reads an instance-label image (e.g. a 32-bit TIFF or 8/16-bit PNG of particle ids).
