@@ -458,15 +458,22 @@ void pieces_to_particles(const cv::Mat& fg, const cv::Mat& support, const cv::Ma
   out.labels.labels.assign(labels.ptr<int>(), labels.ptr<int>() + labels.total());
 }
 
+/// The image as a BGR cv::Mat (a view when it is already 3-channel, a copy from grey).
+/// \throws std::invalid_argument naming `who` for an empty image.
+cv::Mat bgr_of(const Image& image, const char* who) {
+  if (image.width <= 0 || image.height <= 0 || image.data.empty())
+    throw std::invalid_argument(std::string(who) + ": empty image");
+  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
+  cv::Mat m(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
+  if (image.channels == 1) cv::cvtColor(m.clone(), m, cv::COLOR_GRAY2BGR);
+  return m;
+}
+
 }  // namespace
 
 Segmentation segment(const Image& image, const SegmentSettings& s) {
   validate(s);
-  if (image.width <= 0 || image.height <= 0 || image.data.empty())
-    throw std::invalid_argument("segment: empty image");
-  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
-  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
-  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat bgr = bgr_of(image, "segment");
   // Encoded RGB as stored (opponent axes): a pixel mixing particle and background is a linear
   // mix of the two colours here, so distances grow linearly with the covered fraction. The
   // choice of space needs only the dominant colours, taken on a subsample.
@@ -586,11 +593,7 @@ void validate(const PackedBedSettings& s) {
 
 Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
   validate(s);
-  if (image.width <= 0 || image.height <= 0 || image.data.empty())
-    throw std::invalid_argument("segment_packed: empty image");
-  const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;
-  cv::Mat bgr(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()));
-  if (image.channels == 1) cv::cvtColor(bgr.clone(), bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat bgr = bgr_of(image, "segment_packed");
   cv::Mat g8, grey;
   cv::cvtColor(bgr, g8, cv::COLOR_BGR2GRAY);
   g8.convertTo(grey, CV_32F);
