@@ -24,7 +24,7 @@ constexpr int kBlock = 256;
 /// chunk never changes the results (each item writes only its own outputs).
 /// Below this many items a loop runs serially: a parallel region costs microseconds, more
 /// than the work of a few hundred bodies.
-constexpr long kParallelMin = 512;
+[[maybe_unused]] constexpr long kParallelMin = 512;  // unused without OpenMP
 
 std::string vec_str(const Vec3& v) {
   std::ostringstream s;
