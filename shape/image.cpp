@@ -61,7 +61,10 @@ std::pair<long long, long long> declared_image_size(const std::vector<std::uint8
   const std::size_t n = b.size();
   // PNG: signature, then the IHDR chunk: width and height big-endian at bytes 16 and 20.
   static const std::uint8_t png[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
-  if (n >= 24 && std::equal(png, png + 8, b.begin())) return {be32(b, 16), be32(b, 20)};
+  if (n >= 24 && std::equal(png, png + 8, b.begin())) {
+    if (!(b[12] == 'I' && b[13] == 'H' && b[14] == 'D' && b[15] == 'R')) return {0, 0};
+    return {be32(b, 16), be32(b, 20)};
+  }
   // BMP: "BM", width and height (signed; negative height = top-down) at 18 and 22.
   if (n >= 26 && b[0] == 'B' && b[1] == 'M') {
     const auto w = static_cast<std::int32_t>(le32(b, 18));

@@ -78,6 +78,10 @@ TEST(Image, DeclaredSizeOfEachHeaderFormat) {
   const std::string pgm = "P5\n# a comment\n30000 29000\n255\n";
   EXPECT_EQ(declared_image_size(std::vector<std::uint8_t>(pgm.begin(), pgm.end())),
             std::make_pair(30000LL, 29000LL));
+  // A PNG signature followed by anything but an IHDR chunk declares nothing.
+  const std::string junk = "\x89PNG\r\n\x1a\n but then nothing an image holds";
+  EXPECT_EQ(declared_image_size(std::vector<std::uint8_t>(junk.begin(), junk.end())),
+            std::make_pair(0LL, 0LL));
   const std::string text = "photo,id\n1,2\n";
   EXPECT_EQ(declared_image_size(std::vector<std::uint8_t>(text.begin(), text.end())),
             std::make_pair(0LL, 0LL));
