@@ -3,6 +3,10 @@ add_library(dem
   material.cpp
   walls.cpp
   inertia.cpp
+  cell_list.cpp
+  neighbour_list.cpp
+  contact_forces.cpp
+  integrate.cpp
   system.cpp
 )
 add_library(gangue::dem ALIAS dem)

@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "dem/contact.hpp"
 #include "dem/material.hpp"
 #include "dem/vec3.hpp"
 
@@ -46,29 +47,6 @@ inline double hertz_max_overlap(double m_star, double r_star, double e_star, dou
 inline double hertz_static_overlap(double force, double r_star, double e_star) {
   return std::pow(force / ((4.0 / 3.0) * e_star * std::sqrt(r_star)), 2.0 / 3.0);
 }
-
-/// Rayleigh time of a sphere [s]: pi R sqrt(rho / G) / (0.1631 nu + 0.8766)  (EDEM, LIGGGHTS).
-inline double rayleigh_time(double radius, double density, double shear_modulus,
-                            double poisson_ratio) {
-  return 3.141592653589793 * radius * std::sqrt(density / shear_modulus) /
-         (0.1631 * poisson_ratio + 0.8766);
-}
-
-/// Geometry and relative motion of one contact, all in the world frame.
-struct ContactKinematics {
-  Vec3 normal;        ///< unit normal, from partner j towards body i [-]
-  double overlap;     ///< delta_n > 0 [m]
-  Vec3 v_rel;         ///< velocity of i's contact point minus j's [m/s]
-  double r_star;      ///< effective radius R* [m] (sphere radius against a wall)
-  double m_star;      ///< effective mass m* [kg] (body mass against a wall)
-};
-
-/// Force on body i [N] and the normal force magnitude used for friction limits.
-struct ContactForce {
-  Vec3 force;           ///< total contact force on i [N]
-  double normal_force;  ///< F_n (elastic + damping) [N], positive when repulsive
-  bool sliding;         ///< Coulomb cap acted this step
-};
 
 /// Hertz-Mindlin (no-slip) with EDEM damping; updates the tangential spring in place.
 /// F_n = 4/3 E* sqrt(R*) delta^(3/2) - 2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* sqrt(R* delta)
@@ -112,16 +90,6 @@ inline ContactForce hertz_mindlin(const ContactKinematics& k, const PairParams& 
     spring = (s_t > 0.0) ? (-1.0 / s_t) * f_t : Vec3{};
   }
   return {f_n * n + f_t, f_n, sliding};
-}
-
-/// Constant directional torque rolling friction on body i [N m]  (EDEM standard rolling
-/// friction; source study eq. 6): tau_i = -mu_r F_n R_i omega_i / |omega_i|, with R_i the
-/// distance from the contact point to i's centre of mass and omega_i i's own angular velocity.
-/// Zero when omega_i = 0 or F_n <= 0.
-inline Vec3 rolling_torque_cdt(double mu_r, double normal_force, double lever, const Vec3& omega) {
-  const double w2 = norm2(omega);
-  if (w2 <= 0.0 || normal_force <= 0.0 || mu_r <= 0.0) return {};
-  return (-mu_r * normal_force * lever / std::sqrt(w2)) * omega;
 }
 
 }  // namespace dem

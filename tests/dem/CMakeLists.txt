@@ -5,6 +5,12 @@ add_executable(test_dem
   system_test.cpp
   clump_test.cpp
   checkpoint_test.cpp
+  cell_list_test.cpp
+  neighbour_list_test.cpp
+  contact_model_test.cpp
+  contact_forces_test.cpp
+  integrate_test.cpp
+  step_allocation_test.cpp
 )
 target_link_libraries(test_dem PRIVATE gangue::dem gangue_warnings GTest::gtest_main)
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60)

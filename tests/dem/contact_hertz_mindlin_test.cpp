@@ -1,4 +1,6 @@
 #include "dem/contact_hertz_mindlin.hpp"
+#include "dem/rolling_friction.hpp"
+#include "dem/time_step.hpp"
 
 #include <gtest/gtest.h>
 

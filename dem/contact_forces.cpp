@@ -1,0 +1,371 @@
+#include "dem/contact_forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/parallel.hpp"
+#include "dem/rolling_friction.hpp"
+
+namespace dem {
+namespace {
+
+/// Bodies per reduction block: wall forces are summed per block, then over blocks in order,
+/// so the sum does not depend on how blocks are shared among threads.
+constexpr int kBlock = 256;
+
+/// Everything the pair kernel reads and writes, as raw pointers marked non-aliasing, so the
+/// compiler keeps them in registers across the stores of the loop instead of reloading
+/// every vector's data pointer.
+struct PairKernelData {
+  const int32_t* __restrict start;
+  const int32_t* __restrict pj;
+  uint8_t* __restrict active;
+  Vec3* __restrict spring;
+  const int32_t* __restrict slot;
+  Vec3* __restrict jside_force;
+  Vec3* __restrict jside_torque;
+  Vec3* __restrict row_force;
+  Vec3* __restrict row_torque;
+  const Vec3* __restrict x;
+  const double* __restrict rad;
+  const int32_t* __restrict body;
+  const int32_t* __restrict mat;
+  const Vec3* __restrict com;
+  const Vec3* __restrict vel;
+  const Vec3* __restrict omega;
+  const double* __restrict mass;
+  const uint8_t* __restrict single;
+};
+
+template <class Model>
+void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
+                 bool liggghts_rolling) {
+  const int32_t* __restrict start = d.start;
+  const int32_t* __restrict pj = d.pj;
+  uint8_t* __restrict active = d.active;
+  Vec3* __restrict spring = d.spring;
+  const int32_t* __restrict slot = d.slot;
+  Vec3* __restrict jside_force = d.jside_force;
+  Vec3* __restrict jside_torque = d.jside_torque;
+  Vec3* __restrict row_force = d.row_force;
+  Vec3* __restrict row_torque = d.row_torque;
+  const Vec3* __restrict x = d.x;
+  const double* __restrict rad = d.rad;
+  const int32_t* __restrict body = d.body;
+  const int32_t* __restrict mat = d.mat;
+  const Vec3* __restrict com = d.com;
+  const Vec3* __restrict vel = d.vel;
+  const Vec3* __restrict omega = d.omega;
+  const double* __restrict mass = d.mass;
+  const uint8_t* __restrict single = d.single;
+  // Rows of the half list: each row's pairs are written only by the thread that owns i.
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (int i = 0; i < n; ++i) {
+    const int k_end = start[i + 1];
+    Vec3 row_f{}, row_t{};
+    const Vec3 xi = x[i];
+    const double ri = rad[i];
+    const int bi = body[i];
+    const int mat_i = mat[i];
+    for (int k = start[i]; k < k_end; ++k) {
+      const int j = pj[k];
+      const Vec3 dij = xi - x[j];
+      const double rj = rad[j];
+      const double sum = ri + rj;
+      const double dist2 = norm2(dij);
+      if (dist2 >= sum * sum) {
+        // Most list entries are near misses inside the skin: touch their data only when
+        // the contact just ended.
+        if (active[k]) {
+          active[k] = 0;
+          spring[k] = {};
+          jside_force[slot[k]] = {};
+          jside_torque[slot[k]] = {};
+        }
+        continue;
+      }
+      active[k] = 1;
+      const double dist = std::sqrt(dist2);
+      const Vec3 nrm = (1.0 / dist) * dij;
+      const double overlap = sum - dist;
+      const int bj = body[j];
+      const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
+      const Vec3 wi = omega[bi], wj = omega[bj];
+      const double mi = mass[bi], mj = mass[bj];
+      const PairParams& p = materials.pair(mat_i, mat[j]);
+      Vec3 v_rel, lever_i, lever_j;
+      const bool spheres = single[i] & single[j];
+      if (spheres) {
+        // Both bodies are plain spheres: levers lie along the normal, lever_i = -arm_i n and
+        // lever_j = arm_j n, so w x lever needs one cross product for both.
+        v_rel = (vel[bi] - vel[bj]) - cross(arm_i * wi + arm_j * wj, nrm);
+      } else {
+        const Vec3 c = x[j] + arm_j * nrm;  // middle of the overlap
+        lever_i = c - com[bi];
+        lever_j = c - com[bj];
+        v_rel = (vel[bi] + cross(wi, lever_i)) - (vel[bj] + cross(wj, lever_j));
+      }
+      const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum, mi * mj / (mi + mj)};
+      const ContactForce f = Model::force(kin, p, dt, spring[k]);
+      Vec3 ti, tj;
+      if (spheres) {
+        // lever_i x F = -arm_i n x F; lever_j x -F = -arm_j n x F
+        const Vec3 nf = cross(nrm, f.force);
+        ti = -arm_i * nf;
+        tj = -arm_j * nf;
+      } else {
+        ti = cross(lever_i, f.force);
+        tj = cross(lever_j, -f.force);
+      }
+      if (p.mu_r > 0.0) {
+        if (liggghts_rolling) {
+          const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
+          ti += roll;
+          tj -= roll;
+        } else {
+          const double li = spheres ? arm_i : norm(lever_i), lj = spheres ? arm_j : norm(lever_j);
+          ti += rolling_torque_cdt(p.mu_r, f.normal_force, li, wi);
+          tj += rolling_torque_cdt(p.mu_r, f.normal_force, lj, wj);
+        }
+      }
+      row_f += f.force;
+      row_t += ti;
+      // The j side goes to the slot its body reads in order; zero when not in contact.
+      jside_force[slot[k]] = -f.force;
+      jside_torque[slot[k]] = tj;
+    }
+    row_force[i] = row_f;
+    row_torque[i] = row_t;
+  }
+}
+
+/// Everything the gather reads and writes besides the walls and materials.
+struct GatherData {
+  const Vec3* row_force;
+  const Vec3* row_torque;
+  const int32_t* body_ref_start;
+  const Vec3* jside_force;
+  const Vec3* jside_torque;
+  const int32_t* wall_start;
+  const int32_t* wall_id;
+  Vec3* wall_spring;
+  Vec3* wall_contact_force;
+  Vec3* block_wall;
+};
+
+template <class Model>
+void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays& bodies,
+                   const std::vector<Wall>& walls, const MaterialTable& materials,
+                   const ContactSetup& setup, int n_blocks) {
+  const int nb = bodies.size();
+  const int nw = static_cast<int>(walls.size());
+  const double dt = setup.dt;
+  const Vec3 g = setup.gravity;
+  const bool liggghts_rolling = setup.rolling == RollingModel::kLiggghtsCdt;
+  std::fill(d.block_wall, d.block_wall + static_cast<std::size_t>(n_blocks) * nw, Vec3{});
+#pragma omp parallel for schedule(dynamic, 256) if (nb >= kParallelMin)
+  for (int blk = 0; blk < n_blocks; ++blk) {
+    const int b_end = std::min(nb, (blk + 1) * kBlock);
+    for (int b = blk * kBlock; b < b_end; ++b) {
+      const int first = bodies.first_sphere[b], last = first + bodies.n_spheres[b];
+      Vec3 f = bodies.mass[b] * g;
+      Vec3 t{};
+      for (int s = first; s < last; ++s) {
+        f += d.row_force[s];
+        t += d.row_torque[s];
+      }
+      for (int r = d.body_ref_start[b]; r < d.body_ref_start[b + 1]; ++r) {
+        f += d.jside_force[r];
+        t += d.jside_torque[r];
+      }
+      // Wall kernel: the wall is a partner of infinite mass and radius.
+      const Vec3 com = bodies.position[b], v = bodies.velocity[b], w = bodies.angular_velocity[b];
+      const double m = bodies.mass[b];
+      for (int s = first; s < last; ++s) {
+        const Vec3 x = spheres.position[s];
+        const double r = spheres.radius[s];
+        for (int slot = d.wall_start[s]; slot < d.wall_start[s + 1]; ++slot) {
+          const int wi = d.wall_id[slot];
+          const Wall& wall = walls[wi];
+          const WallGap gap = wall_gap(wall, x, r);
+          if (gap.overlap <= 0.0) {
+            d.wall_spring[slot] = {};
+            d.wall_contact_force[slot] = {};
+            continue;
+          }
+          const Vec3 c = x - (r - 0.5 * gap.overlap) * gap.normal;
+          const Vec3 lever = c - com;
+          const Vec3 v_rel = v + cross(w, lever) - wall.velocity;
+          const ContactKinematics kin{gap.normal, gap.overlap, v_rel, r, m};
+          const PairParams& p = materials.pair(spheres.material[s], wall.material);
+          const ContactForce cf = Model::force(kin, p, dt, d.wall_spring[slot]);
+          d.wall_contact_force[slot] = cf.force;
+          f += cf.force;
+          t += cross(lever, cf.force);
+          if (p.mu_r > 0.0) {
+            const double arm = liggghts_rolling ? r : norm(lever);
+            t += rolling_torque_cdt(p.mu_r, cf.normal_force, arm, w);
+          }
+          d.block_wall[static_cast<std::size_t>(blk) * nw + wi] -= cf.force;
+        }
+      }
+      bodies.force[b] = f;
+      bodies.torque[b] = t;
+    }
+  }
+}
+
+}  // namespace
+
+void ContactForces::configure(const ContactSetup& setup, int n_bodies, int n_walls) {
+  setup_ = setup;
+  n_blocks_ = (n_bodies + kBlock - 1) / kBlock;
+  block_wall_.assign(static_cast<std::size_t>(n_blocks_) * n_walls, Vec3{});
+  wall_force_.assign(n_walls, Vec3{});
+}
+
+void ContactForces::layout(const NeighbourList& nl, const SphereArrays& spheres, int n_bodies) {
+  const std::size_t np = nl.n_pairs();
+  const std::vector<int32_t>& pair_j = nl.pair_j();
+  // The i side of each pair is summed per row in the kernel; the j side is gathered per
+  // body through these references, in ascending pair order (a fixed order).
+  body_ref_start_.assign(n_bodies + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++body_ref_start_[spheres.body[pair_j[k]] + 1];
+  for (int b = 0; b < n_bodies; ++b) body_ref_start_[b + 1] += body_ref_start_[b];
+  pair_slot_.resize(np);
+  {
+    std::vector<int32_t> fill(body_ref_start_.begin(), body_ref_start_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) pair_slot_[k] = fill[spheres.body[pair_j[k]]]++;
+  }
+  jside_force_.assign(np, Vec3{});
+  jside_torque_.assign(np, Vec3{});
+  row_force_.assign(spheres.size(), Vec3{});
+  row_torque_.assign(spheres.size(), Vec3{});
+  wall_contact_force_.assign(nl.wall_id().size(), Vec3{});
+}
+
+void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
+                                const BodyArrays& bodies, const MaterialTable& materials) {
+  const PairKernelData d{nl.pair_start().data(),  nl.pair_j().data(),
+                         nl.pair_active().data(), nl.pair_spring().data(),
+                         pair_slot_.data(),       jside_force_.data(),
+                         jside_torque_.data(),    row_force_.data(),
+                         row_torque_.data(),      spheres.position.data(),
+                         spheres.radius.data(),   spheres.body.data(),
+                         spheres.material.data(), bodies.position.data(),
+                         bodies.velocity.data(),  bodies.angular_velocity.data(),
+                         bodies.mass.data(),      spheres.single.data()};
+  const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
+  with_contact_model(setup_.law, [&](auto model) {
+    pair_kernel<decltype(model)>(d, spheres.size(), materials, setup_.dt, liggghts);
+  });
+}
+
+void ContactForces::gather(NeighbourList& nl, const SphereArrays& spheres, BodyArrays& bodies,
+                           const std::vector<Wall>& walls, const MaterialTable& materials) {
+  const GatherData d{row_force_.data(),   row_torque_.data(),         body_ref_start_.data(),
+                     jside_force_.data(), jside_torque_.data(),       nl.wall_start().data(),
+                     nl.wall_id().data(), nl.wall_spring().data(),    wall_contact_force_.data(),
+                     block_wall_.data()};
+  with_contact_model(setup_.law, [&](auto model) {
+    gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_);
+  });
+  const int nw = static_cast<int>(walls.size());
+  for (int wi = 0; wi < nw; ++wi) {
+    Vec3 sum{};
+    for (int blk = 0; blk < n_blocks_; ++blk)
+      sum += block_wall_[static_cast<std::size_t>(blk) * nw + wi];
+    wall_force_[wi] = sum;
+  }
+}
+
+std::vector<ContactRecord> ContactForces::records(const NeighbourList& nl,
+                                                  const SphereArrays& spheres,
+                                                  const std::vector<Wall>& walls) const {
+  std::vector<ContactRecord> out;
+  const int n = spheres.size();
+  const std::vector<int32_t>& start = nl.pair_start();
+  for (int i = 0; i < n; ++i)
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      const int j = nl.pair_j()[k];
+      const Vec3 d = spheres.position[i] - spheres.position[j];
+      const double sum = spheres.radius[i] + spheres.radius[j];
+      const double dist = norm(d);
+      if (dist >= sum) continue;
+      ContactRecord c;
+      c.body_i = spheres.body[i];
+      c.body_j = spheres.body[j];
+      c.sphere_i = i;
+      c.sphere_j = j;
+      c.normal = (1.0 / dist) * d;
+      c.overlap = sum - dist;
+      c.point = spheres.position[j] + (spheres.radius[j] - 0.5 * c.overlap) * c.normal;
+      c.force = -jside_force_[pair_slot_[k]];
+      c.normal_force = dot(c.force, c.normal);
+      c.tangential_force = norm(c.force - c.normal_force * c.normal);
+      out.push_back(c);
+    }
+  const std::vector<int32_t>& wall_start = nl.wall_start();
+  for (int s = 0; s < n; ++s)
+    for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
+      const int w = nl.wall_id()[slot];
+      const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
+      if (gap.overlap <= 0.0) continue;
+      ContactRecord c;
+      c.body_i = spheres.body[s];
+      c.wall = w;
+      c.sphere_i = s;
+      c.normal = gap.normal;
+      c.overlap = gap.overlap;
+      c.point = spheres.position[s] - (spheres.radius[s] - 0.5 * gap.overlap) * gap.normal;
+      c.force = wall_contact_force_[slot];
+      c.normal_force = dot(c.force, c.normal);
+      c.tangential_force = norm(c.force - c.normal_force * c.normal);
+      out.push_back(c);
+    }
+  return out;
+}
+
+double ContactForces::elastic_energy(const NeighbourList& nl, const SphereArrays& spheres,
+                                     const std::vector<Wall>& walls,
+                                     const MaterialTable& materials) const {
+  return with_contact_model(setup_.law, [&](auto model) {
+    using Model = decltype(model);
+    double e = 0.0;
+    const int n = spheres.size();
+    const std::vector<int32_t>& start = nl.pair_start();
+    for (int i = 0; i < n; ++i)
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const int j = nl.pair_j()[k];
+        const double sum = spheres.radius[i] + spheres.radius[j];
+        const double dist = norm(spheres.position[i] - spheres.position[j]);
+        if (dist >= sum) continue;
+        const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
+        const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
+        const ContactEnergy ce = Model::energy(sum - dist, r_star, p, nl.pair_spring()[k]);
+        e += ce.normal;
+        e += ce.tangential;
+      }
+    const std::vector<int32_t>& wall_start = nl.wall_start();
+    for (int s = 0; s < n; ++s)
+      for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
+        const Wall& w = walls[nl.wall_id()[slot]];
+        const WallGap gap = wall_gap(w, spheres.position[s], spheres.radius[s]);
+        if (gap.overlap <= 0.0) continue;
+        const PairParams& p = materials.pair(spheres.material[s], w.material);
+        const ContactEnergy ce =
+            Model::energy(gap.overlap, spheres.radius[s], p, nl.wall_spring()[slot]);
+        e += ce.normal;
+        e += ce.tangential;
+      }
+    return e;
+  });
+}
+
+std::size_t ContactForces::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(row_force_) + bytes(row_torque_) + bytes(pair_slot_) + bytes(body_ref_start_) +
+         bytes(jside_force_) + bytes(jside_torque_) + bytes(wall_contact_force_);
+}
+
+}  // namespace dem
