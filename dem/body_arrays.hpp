@@ -12,19 +12,19 @@ namespace dem {
 /// Rigid bodies, one contiguous array per field. Plain data: System owns it, the integrator
 /// advances it, the contact kernels read its pose and velocities and write force and torque.
 struct BodyArrays {
-  std::vector<Vec3> position;          ///< centre of mass [m]
-  std::vector<Vec3> velocity;          ///< [m/s]
-  std::vector<Vec3> angular_velocity;  ///< omega, world frame [rad/s]
-  std::vector<Vec3> angular_momentum;  ///< L, world frame [kg m^2/s] (clumps)
-  std::vector<Vec3> force;             ///< total force of the last evaluation [N]
-  std::vector<Vec3> torque;            ///< total torque about the centre of mass [N m]
-  std::vector<Quat> orientation;       ///< principal frame -> world
-  std::vector<double> mass, inv_mass;  ///< [kg], [1/kg]
-  std::vector<Vec3> inertia;           ///< principal moments [kg m^2]
-  std::vector<Vec3> inv_inertia;       ///< their inverses [1/(kg m^2)]
-  std::vector<int32_t> first_sphere;   ///< index of the body's first sphere
-  std::vector<int32_t> n_spheres;      ///< its sphere count (contiguous from first_sphere)
-  std::vector<int32_t> template_index; ///< template, or -1 for a plain sphere
+  std::vector<Vec3> position;           ///< centre of mass [m]
+  std::vector<Vec3> velocity;           ///< [m/s]
+  std::vector<Vec3> angular_velocity;   ///< omega, world frame [rad/s]
+  std::vector<Vec3> angular_momentum;   ///< L, world frame [kg m^2/s] (clumps)
+  std::vector<Vec3> force;              ///< total force of the last evaluation [N]
+  std::vector<Vec3> torque;             ///< total torque about the centre of mass [N m]
+  std::vector<Quat> orientation;        ///< principal frame -> world
+  std::vector<double> mass, inv_mass;   ///< [kg], [1/kg]
+  std::vector<Vec3> inertia;            ///< principal moments [kg m^2]
+  std::vector<Vec3> inv_inertia;        ///< their inverses [1/(kg m^2)]
+  std::vector<int32_t> first_sphere;    ///< index of the body's first sphere
+  std::vector<int32_t> n_spheres;       ///< its sphere count (contiguous from first_sphere)
+  std::vector<int32_t> template_index;  ///< template, or -1 for a plain sphere
 
   int size() const { return static_cast<int>(position.size()); }
   /// omega = R I^-1 R^T L for body b [rad/s].

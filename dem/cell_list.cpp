@@ -15,8 +15,7 @@ void CellList::build(const std::vector<Vec3>& points, double min_edge) {
   auto cells_for = [&](double edge, int axis) {
     return std::max(1, static_cast<int>((hi[axis] - lo[axis]) / edge) + 1);
   };
-  while (static_cast<double>(cells_for(h, 0)) * cells_for(h, 1) * cells_for(h, 2) >
-         4.0 * n + 64.0)
+  while (static_cast<double>(cells_for(h, 0)) * cells_for(h, 1) * cells_for(h, 2) > 4.0 * n + 64.0)
     h *= 1.25;
   nx_ = cells_for(h, 0);
   ny_ = cells_for(h, 1);

@@ -246,15 +246,13 @@ void ContactForces::layout(const NeighbourList& nl, const SphereArrays& spheres,
 
 void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
                                 const BodyArrays& bodies, const MaterialTable& materials) {
-  const PairKernelData d{nl.pair_start().data(),  nl.pair_j().data(),
-                         nl.pair_active().data(), nl.pair_spring().data(),
-                         pair_slot_.data(),       jside_force_.data(),
-                         jside_torque_.data(),    row_force_.data(),
-                         row_torque_.data(),      spheres.position.data(),
-                         spheres.radius.data(),   spheres.body.data(),
-                         spheres.material.data(), bodies.position.data(),
-                         bodies.velocity.data(),  bodies.angular_velocity.data(),
-                         bodies.mass.data(),      spheres.single.data()};
+  const PairKernelData d{
+      nl.pair_start().data(),         nl.pair_j().data(),     nl.pair_active().data(),
+      nl.pair_spring().data(),        pair_slot_.data(),      jside_force_.data(),
+      jside_torque_.data(),           row_force_.data(),      row_torque_.data(),
+      spheres.position.data(),        spheres.radius.data(),  spheres.body.data(),
+      spheres.material.data(),        bodies.position.data(), bodies.velocity.data(),
+      bodies.angular_velocity.data(), bodies.mass.data(),     spheres.single.data()};
   const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
   with_contact_model(setup_.law, [&](auto model) {
     pair_kernel<decltype(model)>(d, spheres.size(), materials, setup_.dt, liggghts);
@@ -263,9 +261,9 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
 
 void ContactForces::gather(NeighbourList& nl, const SphereArrays& spheres, BodyArrays& bodies,
                            const std::vector<Wall>& walls, const MaterialTable& materials) {
-  const GatherData d{row_force_.data(),   row_torque_.data(),         body_ref_start_.data(),
-                     jside_force_.data(), jside_torque_.data(),       nl.wall_start().data(),
-                     nl.wall_id().data(), nl.wall_spring().data(),    wall_contact_force_.data(),
+  const GatherData d{row_force_.data(),   row_torque_.data(),      body_ref_start_.data(),
+                     jside_force_.data(), jside_torque_.data(),    nl.wall_start().data(),
+                     nl.wall_id().data(), nl.wall_spring().data(), wall_contact_force_.data(),
                      block_wall_.data()};
   with_contact_model(setup_.law, [&](auto model) {
     gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_);

@@ -49,11 +49,10 @@ inline double hertz_static_overlap(double force, double r_star, double e_star) {
 }
 
 /// Hertz-Mindlin (no-slip) with EDEM damping; updates the tangential spring in place.
-/// F_n = 4/3 E* sqrt(R*) delta^(3/2) - 2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* sqrt(R* delta)
-/// F_t = -S_t xi_t - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,  S_t = 8 G* sqrt(R* delta),
-/// with beta <= 0 (so both damping terms oppose the motion) and xi_t the tangential spring
-/// displacement, first rotated into the current tangent plane (keeping its length), then
-/// advanced by v_t dt.
+/// F_n = 4/3 E* sqrt(R*) delta^(3/2) - 2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* sqrt(R*
+/// delta) F_t = -S_t xi_t - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,  S_t = 8 G* sqrt(R* delta), with
+/// beta <= 0 (so both damping terms oppose the motion) and xi_t the tangential spring displacement,
+/// first rotated into the current tangent plane (keeping its length), then advanced by v_t dt.
 /// \param spring  in/out tangential displacement xi_t [m], carried between steps
 inline ContactForce hertz_mindlin(const ContactKinematics& k, const PairParams& p, double dt,
                                   Vec3& spring) {
@@ -66,7 +65,8 @@ inline ContactForce hertz_mindlin(const ContactKinematics& k, const PairParams& 
 
   const double f_elastic = (4.0 / 3.0) * p.e_star * a * k.overlap;
   const double damp_n = -kTwoSqrtFiveSixths * p.beta * std::sqrt(s_n * k.m_star);
-  const double damp_t = damp_n * p.stiffness_ratio_sqrt;  // sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t/S_n)
+  const double damp_t =
+      damp_n * p.stiffness_ratio_sqrt;  // sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t/S_n)
   const double f_n = f_elastic - damp_n * v_n;
 
   // Rotate the stored spring into the current tangent plane, keeping its length.

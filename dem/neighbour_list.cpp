@@ -123,8 +123,9 @@ void NeighbourList::restore_history(const ContactHistory& h) {
   std::size_t a = 0;
   for (int sp = 0; sp < n; ++sp)
     for (int slot = wall_start_[sp]; slot < wall_start_[sp + 1]; ++slot) {
-      while (a < h.wall_sphere.size() &&
-             (h.wall_sphere[a] < sp || (h.wall_sphere[a] == sp && h.wall_index[a] < wall_id_[slot])))
+      while (
+          a < h.wall_sphere.size() &&
+          (h.wall_sphere[a] < sp || (h.wall_sphere[a] == sp && h.wall_index[a] < wall_id_[slot])))
         ++a;
       if (a < h.wall_sphere.size() && h.wall_sphere[a] == sp && h.wall_index[a] == wall_id_[slot])
         wall_spring_[slot] = h.wall_spring[a];

@@ -21,8 +21,7 @@ std::string vec_str(const Vec3& v) {
 
 void check_state(const BodyState& s, const std::string& what) {
   if (!is_finite(s.position) || !is_finite(s.velocity) || !is_finite(s.angular_velocity))
-    throw std::invalid_argument(what + ": non-finite position or velocity " +
-                                vec_str(s.position));
+    throw std::invalid_argument(what + ": non-finite position or velocity " + vec_str(s.position));
 }
 
 }  // namespace
@@ -54,8 +53,8 @@ int System::add_template(const BodyTemplate& t) {
   BodyTemplate stored = t;
   if (t.has_mass_properties) {
     if (!(t.mass.mass > 0.0))
-      throw std::invalid_argument("template '" + t.name + "': mass = " +
-                                  std::to_string(t.mass.mass) + " kg; must be > 0");
+      throw std::invalid_argument("template '" + t.name +
+                                  "': mass = " + std::to_string(t.mass.mass) + " kg; must be > 0");
   } else {
     // Unit density; scaled by the body's material density in add_clump().
     stored.mass = sphere_union_mass_properties(t.centers, t.radii, 1.0);
@@ -69,8 +68,7 @@ int System::add_sphere(double radius, int material, const BodyState& s) {
   if (initialized_) throw std::logic_error("add_sphere after initialize()");
   const std::string what = "sphere " + std::to_string(bodies_.size());
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument(what + ": radius = " + std::to_string(radius) +
-                                " m; must be > 0");
+    throw std::invalid_argument(what + ": radius = " + std::to_string(radius) + " m; must be > 0");
   if (material < 0 || material >= materials_.size())
     throw std::invalid_argument(what + ": material index " + std::to_string(material) +
                                 " is not defined");
@@ -184,10 +182,9 @@ void System::initialize() {
                                     materials_.material(b).name + "'");
     for (const Wall& w : walls_)
       if (!materials_.has_interaction(a, w.material))
-        throw std::invalid_argument("no interaction defined for materials '" +
-                                    materials_.material(a).name + "' and '" +
-                                    materials_.material(w.material).name + "' (wall '" +
-                                    w.name + "')");
+        throw std::invalid_argument(
+            "no interaction defined for materials '" + materials_.material(a).name + "' and '" +
+            materials_.material(w.material).name + "' (wall '" + w.name + "')");
   }
   // Time step from the Rayleigh time of the smallest sphere.
   rayleigh_min_ = 1e300;
@@ -205,8 +202,8 @@ void System::initialize() {
     if (dt_ > rayleigh_min_) {
       std::ostringstream s;
       s << "dt = " << dt_ << " s exceeds the Rayleigh time of the smallest sphere ("
-        << rayleigh_min_ << " s); the run would be unstable. Use dt <= "
-        << 0.3 * rayleigh_min_ << " s or leave dt unset";
+        << rayleigh_min_ << " s); the run would be unstable. Use dt <= " << 0.3 * rayleigh_min_
+        << " s or leave dt unset";
       throw std::invalid_argument(s.str());
     }
     if (dt_ > 0.3 * rayleigh_min_) {
@@ -219,8 +216,8 @@ void System::initialize() {
     dt_ = settings_.dt_fraction * rayleigh_min_;
   }
   neighbours_.set_skin(settings_.skin > 0.0 ? settings_.skin : 0.25 * r_sum / n_spheres());
-  forces_.configure({settings_.contact_law, settings_.rolling, dt_, settings_.gravity},
-                    n_bodies(), n_walls());
+  forces_.configure({settings_.contact_law, settings_.rolling, dt_, settings_.gravity}, n_bodies(),
+                    n_walls());
   initialized_ = true;
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());
   rebuild();
@@ -346,8 +343,8 @@ void System::restore(const RawState& s) {
   neighbours_.forget();
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());
   rebuild();
-  neighbours_.restore_history({s.pair_i, s.pair_j, s.pair_spring, s.wall_sphere, s.wall_index,
-                               s.wall_spring});
+  neighbours_.restore_history(
+      {s.pair_i, s.pair_j, s.pair_spring, s.wall_sphere, s.wall_index, s.wall_spring});
 }
 
 }  // namespace dem

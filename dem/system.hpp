@@ -39,16 +39,16 @@ struct Settings {
   double skin = 0.0;              ///< Verlet skin [m]; 0 = a quarter of the mean sphere radius
   RollingModel rolling = RollingModel::kEdemCdt;
   ContactLaw contact_law = ContactLaw::kHertzMindlin;  ///< chosen once (contact_model.hpp)
-  int finite_check_interval = 100;  ///< steps between non-finite checks
+  int finite_check_interval = 100;                     ///< steps between non-finite checks
 };
 
 /// A rigid template: spheres in the body frame plus mass properties.
 struct BodyTemplate {
   std::string name;
-  std::vector<Vec3> centers;     ///< sphere centres [m], template frame
-  std::vector<double> radii;     ///< [m]
+  std::vector<Vec3> centers;         ///< sphere centres [m], template frame
+  std::vector<double> radii;         ///< [m]
   bool has_mass_properties = false;  ///< false: computed from the sphere union (converged)
-  MassProperties mass;           ///< [kg], [m], [kg m^2] in the template frame
+  MassProperties mass;               ///< [kg], [m], [kg m^2] in the template frame
   /// Density the mass properties refer to [kg/m^3]; a body of another material density gets
   /// them scaled by the ratio. 0 = absolute values, never rescaled.
   double mass_density = 0.0;
@@ -56,9 +56,9 @@ struct BodyTemplate {
 
 /// Placement of one body.
 struct BodyState {
-  Vec3 position;     ///< centre of mass [m] (for a sphere: its centre)
-  Quat orientation;  ///< template frame -> world
-  Vec3 velocity;     ///< [m/s]
+  Vec3 position;          ///< centre of mass [m] (for a sphere: its centre)
+  Quat orientation;       ///< template frame -> world
+  Vec3 velocity;          ///< [m/s]
   Vec3 angular_velocity;  ///< [rad/s], world frame
 };
 

@@ -9,9 +9,7 @@
 namespace dem {
 namespace {
 
-PairParams steel_on_gangue() {
-  return make_pair_params(1.0e10, 4.0e9, 0.5, 0.4, 0.0);
-}
+PairParams steel_on_gangue() { return make_pair_params(1.0e10, 4.0e9, 0.5, 0.4, 0.0); }
 
 TEST(ContactModel, NameRoundTripsAndUnknownNamesAreRefused) {
   EXPECT_EQ(contact_law_from_name(contact_law_name(ContactLaw::kHertzMindlin)),

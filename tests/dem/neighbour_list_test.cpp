@@ -186,8 +186,7 @@ TEST(NeighbourList, SavedHistoryIsPutBackByKeyOnAFreshList) {
   EXPECT_EQ(matched, saved.pair_i.size());
   std::size_t walls_matched = 0;
   for (std::size_t a = 0, b = 0; a < saved.wall_sphere.size(); ++a) {
-    while (back.wall_sphere[b] != saved.wall_sphere[a] ||
-           back.wall_index[b] != saved.wall_index[a])
+    while (back.wall_sphere[b] != saved.wall_sphere[a] || back.wall_index[b] != saved.wall_index[a])
       ++b;
     EXPECT_EQ(back.wall_spring[b].y, saved.wall_spring[a].y);
     ++walls_matched;
