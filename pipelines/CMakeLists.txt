@@ -1,33 +1,45 @@
-# pipelines: command-line tools that join the libraries. Everything but main.cpp is in the
-# gangue_pipelines library so that tests can call it.
-add_library(gangue_pipelines
-  config.cpp
-  output.cpp
-  scenario.cpp
-  dem_output.cpp
-  dem_main.cpp
-  run_main.cpp
-  shape_main.cpp
-  clump_main.cpp
-  grading.cpp
-  grade_main.cpp
-  shape_templates.cpp
-  particle_factory.cpp
-  compress_spec.cpp
-  compression.cpp
-  checkpoint.cpp
-  analysis.cpp
-  plots.cpp
-  vtk_output.cpp
-  compress_report.cpp
-  compress_main.cpp
-  sweep.cpp
-  sweep_main.cpp
+# pipelines: two floors (pipelines/README.md).
+#   gangue_compress  common/ (TOML config, scenarios, output folders) + compress/ (the
+#                    compression-experiment library); never includes cli/.
+#   gangue_cli       cli/ subcommands over gangue_compress, a library so tests can call them.
+#   gangue           cli/main.cpp: lists the subcommands and turns errors into exit codes.
+add_library(gangue_compress
+  common/config.cpp
+  common/output.cpp
+  common/scenario.cpp
+  common/dem_output.cpp
+  compress/grading.cpp
+  compress/shape_templates.cpp
+  compress/particle_factory.cpp
+  compress/compress_spec.cpp
+  compress/compression.cpp
+  compress/checkpoint.cpp
+  compress/analysis.cpp
+  compress/plots.cpp
+  compress/vtk_output.cpp
+  compress/compress_report.cpp
+  compress/sweep.cpp
 )
-target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gangue_pipelines
-  PUBLIC gangue::shape gangue::clump gangue::dem CLI11::CLI11 nlohmann_json::nlohmann_json
+add_library(gangue::compress ALIAS gangue_compress)
+target_include_directories(gangue_compress PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gangue_compress
+  PUBLIC gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
   PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
 
-add_executable(gangue main.cpp)
-target_link_libraries(gangue PRIVATE gangue_pipelines gangue_warnings)
+add_library(gangue_cli
+  cli/common_options.cpp
+  cli/dem.cpp
+  cli/run.cpp
+  cli/shape.cpp
+  cli/clump.cpp
+  cli/grade.cpp
+  cli/compress.cpp
+  cli/sweep.cpp
+)
+add_library(gangue::cli ALIAS gangue_cli)
+target_link_libraries(gangue_cli
+  PUBLIC gangue_compress CLI11::CLI11
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
+
+add_executable(gangue cli/main.cpp)
+target_link_libraries(gangue PRIVATE gangue_cli gangue_warnings)

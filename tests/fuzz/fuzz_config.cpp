@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "pipelines/config.hpp"
-#include "pipelines/scenario.hpp"
+#include "pipelines/common/config.hpp"
+#include "pipelines/common/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,19 +1,19 @@
 add_executable(test_pipelines
-  config_test.cpp
-  grading_test.cpp
-  shape_templates_test.cpp
-  particle_factory_test.cpp
-  analysis_test.cpp
-  compress_spec_test.cpp
-  compression_test.cpp
-  vtk_output_test.cpp
-  plots_test.cpp
-  checkpoint_test.cpp
-  run_test.cpp
-  shape_cli_test.cpp
-  bad_input_test.cpp
+  common/config_test.cpp
+  compress/grading_test.cpp
+  compress/shape_templates_test.cpp
+  compress/particle_factory_test.cpp
+  compress/analysis_test.cpp
+  compress/compress_spec_test.cpp
+  compress/compression_test.cpp
+  compress/vtk_output_test.cpp
+  compress/plots_test.cpp
+  compress/checkpoint_test.cpp
+  cli/run_test.cpp
+  cli/shape_cli_test.cpp
+  cli/bad_input_test.cpp
 )
-target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
+target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GANGUE_BIN="$<TARGET_FILE:gangue>")
 add_dependencies(test_pipelines gangue)  # the CLI tests run the executable as a user would

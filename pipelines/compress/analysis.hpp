@@ -1,0 +1,113 @@
+#pragma once
+/// \file Macro and micro analysis of a compression run: moduli, typical points, comparison
+/// with a measured curve; force chains, coordination, porosity by height, particle motion.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipelines/compress/compression.hpp"
+
+namespace pipelines {
+
+// --- macro --------------------------------------------------------------------------------
+
+/// Strain at which the curve first reaches `stress` [Pa] (linear interpolation between
+/// rows); NaN if never reached.
+double strain_at_stress(const std::vector<CurvePoint>& curve, double stress);
+
+/// Tangent modulus dσ/dε at each row [Pa]: least-squares slope over the rows within
+/// +-half_window of strain around it.
+std::vector<double> tangent_modulus(const std::vector<CurvePoint>& curve, double half_window);
+
+/// Indices (into x) of the `breaks` breakpoints of the least-squares piecewise-linear fit of
+/// y(x) with breaks + 1 segments (each >= 3 points), by dynamic programming over at most
+/// 200 evenly spaced rows. Empty if there are too few points.
+std::vector<std::size_t> piecewise_breakpoints(const std::vector<double>& x,
+                                               const std::vector<double>& y, int breaks);
+
+/// E_s = Δσ/Δε over [lower, upper] stress.
+struct ModulusInterval {
+  double stress_lo = 0, stress_hi = 0;  ///< [Pa]
+  double strain_lo = 0, strain_hi = 0;  ///< [-] (NaN if not reached)
+  double modulus = 0;                   ///< [Pa] (NaN if not reached)
+};
+
+struct TypicalPoint {
+  std::string name;  ///< "A", "B", ...
+  double strain = 0, stress = 0;
+  std::size_t row = 0;  ///< index into the curve
+};
+
+/// Measured curve vs ours: E_R = |ε_p - ε_n| / ε_p at each measured stress.
+struct ExperimentComparison {
+  std::vector<double> stress, strain_measured, strain_simulated, relative_error;
+  double max_error = 0, mean_error = 0;
+};
+
+/// Reads a measured curve: CSV with a header naming a stress column (`stress_MPa` or
+/// `stress_Pa`) and a `strain` column. \throws std::runtime_error / std::invalid_argument
+/// naming the file and line.
+std::vector<std::pair<double, double>> read_experimental_csv(const std::filesystem::path& f);
+
+/// Compares at each measured (stress [Pa], strain) point with a strain > 0.
+ExperimentComparison compare_with_experiment(const std::vector<CurvePoint>& curve,
+                                             const std::vector<std::pair<double, double>>& exp);
+
+struct MacroAnalysis {
+  std::vector<ModulusInterval> moduli;
+  std::vector<double> tangent;  ///< per curve row [Pa]
+  std::vector<TypicalPoint> typical;
+  std::optional<ExperimentComparison> experiment;
+};
+
+/// Moduli over [0, b1], [b1, b2], ..., [b_last, final stress] and the typical points.
+MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve,
+                            const std::vector<double>& moduli_breaks, int typical_points);
+
+// --- micro --------------------------------------------------------------------------------
+
+/// Force-chain and structure statistics of one state.
+struct MicroState {
+  std::string label;
+  double strain = 0, stress = 0, height = 0;  ///< [-], [Pa], platen height [m]
+  long chains = 0;                      ///< particle-particle contacts carrying a compressive force
+  long strong = 0, weak = 0;            ///< force > / <= strong_fraction x max
+  double max_force = 0;                 ///< largest particle-particle contact force [N]
+  double max_wall_force = 0;            ///< largest particle-wall contact force [N]
+  double mean_force = 0;                ///< [N]
+  long chains_by_third[3] = {0, 0, 0};  ///< lower, middle, upper third of the height
+  long strong_by_third[3] = {0, 0, 0};
+  double max_force_by_third[3] = {0, 0, 0};
+  double coordination = 0;  ///< mean number of touching particles per particle [-]
+  /// Resultant contact force of each particle: mean |cos| of its angle to the vertical, and
+  /// the fractions mostly vertical (|Fz| > |F_radial|) and pointing outward radially.
+  double resultant_mean_abs_cos = 0, resultant_vertical_fraction = 0,
+         resultant_outward_fraction = 0;
+  double resultant_mean = 0;               ///< mean magnitude [N]
+  std::vector<double> porosity_by_height;  ///< bottom to top, equal slices of the height
+};
+
+/// Motion between two states (`from` -> `to`).
+struct MotionStats {
+  std::string from, to;
+  /// By third of the height at `from` (lower, middle, upper): displacements [m], rotation
+  /// angles [rad] and the mean angular speed (rotation angle / elapsed time) [rad/s].
+  double max_displacement[3] = {0, 0, 0}, mean_displacement[3] = {0, 0, 0};
+  double mean_vertical_displacement[3] = {0, 0, 0};
+  double max_rotation[3] = {0, 0, 0}, mean_rotation[3] = {0, 0, 0};
+  double mean_angular_speed[3] = {0, 0, 0};
+};
+
+/// Statistics of one snapshot. body_volume: solid volume per body [m^3].
+MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, double strong_fraction,
+                         int height_bins);
+MotionStats analyse_motion(const StateSnapshot& a, const StateSnapshot& b);
+/// Rotation angle [rad] taking orientation a to b, in [0, pi].
+double rotation_angle(const dem::Quat& a, const dem::Quat& b);
+
+/// Index of the snapshot whose strain is closest to `strain`.
+std::size_t nearest_snapshot(const std::vector<StateSnapshot>& s, double strain);
+
+}  // namespace pipelines

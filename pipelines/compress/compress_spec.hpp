@@ -1,0 +1,89 @@
+#pragma once
+/// \file The `gangue compress` configuration: read, validated and resolved into plain
+/// structs before anything runs. Every key is documented in docs/compress.md.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dem/system.hpp"
+#include "pipelines/common/config.hpp"
+#include "pipelines/compress/particle_factory.hpp"
+
+namespace pipelines {
+
+/// The steel drum (a floor plane, an inner cylinder, a top platen).
+struct DrumSpec {
+  double diameter = 0.120;  ///< inner diameter [m]
+  double height = 0.200;    ///< [m]
+};
+
+/// Filling and deposition under gravity.
+struct DepositionSpec {
+  /// Height of the (virtual, taller) fill cylinder the particles are placed in [m];
+  /// 0 = automatic (max(drum height, 4 x solid height)).
+  double fill_height = 0;
+  double initial_speed = 0.5;    ///< downward speed given to every particle at placement [m/s]
+  double settle_speed = 0.005;   ///< deposition ends when the rms speed falls below [m/s]
+  double check_interval = 1e-3;  ///< simulated time between kinetic-energy checks [s]
+  double min_time = 0.02;        ///< never stop before [s]
+  double max_time = 1.0;         ///< give up (error) after [s]
+};
+
+/// Displacement-controlled loading by the top platen.
+struct LoadingSpec {
+  double rate = 0.1;               ///< platen speed [m/s], > 0
+  double target_stress = 4.5e6;    ///< stop at this platen stress [Pa]
+  double max_strain = 0.4;         ///< or at this strain [-]
+  double record_strain = 0.0005;   ///< strain between rows of stress_strain.csv [-]
+  double snapshot_strain = 0.004;  ///< strain between stored states for the micro analysis [-]
+};
+
+/// Macro and micro analysis.
+struct AnalysisSpec {
+  std::vector<double> stresses;                 ///< extra states for the micro analysis [Pa]
+  std::vector<double> moduli_breaks{1e6, 4e6};  ///< stress interval limits for E_s [Pa]
+  int typical_points = 4;              ///< A, B, C, D: breakpoints of a piecewise-linear fit
+  std::filesystem::path experimental;  ///< optional CSV of a measured curve (stress, strain)
+  double strong_fraction = 1.0 / 3.0;  ///< strong chain: force > fraction x max force [-]
+  double section_thickness = 0;        ///< slab of the force-chain picture [m]; 0 = 2 x mean size
+  int height_bins = 10;                ///< porosity-by-height slices [-]
+};
+
+/// Files written besides stress_strain.csv and summary.json.
+struct OutputSpec {
+  bool plots = true;
+  bool vtk = true;
+  bool vtk_contacts = true;
+};
+
+/// Checkpoints (`gangue compress --resume`); both intervals may be active.
+struct CheckpointSpec {
+  double wall_interval = 600;  ///< wall-clock time between checkpoint files [s]; 0 = never
+  long step_interval = 0;      ///< simulated steps between checkpoint files; 0 = never
+};
+
+struct CompressSpec {
+  FactorySpec factory;
+  DrumSpec drum;
+  dem::Settings settings;
+  dem::MaterialTable materials;
+  int particle_material = 0;
+  int wall_material = 0;
+  DepositionSpec deposition;
+  LoadingSpec loading;
+  AnalysisSpec analysis;
+  OutputSpec output;
+  CheckpointSpec checkpoint;
+};
+
+/// Reads and validates the whole configuration; refuses unknown keys.
+/// \throws ConfigError naming the file, key and value.
+CompressSpec read_compress_spec(const Config& cfg);
+
+/// Shape ratio (by number, the five classes) from a `gangue shape` library.json: its
+/// `shape_ratio` field, an object {"ellipsoid": 3, ...} or an array in class order.
+/// \throws std::invalid_argument / std::runtime_error naming the file and the field.
+std::array<double, kShapeClasses> read_library_shape_ratio(const std::filesystem::path& file);
+
+}  // namespace pipelines

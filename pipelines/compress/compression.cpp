@@ -1,0 +1,424 @@
+#include "pipelines/compress/compression.hpp"
+
+#include "pipelines/compress/checkpoint.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace pipelines {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, long step,
+                            double time, double strain, double stress, double platen_z) {
+  StateSnapshot s;
+  s.label = label;
+  s.step = step;
+  s.time = time;
+  s.strain = strain;
+  s.stress = stress;
+  s.platen_z = platen_z;
+  s.body_pos = sys.body_position();
+  s.body_vel = sys.body_velocity();
+  s.body_omega = sys.body_angular_velocity();
+  s.body_quat = sys.body_orientation();
+  s.sphere_pos = sys.sphere_position();
+  s.contacts = sys.contacts();
+  s.body_contact_force.assign(sys.n_bodies(), dem::Vec3{});
+  for (const dem::ContactRecord& c : s.contacts) {
+    s.body_contact_force[c.body_i] += c.force;
+    if (c.body_j >= 0) s.body_contact_force[c.body_j] -= c.force;
+  }
+  return s;
+}
+
+/// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
+/// a stop request into RunInterrupted once the checkpoint is on disk.
+class Checkpointer {
+ public:
+  Checkpointer(const RunControl* control, const CheckpointSpec& spec, long step_now)
+      : c_(control), spec_(spec), last_step_(step_now), last_wall_(Clock::now()) {}
+
+  void at_boundary(const dem::System& sys, const CompressionRun& run, const RunCursor& cursor,
+                   const std::function<void(const std::string&)>& say) {
+    if (!c_) return;
+    const bool stop = c_->stop_requested && c_->stop_requested();
+    const bool by_steps =
+        spec_.step_interval > 0 && sys.step_count() - last_step_ >= spec_.step_interval;
+    const bool by_wall =
+        spec_.wall_interval > 0 && seconds_since(last_wall_) >= spec_.wall_interval;
+    if (!stop && !by_steps && !by_wall) return;
+    const std::string where =
+        std::string(cursor.phase == RunCursor::Phase::kDeposition ? "deposition" : "loading") +
+        " step " + std::to_string(sys.step_count()) + fmt(", t = %.4f s", sys.time());
+    if (c_->checkpoint_file.empty()) {
+      if (stop) throw RunInterrupted("interrupted during " + where + " (no checkpoint file)", {});
+      return;
+    }
+    CompressCheckpoint ck;
+    ck.identity = c_->identity;
+    ck.cursor = cursor;
+    ck.dem = sys.raw_state();
+    ck.bed = run.bed;
+    ck.initial_height = run.initial_height;
+    ck.curve = run.curve;
+    ck.snapshots = run.snapshots;
+    ck.warnings = run.warnings;
+    for (const std::string& w : sys.warnings())
+      if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
+        ck.warnings.push_back(w);
+    write_checkpoint(c_->checkpoint_file, ck);
+    last_step_ = sys.step_count();
+    last_wall_ = Clock::now();
+    if (stop)
+      throw RunInterrupted("interrupted during " + where + "; checkpoint written to " +
+                               c_->checkpoint_file.string(),
+                           c_->checkpoint_file);
+    if (say) say("checkpoint at " + where + ": " + c_->checkpoint_file.string());
+  }
+
+ private:
+  const RunControl* c_;
+  CheckpointSpec spec_;
+  long last_step_;
+  Clock::time_point last_wall_;
+};
+
+}  // namespace
+
+double bed_height_columns(const std::vector<dem::Vec3>& pos, const std::vector<double>& rad,
+                          double R) {
+  constexpr int kN = 10;
+  std::vector<double> top(kN * kN, -1.0);
+  const double h = 2 * R / kN;
+  for (std::size_t s = 0; s < pos.size(); ++s) {
+    const int ix = std::clamp(static_cast<int>((pos[s].x + R) / h), 0, kN - 1);
+    const int iy = std::clamp(static_cast<int>((pos[s].y + R) / h), 0, kN - 1);
+    top[iy * kN + ix] = std::max(top[iy * kN + ix], pos[s].z + rad[s]);
+  }
+  double sum = 0;
+  int n = 0;
+  for (int iy = 0; iy < kN; ++iy)
+    for (int ix = 0; ix < kN; ++ix) {
+      const double cx = -R + (ix + 0.5) * h, cy = -R + (iy + 0.5) * h;
+      if (std::hypot(cx, cy) > 0.8 * R || top[iy * kN + ix] < 0) continue;
+      sum += top[iy * kN + ix];
+      ++n;
+    }
+  if (n == 0) return *std::max_element(top.begin(), top.end());
+  return sum / n;
+}
+
+namespace {
+
+/// Factory, placement and the system (walls, clumps), nothing stepped yet. Deterministic in
+/// (spec, seed): a resumed run rebuilds exactly this and restores its saved state over it.
+DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& say) {
+  CompressionRun run;
+  run.drum_radius = 0.5 * spec.drum.diameter;
+  run.area = std::numbers::pi * run.drum_radius * run.drum_radius;
+
+  // --- particles and placement ----------------------------------------------------------
+  run.particles = make_particles(spec.factory, seed);
+  const ParticleSet& ps = run.particles;
+  double size_sum = 0;
+  for (const Particle& p : ps.particles) size_sum += p.size;
+  run.mean_size = size_sum / ps.particles.size();
+  const double solid_height = ps.volume / run.area;
+  const double fill_height = spec.deposition.fill_height > 0
+                                 ? spec.deposition.fill_height
+                                 : std::max(spec.drum.height, 4.0 * solid_height);
+  say(fmt("factory: %.0f particles, %.0f spheres, %.4f kg; placing in a %.0f mm fill cylinder",
+          double(ps.particles.size()), double(ps.n_spheres), ps.mass, fill_height * 1e3));
+  const std::vector<Placement> place = place_particles(ps, run.drum_radius, fill_height, seed + 1);
+
+  // --- the system: floor, drum (extended upward to the fill height), platen -------------
+  dem::System sys(spec.settings, spec.materials);
+  dem::Wall floor;
+  floor.name = "floor";
+  floor.material = spec.wall_material;
+  floor.point = {0, 0, 0};
+  floor.normal = {0, 0, 1};
+  run.floor_wall = sys.add_wall(floor);
+  dem::Wall drum;
+  drum.name = "drum";
+  drum.kind = dem::WallKind::kCylinder;
+  drum.material = spec.wall_material;
+  drum.normal = {0, 0, 1};
+  drum.radius = run.drum_radius;
+  drum.length = std::max(spec.drum.height, fill_height) + 0.01;
+  run.drum_wall = sys.add_wall(drum);
+  dem::Wall platen;
+  platen.name = "platen";
+  platen.material = spec.wall_material;
+  platen.point = {0, 0, drum.length};
+  platen.normal = {0, 0, -1};
+  platen.radius = run.drum_radius;
+  run.platen_wall = sys.add_wall(platen);
+  for (std::size_t i = 0; i < ps.particles.size(); ++i) {
+    const int t = sys.add_template(ps.templates[ps.particles[i].tmpl]);
+    dem::BodyState st;
+    st.position = place[i].position;
+    st.orientation = place[i].orientation;
+    st.velocity = {0, 0, -spec.deposition.initial_speed};
+    sys.add_clump(t, spec.particle_material, st);
+  }
+  sys.initialize();
+  run.warnings = sys.warnings();
+  run.dt = sys.dt();
+  run.rayleigh_time = sys.rayleigh_time_min();
+  run.n_spheres = sys.n_spheres();
+  run.sphere_radius = sys.sphere_radius();
+  run.sphere_body = sys.sphere_body();
+  run.body_first_sphere = sys.body_first_sphere();
+  run.body_sphere_count = sys.body_sphere_count();
+  say(fmt("system: dt = %.3g s (%.2f x the smallest Rayleigh time %.3g s)", sys.dt(),
+          sys.dt() / sys.rayleigh_time_min(), sys.rayleigh_time_min()));
+  return DepositedBed{std::move(sys), std::move(run)};
+}
+
+/// Deposition under gravity from the system's current time until the rms speed is below
+/// settle_speed, then the bed statistics.
+void settle(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say, Checkpointer& ck,
+            RunCursor& cursor) {
+  dem::System& sys = bed.system;
+  CompressionRun& run = bed.run;
+  const ParticleSet& ps = run.particles;
+  const auto t_dep = Clock::now();
+  const int n_check =
+      std::max(1, static_cast<int>(std::lround(spec.deposition.check_interval / sys.dt())));
+  auto last_print = Clock::now();
+  bool settled = false;
+  double counted = 0;  // wall seconds of this session already added to the cursor
+  while (sys.time() < spec.deposition.max_time) {
+    sys.step(n_check);
+    const dem::Energy e = sys.energy();
+    run.bed.rms_speed = std::sqrt(2 * (e.kinetic_translational + e.kinetic_rotational) / ps.mass);
+    if (seconds_since(last_print) > 2.0) {
+      say(fmt("deposition: t = %.3f s, rms speed %.4f m/s (stop below %.4f), %.0f s elapsed",
+              sys.time(), run.bed.rms_speed, spec.deposition.settle_speed, seconds_since(t_dep)));
+      last_print = Clock::now();
+    }
+    if (sys.time() >= spec.deposition.min_time &&
+        run.bed.rms_speed < spec.deposition.settle_speed) {
+      settled = true;
+      break;
+    }
+    cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+    counted = seconds_since(t_dep);
+    ck.at_boundary(sys, run, cursor, say);
+  }
+  if (!settled) {
+    std::ostringstream s;
+    s << "deposition did not settle within deposition.max_time = " << spec.deposition.max_time
+      << " s (rms speed " << run.bed.rms_speed << " m/s > settle_speed "
+      << spec.deposition.settle_speed << " m/s); raise max_time or settle_speed";
+    throw std::runtime_error(s.str());
+  }
+  run.bed.time = sys.time();
+  run.bed.steps = sys.step_count();
+  cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+  run.bed.wall_seconds = cursor.deposition_wall_seconds;
+  run.bed.height = bed_height_columns(sys.sphere_position(), run.sphere_radius, run.drum_radius);
+  for (int s = 0; s < sys.n_spheres(); ++s)
+    run.bed.top_max = std::max(run.bed.top_max, sys.sphere_position()[s].z + run.sphere_radius[s]);
+  run.bed.porosity = 1.0 - ps.volume / (run.area * run.bed.height);
+  run.bed.dry_density = ps.mass / (run.area * run.bed.height);
+  say(
+      fmt("deposition: settled at t = %.3f s; bed height %.1f mm, porosity %.3f, dry density %.0f "
+          "kg/m^3",
+          run.bed.time, run.bed.height * 1e3, run.bed.porosity, run.bed.dry_density));
+  if (run.bed.top_max > spec.drum.height)
+    run.warnings.push_back("the bed top (" + std::to_string(run.bed.top_max * 1e3) +
+                           " mm) is above the drum height; the virtual extension holds it");
+  cursor.phase = RunCursor::Phase::kLoading;
+}
+
+/// Loading by the platen. Fresh (`resumed` false): the platen is put on the highest particle
+/// and the initial state stored; resumed: everything so far comes from the checkpoint.
+CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn& say,
+                    Checkpointer& ck, RunCursor& cursor, bool resumed) {
+  dem::System& sys = bed.system;
+  CompressionRun run = std::move(bed.run);
+  const ParticleSet& ps = run.particles;
+  auto last_print = Clock::now();
+
+  // --- loading ----------------------------------------------------------------------------
+  if (!resumed) {
+    run.initial_height = run.bed.top_max;  // the platen touches the highest particle
+    sys.set_wall_position(run.platen_wall, {0, 0, run.initial_height});
+  }
+  const double h0 = run.initial_height;
+  sys.set_wall_velocity(run.platen_wall, {0, 0, -spec.loading.rate});
+  const LoadingSpec& L = spec.loading;
+  const long record_every = std::max(1L, std::lround(L.record_strain * h0 / (L.rate * sys.dt())));
+  const long step0 = run.bed.steps;  // loading starts where deposition ended
+  const double time0 = run.bed.time;
+  const double rho = spec.materials.material(spec.particle_material).density;
+  auto point_now = [&](double f_platen, double f_floor) {
+    CurvePoint p;
+    p.step = sys.step_count() - step0;
+    p.time = sys.time() - time0;
+    p.platen_z = sys.walls()[run.platen_wall].point.z;
+    p.strain = (h0 - p.platen_z) / h0;
+    p.stress = f_platen / run.area;
+    p.stress_bottom = f_floor / run.area;
+    p.porosity = 1.0 - ps.volume / (run.area * p.platen_z);
+    const dem::Energy e = sys.energy();
+    p.kinetic = e.kinetic_translational + e.kinetic_rotational;
+    p.elastic = e.elastic;
+    p.inertial_number =
+        p.stress > 0 ? (L.rate / p.platen_z) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
+    p.contacts = sys.n_pair_contacts();
+    return p;
+  };
+  if (!resumed) {
+    run.curve.push_back(
+        point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
+    run.snapshots.push_back(take_snapshot(sys, "initial", 0, 0, 0, run.curve.back().stress, h0));
+    cursor.next_snapshot = L.snapshot_strain;
+    cursor.next_user = 0;
+  }
+  double& next_snapshot = cursor.next_snapshot;
+  std::uint64_t& next_user = cursor.next_user;
+  const auto t_load = Clock::now();
+  double counted = 0;  // wall seconds of this session already added to the cursor
+  last_print = t_load;
+  double last_print_stress = 0, last_print_wall = 0;
+  while (true) {
+    double fp = 0, ff = 0;
+    for (long k = 0; k < record_every; ++k) {
+      sys.step(1);
+      fp += sys.wall_force(run.platen_wall).z;
+      ff -= sys.wall_force(run.floor_wall).z;
+    }
+    const CurvePoint p = point_now(fp / record_every, ff / record_every);
+    run.curve.push_back(p);
+    if (p.strain >= next_snapshot) {
+      run.snapshots.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
+                                            p.strain, p.stress, p.platen_z));
+      while (next_snapshot <= p.strain) next_snapshot += L.snapshot_strain;
+    }
+    while (next_user < spec.analysis.stresses.size() &&
+           p.stress >= spec.analysis.stresses[next_user]) {
+      run.snapshots.push_back(
+          take_snapshot(sys, fmt("stress %g MPa", spec.analysis.stresses[next_user] * 1e-6), p.step,
+                        p.time, p.strain, p.stress, p.platen_z));
+      ++next_user;
+    }
+    const double wall = seconds_since(t_load);
+    if (wall - last_print_wall > 2.0) {
+      const double rate = (p.stress - last_print_stress) / (wall - last_print_wall);
+      const double by_stress = rate > 0 ? (L.target_stress - p.stress) / rate : 1e300;
+      const double strain_rate = p.strain / wall;
+      const double by_strain = strain_rate > 0 ? (L.max_strain - p.strain) / strain_rate : 1e300;
+      say(fmt("loading: step %.0f  stress %.3f MPa  strain %.4f  ~%.0f s left", double(p.step),
+              p.stress * 1e-6, p.strain, std::min(by_stress, by_strain)));
+      last_print_stress = p.stress;
+      last_print_wall = wall;
+    }
+    if (p.stress >= L.target_stress) {
+      run.target_reached = true;
+      run.stop_reason =
+          fmt("target stress %.3g MPa reached at strain %.4f", L.target_stress * 1e-6, p.strain);
+      break;
+    }
+    if (p.strain >= L.max_strain) {
+      run.stop_reason =
+          fmt("target stress %.3g MPa NOT reached: stopped at the strain limit %.3f "
+              "with stress %.3f MPa; results kept",
+              L.target_stress * 1e-6, L.max_strain, p.stress * 1e-6);
+      break;
+    }
+    cursor.loading_wall_seconds += wall - counted;
+    counted = wall;
+    ck.at_boundary(sys, run, cursor, say);
+  }
+  cursor.loading_wall_seconds += seconds_since(t_load) - counted;
+  const CurvePoint& last = run.curve.back();
+  run.snapshots.push_back(
+      take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
+  run.loading_steps = sys.step_count() - step0;
+  run.loading_wall_seconds = cursor.loading_wall_seconds;
+  run.walls = sys.walls();
+  for (const std::string& w : sys.warnings())
+    if (std::find(run.warnings.begin(), run.warnings.end(), w) == run.warnings.end())
+      run.warnings.push_back(w);
+  say("loading: " + run.stop_reason);
+  return run;
+}
+
+ProgressFn sayer(const ProgressFn& progress) {
+  return [progress](const std::string& s) {
+    if (progress) progress(s);
+  };
+}
+
+}  // namespace
+
+DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed, const ProgressFn& progress,
+                         const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, seed, say);
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  settle(bed, spec, say, ck, cursor);
+  return bed;
+}
+
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const ProgressFn& progress,
+                        const RunControl* control) {
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  cursor.phase = RunCursor::Phase::kLoading;
+  cursor.deposition_wall_seconds = bed.run.bed.wall_seconds;
+  return load(std::move(bed), spec, sayer(progress), ck, cursor, false);
+}
+
+CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
+                               const ProgressFn& progress, const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, seed, say);
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;
+  settle(bed, spec, say, ck, cursor);
+  return load(std::move(bed), spec, say, ck, cursor, false);
+}
+
+CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckpoint& saved,
+                                  const ProgressFn& progress, const RunControl* control) {
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, saved.identity.seed, say);
+  bed.system.restore(saved.dem);
+  CompressionRun& run = bed.run;
+  run.bed = saved.bed;
+  run.initial_height = saved.initial_height;
+  run.curve = saved.curve;
+  run.snapshots = saved.snapshots;
+  run.warnings = saved.warnings;
+  RunCursor cursor = saved.cursor;
+  say(fmt("resumed at step %.0f, t = %.4f s", double(bed.system.step_count()), bed.system.time()));
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  if (cursor.phase == RunCursor::Phase::kDeposition) {
+    settle(bed, spec, say, ck, cursor);
+    return load(std::move(bed), spec, say, ck, cursor, false);
+  }
+  return load(std::move(bed), spec, say, ck, cursor, true);
+}
+
+}  // namespace pipelines

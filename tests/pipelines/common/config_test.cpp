@@ -1,0 +1,71 @@
+#include "pipelines/common/config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace pipelines {
+namespace {
+
+TEST(Config, NumbersAreSiAndStringsCarryUnits) {
+  const Config c = Config::parse("a = 0.004\nb = \"4 mm\"\nc = \"15 GPa\"\n", "t.toml");
+  EXPECT_DOUBLE_EQ(c.number("a", Unit::kLength), 0.004);
+  EXPECT_DOUBLE_EQ(c.number("b", Unit::kLength), 0.004);
+  EXPECT_DOUBLE_EQ(c.number("c", Unit::kPressure), 15e9);
+}
+
+TEST(Config, AUnitOfTheWrongKindIsRefusedNamingFileKeyAndValue) {
+  const Config c = Config::parse("[s]\nradius = \"4 kg\"\n", "t.toml");
+  try {
+    c.number("s.radius", Unit::kLength);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("t.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("s.radius"), std::string::npos) << m;
+    EXPECT_NE(m.find("4 kg"), std::string::npos) << m;
+    EXPECT_NE(m.find("mass"), std::string::npos) << m;
+  }
+  const Config d = Config::parse("x = \"4 furlongs\"\n", "t.toml");
+  EXPECT_THROW(d.number("x", Unit::kLength), ConfigError);
+}
+
+TEST(Config, UnknownKeysAreRefused) {
+  const Config c = Config::parse("[m]\nfriction = 0.4\nfrcition = 0.5\n", "t.toml");
+  c.number("m.friction", Unit::kNone);
+  try {
+    c.check_unused();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.frcition"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, MissingKeyAndWrongTypeNameTheKey) {
+  const Config c = Config::parse("n = \"abc\"\nflag = 3\n", "t.toml");
+  EXPECT_THROW(c.number("missing", Unit::kNone), ConfigError);
+  EXPECT_THROW(c.number("n", Unit::kNone), ConfigError);
+  EXPECT_THROW(c.boolean_or("flag", false), ConfigError);
+}
+
+TEST(Config, OverridesReplaceAndAddKeysIncludingArrayElements) {
+  const Config c = Config::parse("[walls.platen]\nvelocity = [0, 0, -0.01]\n[[spheres]]\nradius = 1\n",
+                                 "t.toml",
+                                 {"walls.platen.velocity=[0,0,-0.05]", "spheres.0.radius=\"2 mm\"",
+                                  "simulation.duration=0.5", "name=word"});
+  EXPECT_DOUBLE_EQ(c.vec3("walls.platen.velocity", Unit::kVelocity)[2], -0.05);
+  EXPECT_DOUBLE_EQ(c.number("spheres.0.radius", Unit::kLength), 0.002);
+  EXPECT_DOUBLE_EQ(c.number("simulation.duration", Unit::kTime), 0.5);
+  EXPECT_EQ(c.string("name"), "word");
+  EXPECT_THROW(Config::parse("", "t.toml", {"novalue"}), ConfigError);
+}
+
+TEST(Config, SyntaxErrorsGiveFileAndLine) {
+  try {
+    Config::parse("a = 1\nb = = 2\n", "bad.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pipelines

@@ -1,0 +1,127 @@
+// Whole-run tests of the compression test. Slow (tens of seconds): their names end in Slow
+// and ctest labels them `slow`.
+#include "pipelines/compress/compression.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "pipelines/compress/analysis.hpp"
+#include "pipelines/compress/compress_report.hpp"
+#include "tests/pipelines/compress/synthetic_run.hpp"
+
+namespace pipelines {
+namespace {
+
+CompressSpec spec_of(const std::string& sample, const std::vector<std::string>& overrides) {
+  const Config cfg =
+      Config::load(std::string(GANGUE_SOURCE_DIR) + "/samples/compress/" + sample, overrides);
+  return read_compress_spec(cfg);
+}
+
+// The CI sample: stress rises overall, porosity falls, force chains rise with stress, strong
+// chains are a minority; results (CSV, summary, plots, VTK) are written and VTK loads them.
+TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
+  const CompressSpec spec = spec_of("ci.toml", {});
+  const CompressionRun run = run_compression(spec, 20240611);
+  ASSERT_TRUE(run.target_reached) << run.stop_reason;
+  ASSERT_GT(run.curve.size(), 20u);
+  // Stress rises overall: once the platen has seated (stress above 10 % of the final one),
+  // the mean stress of each tenth of the remaining rows is above that of the previous one.
+  std::size_t start = 0;
+  while (run.curve[start].stress < 0.1 * run.curve.back().stress) ++start;
+  const std::size_t n = run.curve.size() - start;
+  double prev = -1;
+  for (int part = 0; part < 10; ++part) {
+    double sum = 0;
+    int cnt = 0;
+    for (std::size_t k = start + part * n / 10; k < start + (part + 1) * n / 10; ++k, ++cnt)
+      sum += run.curve[k].stress;
+    const double mean = sum / std::max(cnt, 1);
+    EXPECT_GT(mean, prev) << "tenth " << part;
+    prev = mean;
+  }
+  EXPECT_LT(run.curve.back().porosity, run.curve.front().porosity);
+  EXPECT_GT(run.bed.porosity, 0.3);
+  EXPECT_LT(run.bed.porosity, 0.6);
+
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "pipes_ci_test";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const CompressReport rep = write_compress_results(spec, run, "ci.toml", out);
+  ASSERT_GE(rep.micro.size(), 3u);
+  // Force chains rise with stress from the first loaded state to the final one; strong
+  // chains (> 1/3 of the maximum force) are a minority.
+  const MicroState* first_loaded = nullptr;
+  for (const MicroState& m : rep.micro)
+    if (m.stress > 0.1 * run.curve.back().stress) {
+      first_loaded = &m;
+      break;
+    }
+  ASSERT_NE(first_loaded, nullptr);
+  EXPECT_GT(rep.micro.back().chains, first_loaded->chains);
+  EXPECT_GT(rep.micro.back().max_force, first_loaded->max_force);
+  for (const MicroState& m : rep.micro) EXPECT_LT(m.strong, m.chains / 2) << m.label;
+
+  for (const char* f : {"stress_strain.csv", "summary.json", "stress_strain.png",
+                        "trajectories.png", "particles.pvd", "contacts.pvd", "walls.pvd"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+
+  // VTK's own XML reader loads the series with the right point counts.
+  const std::string py = testing::python_with_vtk();
+  if (py.empty()) GTEST_SKIP() << "python3 with vtk (python3-vtk9) missing";
+  const std::filesystem::path script = out / "check.py";
+  {
+    std::ofstream py(script);
+    py << "import sys, vtk\n"
+          "r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1] + '/vtk/particles_000.vtp'); "
+          "r.Update()\n"
+          "p = r.GetOutput(); assert p.GetPointData().GetArray('body_id') is not None\n"
+          "assert p.GetPointData().GetArray('resultant_force').GetNumberOfComponents() == 3\n"
+          "c = vtk.vtkXMLPolyDataReader(); c.SetFileName(sys.argv[1] + '/vtk/contacts_000.vtp'); "
+          "c.Update()\n"
+          "w = vtk.vtkXMLPolyDataReader(); w.SetFileName(sys.argv[1] + '/vtk/walls_000.vtp'); "
+          "w.Update()\n"
+          "d = vtk.vtkPVDReader() if hasattr(vtk, 'vtkPVDReader') else None\n"
+          "print(p.GetNumberOfPoints(), c.GetOutput().GetNumberOfCells(), "
+          "w.GetOutput().GetNumberOfCells())\n";
+  }
+  const std::string cmd =
+      py + " " + script.string() + " " + out.string() + " > " + (out / "vtk.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream res(out / "vtk.txt");
+  long points = 0, lines = 0, polys = 0;
+  res >> points >> lines >> polys;
+  EXPECT_EQ(points, run.n_spheres);
+  EXPECT_GT(lines, 0);
+  EXPECT_EQ(polys, 2 + 48);
+  std::filesystem::remove_all(out);
+}
+
+// Quasi-static check: halving the platen rate on the same deposited bed changes the strain at
+// 50/75/100 % of the target stress by less than 0.01 absolute (or 10 % relative). The seating
+// phase below ~25 % of the target is rate-sensitive in so small a sample (measured: 0.053 vs
+// 0.066 at 0.25 MPa) and is not checked; see docs/compress.md.
+TEST(Compression, HalvingTheRateBarelyChangesTheCurveSlow) {
+  CompressSpec spec =
+      spec_of("ci.toml",
+              {"sample.mass=\"0.08 kg\"", "drum.diameter=\"40 mm\"", "grading.d_max=\"12 mm\"",
+               "grading.sieves=[\"3 mm\",\"6 mm\",\"9 mm\",\"12 mm\"]", "grading.cutoff=\"5 mm\"",
+               "compression.target_stress=\"1 MPa\"", "analysis.stresses=[]"});
+  const DepositedBed bed = deposit_bed(spec, 7);
+  const CompressionRun fast = load_bed(bed, spec);
+  spec.loading.rate *= 0.5;
+  const CompressionRun slow = load_bed(bed, spec);
+  ASSERT_TRUE(fast.target_reached && slow.target_reached);
+  for (double f : {0.5, 0.75, 1.0}) {
+    const double s = f * spec.loading.target_stress;
+    const double ef = strain_at_stress(fast.curve, s), es = strain_at_stress(slow.curve, s);
+    EXPECT_LT(std::abs(ef - es), std::max(0.01, 0.1 * es))
+        << "at " << s * 1e-6 << " MPa: " << ef << " vs " << es;
+  }
+}
+
+}  // namespace
+}  // namespace pipelines
