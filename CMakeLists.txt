@@ -49,7 +49,9 @@ if(NOT TARGET Eigen3::Eigen)
   set_target_properties(Eigen3::Eigen PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${EIGEN3_INCLUDE_DIR}")
 endif()
 
-# Layers, lowest first: shape -> clump -> dem -> pipelines (STYLE.md section 1).
+# Layers, lowest first: core -> shape -> clump -> dem -> pipelines (STYLE.md section 1);
+# dem does not link core.
+add_subdirectory(core)
 add_subdirectory(shape)
 add_subdirectory(clump)
 add_subdirectory(dem)

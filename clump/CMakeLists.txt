@@ -17,5 +17,5 @@ add_library(gangue::clump ALIAS clump)
 target_include_directories(clump PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(clump PUBLIC cxx_std_20)
 target_link_libraries(clump
-  PUBLIC Eigen3::Eigen
-  PRIVATE gangue_warnings CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json)
+  PUBLIC gangue::core Eigen3::Eigen
+  PRIVATE gangue_warnings CGAL::CGAL assimp::assimp)

@@ -5,15 +5,56 @@
 
 namespace clump {
 
-double length_unit_to_m(const std::string& u) {
-  if (u == "m" || u == "1" || u == "unitless" || u == "none") return 1.0;
-  if (u == "cm") return 1e-2;
-  if (u == "mm") return 1e-3;
-  if (u == "um" || u == "µm") return 1e-6;
-  if (u == "in") return 0.0254;
-  if (u == "ft") return 0.3048;
-  throw std::invalid_argument("length unit '" + u +
-                              "': expected m, cm, mm, um, in, ft or unitless");
+Eigen::Vector3d to_eigen(const core::Vec3d& v) { return {v[0], v[1], v[2]}; }
+Eigen::Matrix3d to_eigen(const core::Mat3d& m) {
+  Eigen::Matrix3d e;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e(r, c) = m[r][c];
+  return e;
+}
+core::Vec3d to_array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+core::Mat3d to_array(const Eigen::Matrix3d& m) {
+  core::Mat3d a;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a[r][c] = m(r, c);
+  return a;
+}
+
+core::ClumpTemplateRecord to_record(const ClumpTemplate& t) {
+  core::ClumpTemplateRecord r;
+  r.name = t.name;
+  for (const Sphere& s : t.spheres) r.spheres.push_back({to_array(s.center), s.radius});
+  core::TemplateMassProperties m;
+  m.density = t.density;
+  m.volume = t.mass.volume;
+  m.mass = t.mass.mass;
+  m.center_of_mass = to_array(t.mass.center_of_mass);
+  m.inertia = to_array(t.mass.inertia);
+  m.principal_moments = to_array(t.mass.principal_moments);
+  m.principal_axes = to_array(t.mass.principal_axes);
+  r.mass = m;
+  if (t.has_metrics) {
+    const ClumpMetrics& q = t.metrics;
+    core::TemplateMetrics x;
+    x.n_spheres = q.n_spheres;
+    x.r_min_m = q.r_min, x.r_max_m = q.r_max, x.d_eq_m = q.d_eq;
+    x.volume_ratio = q.volume_ratio, x.iou = q.iou, x.spill = q.spill;
+    x.uncovered = q.uncovered, x.voxel_error = q.voxel_error;
+    x.voxel_resolution = q.resolution;
+    x.mean_dev_mesh_to_clump = q.mean_dev_mesh_to_clump;
+    x.max_dev_mesh_to_clump = q.max_dev_mesh_to_clump;
+    x.mean_dev_clump_to_mesh = q.mean_dev_clump_to_mesh;
+    x.max_dev_clump_to_mesh = q.max_dev_clump_to_mesh;
+    x.hausdorff = q.hausdorff;
+    x.inertia_error_same_density = q.inertia_error_same_density;
+    x.inertia_error_mass_matched = q.inertia_error_mass_matched;
+    x.sphericity_mesh = q.sphericity_mesh, x.sphericity_clump = q.sphericity_clump;
+    r.metrics = x;
+  }
+  r.fill = core::TemplateFill{t.fill.resolution, t.fill.n_candidates, t.fill.grid_iou,
+                              t.fill.grid_spill, t.fill.grid_uncovered, t.build_seconds};
+  r.source = t.source;
+  return r;
 }
 
 ClumpTemplate build_template(const TriMesh& mesh, TemplateSource source, const TemplateOptions& o) {
@@ -35,13 +76,13 @@ ClumpTemplate build_template(const TriMesh& mesh, TemplateSource source, const T
   m = transformed(m, R, mp0.center_of_mass, 1.0);
   t.mass = mesh_mass_properties(m, o.density);
   t.mass.center_of_mass.setZero();  // by construction (the residual is rounding)
-  source.rotation = R;
-  source.origin_m = mp0.center_of_mass;
+  source.rotation = to_array(R);
+  source.origin_m = to_array(mp0.center_of_mass);
   source.n_faces = static_cast<int>(mesh.F.rows());
   const Eigen::Matrix<double, 2, 3> bb = bounding_box(m);
   Eigen::Vector3d ext = (bb.row(1) - bb.row(0)).transpose();
   std::sort(ext.data(), ext.data() + 3, std::greater<double>());
-  source.dimensions_m = ext;
+  source.dimensions_m = to_array(ext);
   t.fill = fill_spheres(m, o.fill);
   t.spheres = t.fill.spheres;
   t.build_seconds = std::chrono::duration<double>(clock::now() - t0).count();
@@ -64,7 +105,6 @@ ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, doubl
   TemplateSource src;
   src.kind = "parametric";
   src.shape_class = to_string(cls);
-  src.mesh_unit = "m";
   TemplateOptions o;
   o.name = to_string(cls);
   o.density = density;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file Clump templates: spheres in the body frame [m] with the exact mass properties of the
-/// source surface, the fill metrics and where it came from. The DEM reads them as JSON
-/// (docs/scenario.md, "Clump template JSON").
+/// source surface, the fill metrics and where it came from. Their file (JSON, read by the DEM;
+/// docs/scenario.md, "Clump template JSON") is core/clump_template.hpp's.
 
 #include <Eigen/Core>
 #include <string>
@@ -12,22 +12,12 @@
 #include "clump/metrics.hpp"
 #include "clump/parametric.hpp"
 #include "clump/sphere_fill.hpp"
+#include "core/clump_template.hpp"
 
 namespace clump {
 
-/// Where a template came from (recorded in its JSON "source").
-struct TemplateSource {
-  std::string kind;             ///< "mesh", "parametric", "library"
-  std::string file;             ///< source mesh or library file ("" if none)
-  std::string mesh_unit = "m";  ///< length unit of the source coordinates
-  double unit_to_m = 1.0;       ///< metres per source unit
-  std::string shape_class;      ///< parametric class name, if any
-  Eigen::Vector3d dimensions_m = Eigen::Vector3d::Zero();  ///< L, I, S of the source [m]
-  int n_faces = 0;                                         ///< faces of the source surface
-  /// Body frame: x_body = rotation * (x_source * unit_to_m - origin_m).
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  ///< source centre of mass [m]
-};
+/// Where a template came from (recorded in its JSON "source"): core's record.
+using TemplateSource = core::TemplateSource;
 
 /// A clump template in SI units, body frame at the source's centre of mass.
 struct ClumpTemplate {
@@ -68,8 +58,14 @@ ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, doubl
                                        const ParametricOptions& shape = {},
                                        double density = 2650.0);
 
-/// Metres per unit for "m", "cm", "mm", "um" (or "µm"), "in", "ft" and "1"/"unitless"/"none"
-/// (1, stored as is). \throws std::invalid_argument otherwise.
-double length_unit_to_m(const std::string& unit);
+/// The template as its JSON file holds it (core/clump_template.hpp); write the file with
+/// core::template_to_json(to_record(t)).
+core::ClumpTemplateRecord to_record(const ClumpTemplate& t);
+
+/// Conversions between Eigen and core's plain 3-vectors and row-major 3 x 3 matrices.
+Eigen::Vector3d to_eigen(const core::Vec3d& v);
+Eigen::Matrix3d to_eigen(const core::Mat3d& m);
+core::Vec3d to_array(const Eigen::Vector3d& v);
+core::Mat3d to_array(const Eigen::Matrix3d& m);
 
 }  // namespace clump

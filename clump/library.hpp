@@ -1,38 +1,32 @@
 #pragma once
-/// \file Reading the shape library (`library.json` written by `gangue shape`, issue 4): per
-/// size class and shape class the count, number ratio, mean dimensions L >= I >= S [mm] and
-/// optionally representative outlines [mm].
+/// \file Surfaces for the cells of a shape library (`library.json` from `gangue shape`, read by
+/// core/shape_library.hpp): the dimensions L >= I >= S a cell's surface takes when the
+/// photographs measured all three, and when they measured only proportions.
 
 #include <Eigen/Core>
-#include <filesystem>
+#include <optional>
 #include <string>
-#include <vector>
 
-#include "clump/parametric.hpp"
+#include "core/shape_library.hpp"
 
 namespace clump {
 
-/// One (size class, shape class) cell of a shape library.
-struct LibraryEntry {
-  std::string size_class;  ///< label, e.g. "10-20" (mm)
-  ShapeClass shape = ShapeClass::kEllipsoid;
-  int count = 0;                              ///< particles measured (0 if absent)
-  double ratio = 0.0;                         ///< number ratio within the library (0 if absent) [-]
-  double L_mm = 0, I_mm = 0, S_mm = 0;        ///< mean long, intermediate, short dimension [mm]
-  std::vector<Eigen::MatrixX2d> outlines_mm;  ///< representative outlines (#P by 2) [mm]
-};
+/// Length given to a cell without a scale (unscaled photos) [mm]. The DEM factory rescales
+/// templates to the grading, so only the proportions matter there.
+inline constexpr double kUnscaledLength_mm = 10.0;
 
-/// Reads a library.json. The layout is found by walking the document: any object carrying a
-/// shape class ("shape_class", "class" or "shape", or its key in a parent object) and mean
-/// dimensions is an entry. Dimensions are read from "mean_dimensions_mm" ({"L","I","S"} or
-/// [L, I, S]), "dimensions_mm", or "L_mm"/"I_mm"/"S_mm" (also "mean_L_mm", ...); the size
-/// class from "size_class" (string, or [lo, hi] mm) on the entry or its nearest ancestor,
-/// else the ancestor's key. Counts from "count"/"n", ratio from "ratio"/"number_ratio"/
-/// "fraction", outlines from "representative_outlines"/"outlines" (arrays of [x, y] points,
-/// or {"x": [...], "y": [...]}). Dimensions are sorted so that L >= I >= S.
-/// Entries with count 0 (explicitly) are skipped.
-/// \throws std::runtime_error (unreadable, not JSON) or std::invalid_argument (no entry, bad
-///         dimensions), naming the file.
-std::vector<LibraryEntry> read_shape_library(const std::filesystem::path& file);
+/// Typical S/I of a class when no side view or thickness measured it (plan views only):
+/// sheet 0.3, cylinder 1.0, the others 0.75 [-].
+double unmeasured_flatness(core::ShapeClass c);
+
+/// Dimensions (L, I, S), sorted L >= I >= S [mm], of the surface for library cell e: its mean
+/// dimensions when all three are known; else from its mean indices: L measured or
+/// kUnscaledLength_mm, I measured or elongation x L, S = flatness x I (or
+/// unmeasured_flatness). std::nullopt for a cell with neither (no positive elongation) or
+/// with count 0.
+/// \throws std::invalid_argument naming `where`, the class and the size class when the
+/// dimensions are not > 0.
+std::optional<Eigen::Vector3d> cell_dimensions_mm(const core::LibraryEntry& e,
+                                                  const std::string& where);
 
 }  // namespace clump

@@ -118,33 +118,6 @@ TriMesh rounded_extrusion(const Core& core, double l, double rho, bool taper, in
 
 }  // namespace
 
-std::string to_string(ShapeClass c) {
-  switch (c) {
-    case ShapeClass::kCone:
-      return "cone";
-    case ShapeClass::kPrism:
-      return "prism";
-    case ShapeClass::kEllipsoid:
-      return "ellipsoid";
-    case ShapeClass::kSheet:
-      return "sheet";
-    case ShapeClass::kCylinder:
-      return "cylinder";
-  }
-  return "?";
-}
-
-ShapeClass parse_shape_class(const std::string& name) {
-  std::string s = name;
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (s == "cone" || s == "conical") return ShapeClass::kCone;
-  if (s == "prism" || s == "prismatic") return ShapeClass::kPrism;
-  if (s == "ellipsoid" || s == "ellipsoidal") return ShapeClass::kEllipsoid;
-  if (s == "sheet" || s == "plate" || s == "flat" || s == "flaky") return ShapeClass::kSheet;
-  if (s == "cylinder" || s == "cylindrical") return ShapeClass::kCylinder;
-  throw std::invalid_argument("shape class '" + name +
-                              "': expected cone, prism, ellipsoid, sheet or cylinder");
-}
 
 TriMesh make_icosphere(int subdivisions) {
   if (subdivisions < 0 || subdivisions > 8)

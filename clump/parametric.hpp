@@ -9,17 +9,14 @@
 #include <vector>
 
 #include "clump/mesh.hpp"
+#include "core/shape_class.hpp"
 
 namespace clump {
 
-/// The study's five particle shape classes.
-enum class ShapeClass { kCone, kPrism, kEllipsoid, kSheet, kCylinder };
-
-/// "cone", "prism", "ellipsoid", "sheet", "cylinder".
-std::string to_string(ShapeClass c);
-/// Parses a class name (case-insensitive; also "plate"/"flat" for sheet).
-/// \throws std::invalid_argument listing the valid names.
-ShapeClass parse_shape_class(const std::string& name);
+/// The study's five particle shape classes, their names and order: core/shape_class.hpp.
+using core::parse_shape_class;
+using core::ShapeClass;
+using core::to_string;
 
 /// Settings of the parametric surfaces.
 struct ParametricOptions {

@@ -1,19 +1,15 @@
 #pragma once
-/// \file Serialising clump templates: the gangue JSON the DEM reads (docs/scenario.md), the
-/// LIGGGHTS multisphere sphere file and fix command, the x,y,z,r CSV EDEM imports, and a VTK
+/// \file Serialising clump templates for other programs: the LIGGGHTS multisphere sphere file
+/// and fix command, the x,y,z,r CSV EDEM imports, and a VTK
 /// polydata of the sphere centres with their radii for viewing (ParaView: Glyph by radius).
-/// Every function returns the file's text; writing (atomically) is the caller's.
+/// Every function returns the file's text; writing (atomically) is the caller's. The gangue
+/// JSON the DEM reads is core/clump_template.hpp's (core::template_to_json(to_record(t))).
 
 #include <string>
 
 #include "clump/clump_template.hpp"
 
 namespace clump {
-
-/// {"format": "gangue-clump-template", "version": 1, "name", "length_unit": "m", "spheres",
-///  "mass_properties" {density, volume, mass, center_of_mass, inertia, principal_moments,
-///  principal_axes}, "metrics", "fill", "source"}. Doubles printed with 17 significant digits.
-std::string template_to_json(const ClumpTemplate& t);
 
 /// Sphere file for LIGGGHTS `particletemplate/multisphere ... spheres file F`: one
 /// "x y z r" line per sphere [m], no header (LIGGGHTS reads bare numbers).

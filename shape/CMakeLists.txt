@@ -15,8 +15,8 @@ add_library(shape
 add_library(gangue::shape ALIAS shape)
 target_include_directories(shape PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(shape PUBLIC cxx_std_20)
-# Eigen appears in the public headers (Outline); OpenCV, FFTW and JSON stay inside.
+# core (the shape classes, the library record) and Eigen appear in the public headers
+# (ShapeClass, Outline); OpenCV and FFTW stay inside.
 target_link_libraries(shape
-  PUBLIC Eigen3::Eigen
-  PRIVATE gangue_warnings opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::FFTW
-          nlohmann_json::nlohmann_json)
+  PUBLIC gangue::core Eigen3::Eigen
+  PRIVATE gangue_warnings opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::FFTW)

@@ -7,29 +7,6 @@
 
 namespace shape {
 
-std::string to_string(ShapeClass c) {
-  switch (c) {
-    case ShapeClass::kEllipsoid:
-      return "ellipsoid";
-    case ShapeClass::kCone:
-      return "cone";
-    case ShapeClass::kSheet:
-      return "sheet";
-    case ShapeClass::kPrism:
-      return "prism";
-    case ShapeClass::kCylinder:
-      return "cylinder";
-  }
-  return "?";
-}
-
-ShapeClass shape_class_from_string(const std::string& name) {
-  for (int i = 0; i < kNumShapeClasses; ++i)
-    if (to_string(static_cast<ShapeClass>(i)) == name) return static_cast<ShapeClass>(i);
-  throw std::invalid_argument("unknown shape class '" + name +
-                              "' (expected ellipsoid, cone, sheet, prism or cylinder)");
-}
-
 namespace {
 
 double ramp(double x, double a, double b) { return std::clamp((x - a) / (b - a), 0.0, 1.0); }

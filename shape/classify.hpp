@@ -20,15 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "core/shape_class.hpp"
+
 namespace shape {
 
-/// The five classes, in the order of the study's shape ratio.
-enum class ShapeClass { kEllipsoid = 0, kCone = 1, kSheet = 2, kPrism = 3, kCylinder = 4 };
-inline constexpr int kNumShapeClasses = 5;
-/// "ellipsoid", "cone", "sheet", "prism", "cylinder".
-std::string to_string(ShapeClass c);
-/// Inverse of to_string. \throws std::invalid_argument for another name.
-ShapeClass shape_class_from_string(const std::string& name);
+/// The five classes, their order and names: core/shape_class.hpp (the one definition).
+using core::kNumShapeClasses;
+using core::ShapeClass;
+using core::to_string;
 
 /// What the classifier looks at. NaN marks a missing value.
 struct ClassifierInput {

@@ -1,12 +1,14 @@
 #pragma once
-/// \file Sieve classes and the shape library: per size class and shape class, counts, number
-/// ratios, mean dimensions and indices and representative outlines, as read by the clump
-/// pipeline and the particle factory (library.json; schema in shape/README.md).
+/// \file Sieve classes and building the shape library from classified particles: per size
+/// class and shape class, counts, number ratios, mean dimensions and indices and
+/// representative outlines. The record and its file (library.json; schema in shape/README.md)
+/// are core/shape_library.hpp's.
 
 #include <array>
 #include <string>
 #include <vector>
 
+#include "core/shape_library.hpp"
 #include "shape/classify.hpp"
 #include "shape/contour.hpp"
 
@@ -40,42 +42,13 @@ struct LibraryParticle {
   Outline outline_m;          ///< plan outline [m] (any position and orientation)
 };
 
-/// One (size class, shape class) cell of the library.
-struct LibraryEntry {
-  std::string size_class;  ///< SieveClasses::name
-  ShapeClass shape = ShapeClass::kEllipsoid;
-  int count = 0;
-  double fraction_of_size_class = 0;  ///< count / particles in this size class [-]
-  double fraction_of_all = 0;         ///< count / all particles [-]
-  double mean_length_m = 0, mean_width_m = 0, mean_thickness_m = 0;  ///< [m]; S NaN if unknown
-  double mean_elongation = 0, mean_flatness = 0, mean_circularity = 0, mean_solidity = 0,
-         mean_roundness = 0, mean_angularity = 0, mean_rectangularity = 0;  ///< [-]
-  /// Up to n representative outlines: the particles nearest the cell's mean (elongation,
-  /// rectangularity, roundness), each centred on its centroid, long axis along x,
-  /// counter-clockwise (y up), resampled to 64 points [m].
-  std::vector<Outline> outlines_m;
-};
-
-/// The whole library.
-struct Library {
-  std::vector<double> sieve_edges_m;  ///< [m]
-  int n_particles = 0;
-  /// Number fractions over the five classes in the order ellipsoid, cone, sheet, prism,
-  /// cylinder (the source study's 3 : 1.2 : 2.3 : 1.5 : 2 order).
-  std::array<double, kNumShapeClasses> shape_ratio{};
-  bool thickness_known = false;  ///< false: sheets could not be separated (plan view only)
-  std::vector<LibraryEntry> entries;
-  std::vector<std::string> notes;
-};
+/// The library record and its one reader and writer (library.json) are core's:
+/// core/shape_library.hpp.
+using core::LibraryEntry;
+using Library = core::ShapeLibrary;
 
 /// Builds the library. \throws std::invalid_argument for invalid sieve classes.
 Library build_library(const std::vector<LibraryParticle>& particles, const SieveClasses& sieve,
                       int n_outlines = 3);
-
-/// library.json text (schema "gangue.shape.library/1", lengths in mm). See shape/README.md.
-std::string library_to_json(const Library& lib);
-/// Parses library_to_json's output back (lengths to metres).
-/// \throws std::invalid_argument for malformed text or another schema.
-Library library_from_json(const std::string& text);
 
 }  // namespace shape

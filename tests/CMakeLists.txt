@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+add_subdirectory(core)
 add_subdirectory(dem)
 add_subdirectory(shape)
 add_subdirectory(clump)

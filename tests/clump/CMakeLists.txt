@@ -10,7 +10,7 @@ add_executable(test_clump
   template_io_test.cpp
   library_test.cpp
 )
-target_link_libraries(test_clump PRIVATE gangue::clump gangue_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(test_clump PRIVATE gangue::clump gangue_warnings GTest::gtest_main)
 # Real meshes are read from ../shared when present (tests skip otherwise).
 target_compile_definitions(test_clump PRIVATE
   GANGUE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

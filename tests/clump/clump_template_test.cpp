@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "core/units.hpp"
 #include "test_util.hpp"
 
 namespace clump {
@@ -13,7 +14,7 @@ TEST(ClumpTemplate, BoxInMillimetresBecomesSiAtItsCentreOfMass) {
   TemplateSource src;
   src.kind = "mesh";
   src.mesh_unit = "mm";
-  src.unit_to_m = length_unit_to_m("mm");
+  src.unit_to_m = core::length_unit_to_m("mm");
   TemplateOptions o;
   o.density = 2000;
   o.fill.n_spheres = 10;
@@ -26,7 +27,8 @@ TEST(ClumpTemplate, BoxInMillimetresBecomesSiAtItsCentreOfMass) {
   EXPECT_NEAR(t.mass.volume / V, 1.0, 1e-12);
   EXPECT_NEAR(t.mass.mass, 2000 * V, 1e-15);
   EXPECT_NEAR(t.mass.inertia(0, 0) / (2000 * V * (1e-4 + 25e-6) / 12), 1.0, 1e-9);
-  EXPECT_NEAR((t.source.origin_m - Eigen::Vector3d(10e-3, 5e-3, 2.5e-3)).norm(), 0, 1e-15);
+  EXPECT_NEAR((to_eigen(t.source.origin_m) - Eigen::Vector3d(10e-3, 5e-3, 2.5e-3)).norm(), 0,
+              1e-15);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const Sphere& s : t.spheres) {
     EXPECT_LT(s.center.cwiseAbs().maxCoeff(), 10e-3);
@@ -36,7 +38,7 @@ TEST(ClumpTemplate, BoxInMillimetresBecomesSiAtItsCentreOfMass) {
   EXPECT_EQ(t.spheres.size(), 10u);
   EXPECT_TRUE(t.has_metrics);
   EXPECT_GT(t.metrics.iou, 0.6);
-  EXPECT_NEAR(t.source.dimensions_m.x(), 20e-3, 1e-12);
+  EXPECT_NEAR(t.source.dimensions_m[0], 20e-3, 1e-12);
 }
 
 TEST(ClumpTemplate, ParametricTemplatesAreFastForTheFactory) {
@@ -53,10 +55,20 @@ TEST(ClumpTemplate, ParametricTemplatesAreFastForTheFactory) {
   }
 }
 
-TEST(ClumpTemplate, LengthUnits) {
-  EXPECT_EQ(length_unit_to_m("mm"), 1e-3);
-  EXPECT_EQ(length_unit_to_m("unitless"), 1.0);
-  EXPECT_THROW(length_unit_to_m("furlong"), std::invalid_argument);
+TEST(ClumpTemplate, RecordKeepsEveryValueOfTheTemplate) {
+  const ClumpTemplate t = make_parametric_template(ShapeClass::kPrism, 0.03, 0.02, 0.012, 12);
+  const core::ClumpTemplateRecord r = to_record(t);
+  ASSERT_EQ(r.spheres.size(), t.spheres.size());
+  for (std::size_t k = 0; k < t.spheres.size(); ++k) {
+    EXPECT_EQ(to_eigen(r.spheres[k].center), t.spheres[k].center);
+    EXPECT_EQ(r.spheres[k].radius, t.spheres[k].radius);
+  }
+  ASSERT_TRUE(r.mass && r.fill && r.source);
+  EXPECT_FALSE(r.metrics);  // the factory's templates are not measured
+  EXPECT_EQ(r.mass->density, t.density);
+  EXPECT_EQ(to_eigen(r.mass->inertia), t.mass.inertia);
+  EXPECT_EQ(r.fill->grid_iou, t.fill.grid_iou);
+  EXPECT_EQ(r.source->shape_class, "prism");
 }
 
 }  // namespace

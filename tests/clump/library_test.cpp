@@ -2,83 +2,63 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <fstream>
+#include <cmath>
 
 namespace clump {
 namespace {
 
-std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("gangue_lib_" + name);
-  std::ofstream(p) << text;
-  return p;
+constexpr double kNaN = std::nan("");
+
+core::LibraryEntry cell(core::ShapeClass c, double L, double I, double S, double elongation,
+                        double flatness) {
+  core::LibraryEntry e;
+  e.size_class = "10-20 mm";
+  e.shape = c;
+  e.count = 4;
+  e.mean_L_mm = L, e.mean_I_mm = I, e.mean_S_mm = S;
+  e.mean_elongation = elongation, e.mean_flatness = flatness;
+  return e;
 }
 
-TEST(Library, NestedSizeAndShapeClasses) {
-  const auto p = write("nested.json", R"({
-    "size_classes": [
-      {"size_class": "10-20", "shape_classes": {
-         "ellipsoid": {"count": 30, "ratio": 0.3, "mean_dimensions_mm": {"L": 18, "I": 12, "S": 9},
-                       "representative_outlines": [[[0,0],[1,0],[1,1],[0,1]]]},
-         "sheet": {"count": 0, "mean_dimensions_mm": {"L": 1, "I": 1, "S": 1}},
-         "cone": {"count": 12, "ratio": 0.12, "mean_dimensions_mm": [9, 16, 11]}}},
-      {"size_class": [20, 30], "shape_classes": [
-         {"shape_class": "cylinder", "n": 5, "L_mm": 28, "I_mm": 14, "S_mm": 13}]}
-    ]})");
-  auto e = read_shape_library(p);
-  ASSERT_EQ(e.size(), 3u);
-  std::sort(e.begin(), e.end(), [](const LibraryEntry& a, const LibraryEntry& b) {
-    return std::make_pair(a.size_class, int(a.shape) != int(ShapeClass::kEllipsoid)) <
-           std::make_pair(b.size_class, int(b.shape) != int(ShapeClass::kEllipsoid));
-  });
-  EXPECT_EQ(e[0].size_class, "10-20");
-  EXPECT_EQ(e[0].shape, ShapeClass::kEllipsoid);
-  EXPECT_EQ(e[0].count, 30);
-  EXPECT_DOUBLE_EQ(e[0].ratio, 0.3);
-  EXPECT_EQ(e[0].outlines_mm.size(), 1u);
-  EXPECT_EQ(e[1].shape, ShapeClass::kCone);
-  EXPECT_DOUBLE_EQ(e[1].L_mm, 16);  // sorted L >= I >= S
-  EXPECT_DOUBLE_EQ(e[1].S_mm, 9);
-  EXPECT_EQ(e[2].size_class, "20-30");
-  EXPECT_EQ(e[2].shape, ShapeClass::kCylinder);
-  EXPECT_EQ(e[2].count, 5);
+TEST(Library, MeasuredDimensionsAreSortedLongestFirst) {
+  const auto d = cell_dimensions_mm(cell(core::ShapeClass::kCone, 9, 16, 11, 0.7, 0.8), "lib");
+  ASSERT_TRUE(d);
+  EXPECT_EQ(*d, Eigen::Vector3d(16, 11, 9));
 }
 
-// The layout `gangue shape` writes (gangue.shape.library/1): plan-view photos without a scale
-// give no mm dimensions, only indices; the proportions come from elongation and flatness
-// (or the class's typical flatness when no side view measured it).
-TEST(Library, UnscaledShapeLibraryGivesProportionsFromIndices) {
-  const auto p = write("unscaled.json", R"({"schema": "gangue.shape.library/1", "classes": [
-      {"count": 8, "shape": "ellipsoid", "size_class": "unscaled", "mean_L_mm": null,
-       "mean_I_mm": null, "mean_S_mm": null, "outlines_mm": [],
-       "mean_indices": {"elongation_I_L": 0.8, "flatness_S_I": null}},
-      {"count": 2, "shape": "sheet", "size_class": "10-20", "mean_L_mm": 16, "mean_I_mm": 12,
-       "mean_S_mm": null, "mean_indices": {"elongation_I_L": 0.75, "flatness_S_I": null}}]})");
-  auto e = read_shape_library(p);
-  ASSERT_EQ(e.size(), 2u);
-  EXPECT_EQ(e[0].shape, ShapeClass::kEllipsoid);
-  EXPECT_NEAR(e[0].I_mm / e[0].L_mm, 0.8, 1e-12);
-  EXPECT_NEAR(e[0].S_mm / e[0].I_mm, 0.75, 1e-12);  // typical flatness of a non-sheet
-  EXPECT_EQ(e[1].shape, ShapeClass::kSheet);
-  EXPECT_DOUBLE_EQ(e[1].L_mm, 16);
-  EXPECT_DOUBLE_EQ(e[1].I_mm, 12);
-  EXPECT_NEAR(e[1].S_mm, 0.3 * 12, 1e-12);
+// Plan-view photos without a scale give no mm dimensions, only indices; the proportions come
+// from elongation and flatness (or the class's typical flatness when no side view measured it).
+TEST(Library, UnscaledCellsGetProportionsFromTheirIndices) {
+  const auto u =
+      cell_dimensions_mm(cell(core::ShapeClass::kEllipsoid, kNaN, kNaN, kNaN, 0.8, kNaN), "lib");
+  ASSERT_TRUE(u);
+  EXPECT_DOUBLE_EQ((*u)(0), kUnscaledLength_mm);
+  EXPECT_NEAR((*u)(1) / (*u)(0), 0.8, 1e-12);
+  EXPECT_NEAR((*u)(2) / (*u)(1), 0.75, 1e-12);  // typical flatness of a non-sheet
+  // Scaled plan view, no thickness: L and I kept, S from the class's typical flatness.
+  const auto s = cell_dimensions_mm(cell(core::ShapeClass::kSheet, 16, 12, kNaN, 0.75, kNaN), "l");
+  ASSERT_TRUE(s);
+  EXPECT_DOUBLE_EQ((*s)(0), 16);
+  EXPECT_DOUBLE_EQ((*s)(1), 12);
+  EXPECT_NEAR((*s)(2), 0.3 * 12, 1e-12);
+  // Measured flatness wins over the typical one.
+  const auto f = cell_dimensions_mm(cell(core::ShapeClass::kSheet, 16, 12, kNaN, 0.75, 0.4), "l");
+  EXPECT_NEAR((*f)(2), 0.4 * 12, 1e-12);
 }
 
-TEST(Library, FlatListAndErrorsNameTheFile) {
-  const auto p = write("flat.json", R"({"entries": [
-      {"size_class": "0-10", "class": "prism", "mean_L_mm": 8, "mean_I_mm": 5, "mean_S_mm": 3}]})");
-  const auto e = read_shape_library(p);
-  ASSERT_EQ(e.size(), 1u);
-  EXPECT_EQ(e[0].shape, ShapeClass::kPrism);
-  const auto none = write("none.json", R"({"photos": 3})");
+TEST(Library, EmptyOrUnmeasurableCellsHaveNoSurfaceAndBadOnesNameTheFile) {
+  core::LibraryEntry empty = cell(core::ShapeClass::kPrism, 8, 5, 3, 0.6, 0.6);
+  empty.count = 0;
+  EXPECT_FALSE(cell_dimensions_mm(empty, "lib"));
+  EXPECT_FALSE(
+      cell_dimensions_mm(cell(core::ShapeClass::kPrism, kNaN, kNaN, kNaN, kNaN, kNaN), "l"));
   try {
-    read_shape_library(none);
+    cell_dimensions_mm(cell(core::ShapeClass::kPrism, 8, 5, -3, 0.6, 0.6), "my_library.json");
     FAIL();
   } catch (const std::invalid_argument& ex) {
-    EXPECT_NE(std::string(ex.what()).find("gangue_lib_none.json"), std::string::npos);
+    EXPECT_NE(std::string(ex.what()).find("my_library.json"), std::string::npos);
+    EXPECT_NE(std::string(ex.what()).find("prism"), std::string::npos);
   }
-  EXPECT_THROW(read_shape_library(write("bad.json", "{")), std::runtime_error);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ ClumpTemplate two_spheres() {
 }
 
 TEST(TemplateIo, JsonHasTheFieldsTheDemReads) {
-  const auto j = nlohmann::json::parse(template_to_json(two_spheres()));
+  const auto j = nlohmann::json::parse(core::template_to_json(to_record(two_spheres())));
   EXPECT_EQ(j["format"], "gangue-clump-template");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["length_unit"], "m");

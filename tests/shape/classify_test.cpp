@@ -52,10 +52,7 @@ TEST(Classify, SideViewSharpensCone) {
   EXPECT_GT(both.confidence, plan.confidence);
 }
 
-TEST(Classify, NamesRoundTrip) {
-  for (int i = 0; i < kNumShapeClasses; ++i)
-    EXPECT_EQ(static_cast<int>(shape_class_from_string(to_string(static_cast<ShapeClass>(i)))), i);
-  EXPECT_THROW(shape_class_from_string("cube"), std::invalid_argument);
+TEST(Classify, RefusesNonFiniteIndices) {
   EXPECT_THROW(classify({kNaN, 0.5, kNaN, kNaN}), std::invalid_argument);
 }
 

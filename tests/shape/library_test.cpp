@@ -57,30 +57,32 @@ TEST(Library, CountsRatiosMeansAndOutlines) {
   EXPECT_EQ(e.shape, ShapeClass::kEllipsoid);
   EXPECT_EQ(e.count, 3);
   EXPECT_NEAR(e.fraction_of_size_class, 0.75, 1e-12);
-  EXPECT_NEAR(e.mean_length_m, 0.008, 1e-15);
-  ASSERT_EQ(e.outlines_m.size(), 3u);
-  const Outline& o = e.outlines_m[0];
-  EXPECT_EQ(o.rows(), 64);
-  EXPECT_NEAR(centroid(o).norm(), 0, 1e-6);                             // centred
-  EXPECT_NEAR(o.col(0).maxCoeff() - o.col(0).minCoeff(), 0.008, 1e-4);  // long axis on x
+  EXPECT_NEAR(e.mean_L_mm, 8, 1e-12);
+  ASSERT_EQ(e.outlines_mm.size(), 3u);
+  ASSERT_EQ(e.outlines_mm[0].size(), 64u);
+  Outline o(64, 2);  // [mm]
+  for (int i = 0; i < 64; ++i) o.row(i) << e.outlines_mm[0][i][0], e.outlines_mm[0][i][1];
+  EXPECT_NEAR(centroid(o).norm(), 0, 1e-3);                         // centred
+  EXPECT_NEAR(o.col(0).maxCoeff() - o.col(0).minCoeff(), 8, 0.1);  // long axis on x
 }
 
 TEST(Library, JsonRoundTrip) {
   std::vector<LibraryParticle> ps{particle(2, ShapeClass::kSheet, 0.05)};
   ps[0].thickness_m = std::nan("");
   const Library lib = build_library(ps, SieveClasses{});
-  const std::string text = library_to_json(lib);
+  const std::string text = core::library_to_json(lib);
   EXPECT_NE(text.find("\"shape_ratio_order\""), std::string::npos);
-  const Library back = library_from_json(text);
+  const Library back = core::library_from_json(text);
   EXPECT_EQ(back.n_particles, 1);
   EXPECT_FALSE(back.thickness_known);
   ASSERT_EQ(back.entries.size(), 1u);
   EXPECT_EQ(back.entries[0].shape, ShapeClass::kSheet);
-  EXPECT_TRUE(std::isnan(back.entries[0].mean_thickness_m));
-  EXPECT_NEAR(back.entries[0].mean_length_m, 0.05, 1e-12);
-  EXPECT_NEAR((back.entries[0].outlines_m[0] - lib.entries[0].outlines_m[0]).norm(), 0, 1e-9);
-  EXPECT_THROW(library_from_json("{}"), std::invalid_argument);
-  EXPECT_THROW(library_from_json("not json"), std::invalid_argument);
+  EXPECT_TRUE(std::isnan(back.entries[0].mean_S_mm));
+  EXPECT_NEAR(back.entries[0].mean_L_mm, 50, 1e-9);
+  EXPECT_EQ(back.entries[0].outlines_mm, lib.entries[0].outlines_mm);
+  EXPECT_EQ(core::library_to_json(back), text);  // byte-stable
+  EXPECT_THROW(core::library_from_json("{}"), std::invalid_argument);
+  EXPECT_THROW(core::library_from_json("not json"), std::invalid_argument);
 }
 
 }  // namespace
