@@ -9,6 +9,7 @@ add_library(core
   json_file.cpp
   shape_library.cpp
   clump_template.cpp
+  template_library.cpp
 )
 add_library(gangue::core ALIAS core)
 target_include_directories(core PUBLIC ${PROJECT_SOURCE_DIR})
