@@ -7,6 +7,7 @@ add_library(gangue_compress
   common/config.cpp
   common/output.cpp
   common/scenario.cpp
+  common/body_template.cpp
   common/dem_output.cpp
   compress/grading.cpp
   compress/shape_templates.cpp
@@ -23,7 +24,7 @@ add_library(gangue_compress
 add_library(gangue::compress ALIAS gangue_compress)
 target_include_directories(gangue_compress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_compress
-  PUBLIC gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
+  PUBLIC gangue::core gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
   PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_library(gangue_cli

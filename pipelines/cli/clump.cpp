@@ -5,10 +5,13 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "clump/clump_template.hpp"
+#include "core/file_names.hpp"
+#include "core/shape_library.hpp"
+#include "core/units.hpp"
 #include "clump/library.hpp"
 #include "clump/mesh_io.hpp"
 #include "clump/parametric.hpp"
@@ -48,47 +51,10 @@ struct Job {
   clump::TemplateSource source;
 };
 
-std::string sanitize(std::string s) {
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-  return s;
-}
-
 std::string fmt_dims(double L, double I, double S) {
   std::ostringstream o;
   o << L << "x" << I << "x" << S << "mm";
   return o.str();
-}
-
-// Plan outline [mm] turned onto its principal axis and scaled to L x I; side silhouette
-// L x S of the class (ellipse, taper for the cone, rounded rectangle otherwise).
-clump::TriMesh mesh_from_outline(const Eigen::MatrixX2d& outline, clump::ShapeClass cls, double L,
-                                 double I, double S) {
-  Eigen::MatrixX2d p = outline.rowwise() - outline.colwise().mean();
-  const Eigen::Matrix2d cov = p.transpose() * p;
-  const double angle = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
-  Eigen::Matrix2d R;
-  R << std::cos(angle), std::sin(angle), -std::sin(angle), std::cos(angle);
-  p = (p * R.transpose()).eval();
-  const Eigen::RowVector2d lo = p.colwise().minCoeff(), hi = p.colwise().maxCoeff();
-  for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    p(i, 0) = L * ((p(i, 0) - lo.x()) / (hi.x() - lo.x()) - 0.5);
-    p(i, 1) = I * ((p(i, 1) - lo.y()) / (hi.y() - lo.y()) - 0.5);
-  }
-  const int n = 96;
-  Eigen::MatrixX2d side(n, 2);
-  for (int i = 0; i < n; ++i) {
-    const double t = 2 * std::numbers::pi * i / n, c = std::cos(t), s = std::sin(t);
-    double x = 0.5 * L * c, z = 0.5 * S * s;
-    if (cls == clump::ShapeClass::kCone) {
-      z *= 0.5 * (1 - c) + 0.05;  // full thickness at the base (x = -L/2), tapering to the apex
-    } else if (cls != clump::ShapeClass::kEllipsoid) {
-      x = 0.5 * L * std::copysign(std::pow(std::abs(c), 0.25), c);
-      z = 0.5 * S * std::copysign(std::pow(std::abs(s), 0.25), s);
-    }
-    side.row(i) << x, z;
-  }
-  return clump::loft_silhouettes(p, side, 48, 64);
 }
 
 std::vector<Job> collect_jobs(const ClumpArgs& a) {
@@ -98,11 +64,11 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
   po.prism_sides = a.prism_sides;
   clump::RepairOptions ro;
   ro.repair = a.repair;
-  const double unit = clump::length_unit_to_m(a.mesh_unit);
+  const double unit = core::length_unit_to_m(a.mesh_unit);
   for (const std::string& f : a.meshes) {
     Job j;
     j.mesh = clump::load_mesh(f, ro);
-    j.name = sanitize(a.meshes.size() == 1 && !a.name.empty()
+    j.name = core::file_stem(a.meshes.size() == 1 && !a.name.empty()
                           ? a.name
                           : std::filesystem::path(f).stem().string());
     j.source.kind = "mesh";
@@ -118,7 +84,7 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
     std::sort(d, d + 3, std::greater<double>());
     Job j;
     j.mesh = clump::make_parametric_mesh(cls, d[0], d[1], d[2], po);
-    j.name = sanitize(!a.name.empty() ? a.name
+    j.name = core::file_stem(!a.name.empty() ? a.name
                                       : clump::to_string(cls) + "_" + fmt_dims(d[0], d[1], d[2]));
     j.source.kind = "parametric";
     j.source.shape_class = clump::to_string(cls);
@@ -127,22 +93,28 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
     jobs.push_back(std::move(j));
   }
   if (!a.library.empty()) {
-    for (const clump::LibraryEntry& e : clump::read_shape_library(a.library)) {
+    // Each cell becomes its class's parametric surface with the cell's dimensions.
+    // TODO(#12): surfaces from the cell's measured outlines.
+    const core::ShapeLibrary lib = core::read_library(a.library);
+    const std::size_t before = jobs.size();
+    for (const core::LibraryEntry& e : lib.entries) {
+      const std::optional<Eigen::Vector3d> d = clump::cell_dimensions_mm(e, a.library);
+      if (!d) continue;
       Job j;
-      const bool outline = !e.outlines_mm.empty();
-      j.mesh = outline ? mesh_from_outline(e.outlines_mm.front(), e.shape, e.L_mm, e.I_mm, e.S_mm)
-                       : clump::make_parametric_mesh(e.shape, e.L_mm, e.I_mm, e.S_mm, po);
+      j.mesh = clump::make_parametric_mesh(e.shape, d->x(), d->y(), d->z(), po);
       j.mesh = clump::validate_mesh(
           j.mesh, a.library + " [" + e.size_class + ", " + clump::to_string(e.shape) + "]");
-      j.name = sanitize(e.size_class + "_" + clump::to_string(e.shape));
-      j.source.kind =
-          outline ? "library outline (plan + side silhouettes)" : "library (parametric)";
+      j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape));
+      j.source.kind = "library (parametric)";
       j.source.file = a.library;
       j.source.shape_class = clump::to_string(e.shape);
       j.source.mesh_unit = "mm";
       j.source.unit_to_m = 1e-3;
       jobs.push_back(std::move(j));
     }
+    if (jobs.size() == before)
+      throw std::invalid_argument(a.library +
+                                  ": no cell with counted particles and dimensions or indices");
   }
   if (jobs.empty())
     throw std::invalid_argument(
@@ -193,7 +165,7 @@ void run_clump(const ClumpArgs& a) {
     to.name = j.name;
     const clump::ClumpTemplate t = clump::build_template(j.mesh, j.source, to);
     const std::filesystem::path& out = a.common.out;
-    write_file_atomic(out / (j.name + ".json"), clump::template_to_json(t));
+    write_file_atomic(out / (j.name + ".json"), core::template_to_json(clump::to_record(t)));
     write_file_atomic(out / (j.name + "_liggghts_spheres.txt"),
                       clump::template_to_liggghts_spheres(t));
     write_file_atomic(out / (j.name + "_liggghts.in"),
@@ -205,7 +177,8 @@ void run_clump(const ClumpArgs& a) {
     const clump::TriMesh body =
         clump::transformed(clump::transformed(j.mesh, Eigen::Matrix3d::Identity(),
                                               Eigen::Vector3d::Zero(), t.source.unit_to_m),
-                           t.source.rotation, t.source.origin_m, 1.0);
+                           clump::to_eigen(t.source.rotation), clump::to_eigen(t.source.origin_m),
+                           1.0);
     write_file_atomic(out / (j.name + "_surface.stl"), clump::encode_mesh(body, "stl"));
     const clump::ClumpMetrics& m = t.metrics;
     table << "| " << j.name << " | " << t.source.kind << " | " << t.source.mesh_unit << " | "
@@ -248,7 +221,7 @@ void register_clump_command(CLI::App& app) {
                   "length unit of the mesh files: m, cm, mm, um, in, ft, unitless")
       ->capture_default_str();
   cmd->add_option("--class", a->shape_class,
-                  "parametric class: cone, prism, ellipsoid, sheet, cylinder");
+                  "parametric class: " + core::shape_class_list());
   cmd->add_option("--dims", a->dims_mm, "L,I,S of --class [mm]")->delimiter(',')->expected(3);
   cmd->add_option("--library", a->library, "library.json from gangue shape")
       ->check(CLI::ExistingFile);

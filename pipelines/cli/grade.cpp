@@ -21,7 +21,7 @@ struct GradeArgs {
 double size_arg(const std::string& text, const std::string& what) {
   const std::string t =
       text.find_first_not_of("0123456789.eE+- ") == std::string::npos ? text + " mm" : text;
-  return parse_quantity(t, Unit::kLength, what);
+  return pipelines::parse_quantity(t, Unit::kLength, what);
 }
 
 void run_grade(const GradeArgs& a) {

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -22,6 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "core/file_names.hpp"
+#include "core/json_file.hpp"
+#include "core/shape_library.hpp"
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/hash.hpp"
@@ -35,8 +37,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-
-constexpr const char* kShapeNames[5] = {"ellipsoid", "cone", "sheet", "prism", "cylinder"};
 
 // The running stage's process: SIGINT / SIGTERM reaching `gangue run` are passed on to it
 // once (it runs in its own process group, so a Ctrl-C from the terminal reaches it only
@@ -93,13 +93,7 @@ void run_self(const std::string& stage, const std::vector<std::string>& args) {
 }
 
 json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + ": missing (expected from an earlier stage)");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p.string() + ": not valid JSON: " + e.what());
-  }
+  return core::read_json_file(p, "the output of an earlier stage");
 }
 
 struct RunArgs {
@@ -138,9 +132,12 @@ std::string compression_tables(const json& s) {
     << fmt(num(sample, "largest_length_mm")) << " mm.\n\n";
   if (sample.contains("shape_count")) {
     r << "| shape |";
-    for (const char* k : kShapeNames) r << " " << k << " |";
-    r << "\n|---|---|---|---|---|---|\n| particles |";
-    for (const char* k : kShapeNames) r << " " << sample.at("shape_count").value(k, 0) << " |";
+    for (core::ShapeClass c : core::kShapeClasses) r << " " << core::shape_name(c) << " |";
+    r << "\n|---|";
+    for (int k = 0; k < core::kNumShapeClasses; ++k) r << "---|";
+    r << "\n| particles |";
+    for (core::ShapeClass c : core::kShapeClasses)
+      r << " " << sample.at("shape_count").value(core::to_string(c), 0) << " |";
     r << "\n\n";
   }
   r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles |\n"
@@ -215,31 +212,21 @@ std::string compression_tables(const json& s) {
 std::string make_report(const fs::path& out, const std::string& project) {
   std::ostringstream r;
   r << "# gangue run: " << project << "\n\n";
-  const json lib = read_json(out / "shape" / "library.json");
+  const core::ShapeLibrary lib = core::read_library(out / "shape" / "library.json");
   r << "## 1. Shape statistics (`shape/`)\n\n";
-  if (lib.contains("shape_ratio")) {
-    r << "Shape ratio by number (ellipsoid : cone : sheet : prism : cylinder): ";
-    const json& sr = lib.at("shape_ratio");
-    for (int k = 0; k < 5; ++k) {
-      double v = 0;
-      if (sr.is_array() && sr.size() == 5) v = sr[k].get<double>();
-      if (sr.is_object() && sr.contains(kShapeNames[k])) v = sr.at(kShapeNames[k]).get<double>();
-      r << (k ? " : " : "") << fmt(v);
-    }
-    r << "\n\n";
-  }
+  r << "Shape ratio by number (";
+  for (core::ShapeClass c : core::kShapeClasses)
+    r << (c == core::kShapeClasses[0] ? "" : " : ") << core::shape_name(c);
+  r << "): ";
+  for (int k = 0; k < core::kNumShapeClasses; ++k) r << (k ? " : " : "") << fmt(lib.shape_ratio[k]);
+  r << "\n\n";
   r << "| size class | shape | count | L mm | I mm | S mm | elongation I/L | circularity | roundness |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
-  auto num = [](const json& o, const char* k) {
-    return o.contains(k) && o.at(k).is_number() ? o.at(k).get<double>() : NAN;
-  };
-  for (const json& c : lib.value("classes", json::array())) {
-    const json mi = c.value("mean_indices", json::object());
-    r << "| " << c.value("size_class", "") << " | " << c.value("shape", "") << " | "
-      << c.value("count", 0) << " | " << fmt(num(c, "mean_L_mm")) << " | " << fmt(num(c, "mean_I_mm"))
-      << " | " << fmt(num(c, "mean_S_mm")) << " | " << fmt(num(mi, "elongation_I_L")) << " | "
-      << fmt(num(mi, "circularity")) << " | " << fmt(num(mi, "roundness")) << " |\n";
-  }
+  for (const core::LibraryEntry& e : lib.entries)
+    r << "| " << e.size_class << " | " << core::shape_name(e.shape) << " | " << e.count << " | "
+      << fmt(e.mean_L_mm) << " | " << fmt(e.mean_I_mm) << " | " << fmt(e.mean_S_mm) << " | "
+      << fmt(e.mean_elongation) << " | " << fmt(e.mean_circularity) << " | "
+      << fmt(e.mean_roundness) << " |\n";
   r << "\nOverlays: `shape/overlays/`.\n\n## 2. Clump templates (`clump/`)\n\n";
   if (fs::exists(out / "clump" / "clumps.md")) {
     std::ifstream in(out / "clump" / "clumps.md");
@@ -369,19 +356,19 @@ void run_project(const RunArgs& a) {
 
   // 3. compress with the library's shape ratio and, per class, the template of its most
   //    populous size class.
-  const json lib = read_json(library);
+  const core::ShapeLibrary lib = core::read_library(library);
   std::map<std::string, std::pair<int, std::string>> best;  // shape -> (count, template file)
-  for (const json& c : lib.value("classes", json::array())) {
-    const std::string shape_name = c.value("shape", "");
-    const int count = c.value("count", 0);
-    std::string name = c.value("size_class", "") + "_" + shape_name;
-    for (char& ch : name)
-      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
-    const fs::path t = out / "clump" / (name + ".json");
-    if (count > 0 && fs::exists(t) && count > best[shape_name].first) best[shape_name] = {count, t.string()};
+  for (const core::LibraryEntry& e : lib.entries) {
+    const std::string shape_name = core::to_string(e.shape);
+    const fs::path t = out / "clump" / (core::file_stem(e.size_class + "_" + shape_name) + ".json");
+    if (e.count > 0 && fs::exists(t) && e.count > best[shape_name].first)
+      best[shape_name] = {e.count, t.string()};
   }
-  std::vector<double> ratio(5, 0.0);
-  for (int k = 0; k < 5; ++k) ratio[k] = best.count(kShapeNames[k]) ? best[kShapeNames[k]].first : 0.0;
+  std::vector<double> ratio(core::kNumShapeClasses, 0.0);
+  for (core::ShapeClass c : core::kShapeClasses) {
+    const auto it = best.find(core::to_string(c));
+    ratio[static_cast<int>(c)] = it != best.end() ? it->second.first : 0.0;
+  }
   if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
     throw std::runtime_error(library.string() +
                              ": no shape class has both counted particles and a clump template "
@@ -389,7 +376,8 @@ void run_project(const RunArgs& a) {
                              "; the compress stage needs at least one (see " +
                              (out / "shape" / "report.json").string() + ": were particles found?)");
   std::string ratio_str = "[";
-  for (int k = 0; k < 5; ++k) ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
+    ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
   ratio_str += "]";
   Stage compress{"compress", "", {"compress", compress_cfg.string(), "--out", (out / "compress").string(),
                                   "--force", "--seed", seed, "--set", "shapes.ratio=" + ratio_str}};

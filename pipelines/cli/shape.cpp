@@ -432,7 +432,7 @@ void run_shape(const ShapeArgs& a) {
   }
   shape::Library lib = shape::build_library(lps, sieve);
   for (const auto& p : problems) lib.notes.push_back(p);
-  write_file_atomic(a.common.out / "library.json", shape::library_to_json(lib));
+  write_file_atomic(a.common.out / "library.json", core::library_to_json(lib));
 
   nlohmann::json rep;
   rep["photos"] = photo_report;
@@ -446,8 +446,11 @@ void run_shape(const ShapeArgs& a) {
               << plans.size() << " photos";
     if (!problems.empty()) std::cout << " (" << problems.size() << " problems, see report.json)";
     std::cout << "; results in " << a.common.out.string() << "\n";
-    std::cout << "shape ratio (ellipsoid : cone : sheet : prism : cylinder) = ";
-    for (int k = 0; k < shape::kNumShapeClasses; ++k)
+    std::cout << "shape ratio (";
+    for (core::ShapeClass c : core::kShapeClasses)
+      std::cout << (c == core::kShapeClasses[0] ? "" : " : ") << core::shape_name(c);
+    std::cout << ") = ";
+    for (int k = 0; k < core::kNumShapeClasses; ++k)
       std::cout << (k ? " : " : "") << fmt(lib.shape_ratio[k] * 10, 3);
     std::cout << "\n";
   }

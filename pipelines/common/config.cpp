@@ -7,56 +7,12 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "core/units.hpp"
+
 namespace pipelines {
 namespace {
 
-struct UnitDef {
-  const char* symbol;
-  double factor;
-};
-
-const std::map<Unit, std::vector<UnitDef>>& unit_table() {
-  static const std::map<Unit, std::vector<UnitDef>> t = {
-      {Unit::kNone, {{"", 1.0}, {"%", 0.01}}},
-      {Unit::kLength, {{"m", 1.0}, {"mm", 1e-3}, {"cm", 1e-2}, {"um", 1e-6}, {"km", 1e3}}},
-      {Unit::kTime, {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"min", 60.0}, {"h", 3600.0}}},
-      {Unit::kVelocity, {{"m/s", 1.0}, {"mm/s", 1e-3}, {"mm/min", 1e-3 / 60.0}}},
-      {Unit::kAcceleration, {{"m/s^2", 1.0}, {"m/s2", 1.0}}},
-      {Unit::kPressure, {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}}},
-      {Unit::kDensity, {{"kg/m^3", 1.0}, {"kg/m3", 1.0}, {"g/cm^3", 1e3}, {"g/cm3", 1e3}}},
-      {Unit::kMass, {{"kg", 1.0}, {"g", 1e-3}, {"t", 1e3}}},
-      {Unit::kForce, {{"N", 1.0}, {"kN", 1e3}}},
-      {Unit::kAngularVelocity, {{"rad/s", 1.0}, {"rpm", 2.0 * M_PI / 60.0}}},
-      {Unit::kAngle, {{"rad", 1.0}, {"deg", M_PI / 180.0}}},
-  };
-  return t;
-}
-
-const char* unit_kind(Unit u) {
-  switch (u) {
-    case Unit::kNone: return "a plain number";
-    case Unit::kLength: return "a length";
-    case Unit::kTime: return "a time";
-    case Unit::kVelocity: return "a velocity";
-    case Unit::kAcceleration: return "an acceleration";
-    case Unit::kPressure: return "a pressure or modulus";
-    case Unit::kDensity: return "a density";
-    case Unit::kMass: return "a mass";
-    case Unit::kForce: return "a force";
-    case Unit::kAngularVelocity: return "an angular velocity";
-    case Unit::kAngle: return "an angle";
-  }
-  return "?";
-}
-
-std::string accepted(Unit u) {
-  std::string s;
-  for (const auto& d : unit_table().at(u)) {
-    if (!*d.symbol) continue;
-    s += (s.empty() ? "" : ", ") + std::string(d.symbol);
-  }
-  return s.empty() ? "no unit" : s;
-}
+std::string unit_kind(Unit u) { return std::string(core::unit_kind_name(u)); }
 
 std::vector<std::string> split_key(std::string_view key) {
   std::vector<std::string> parts;
@@ -116,27 +72,11 @@ void collect_keys(const toml::node& n, const std::string& prefix, std::vector<st
 }  // namespace
 
 double parse_quantity(std::string_view text, Unit unit, std::string_view where) {
-  std::string s(text);
-  const char* begin = s.c_str();
-  char* end = nullptr;
-  const double value = std::strtod(begin, &end);
-  if (end == begin)
-    throw ConfigError(std::string(where) + " = \"" + s + "\": not a number with a unit; expected " +
-                      unit_kind(unit) + " such as \"4 " + accepted(unit).substr(0, accepted(unit).find(',')) + "\"");
-  std::string sym(end);
-  sym.erase(0, sym.find_first_not_of(" \t"));
-  sym.erase(sym.find_last_not_of(" \t") + 1);
-  for (const auto& d : unit_table().at(unit))
-    if (sym == d.symbol) return value * d.factor;
-  // Say which kind the unit belongs to, if any.
-  for (const auto& [kind, defs] : unit_table())
-    for (const auto& d : defs)
-      if (*d.symbol && sym == d.symbol)
-        throw ConfigError(std::string(where) + " = \"" + s + "\": '" + sym + "' is the unit of " +
-                          unit_kind(kind) + "; expected " + unit_kind(unit) + " (" +
-                          accepted(unit) + ")");
-  throw ConfigError(std::string(where) + " = \"" + s + "\": unknown unit '" + sym + "'; expected " +
-                    unit_kind(unit) + " (" + accepted(unit) + ")");
+  try {
+    return core::parse_quantity(text, unit, where);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 struct Config::Impl {
@@ -240,7 +180,7 @@ namespace {
 double node_number(const Config& c, const toml::node& n, std::string_view key, Unit unit) {
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
   if (n.is_floating_point()) return n.as_floating_point()->get();
-  if (n.is_string()) return parse_quantity(n.as_string()->get(), unit, c.origin() + ": key '" + std::string(key) + "'");
+  if (n.is_string()) return pipelines::parse_quantity(n.as_string()->get(), unit, c.origin() + ": key '" + std::string(key) + "'");
   c.fail(key, std::string("expected ") + unit_kind(unit) + " (a number in SI units or a string with a unit)");
 }
 }  // namespace

@@ -16,22 +16,13 @@
 #include <string_view>
 #include <vector>
 
+#include "core/units.hpp"
+
 namespace pipelines {
 
-/// Kind of physical quantity a key holds; decides the accepted units.
-enum class Unit {
-  kNone,             ///< dimensionless
-  kLength,           ///< m (mm, cm, um)
-  kTime,             ///< s (ms, us, min, h)
-  kVelocity,         ///< m/s (mm/s)
-  kAcceleration,     ///< m/s^2
-  kPressure,         ///< Pa (kPa, MPa, GPa)
-  kDensity,          ///< kg/m^3 (g/cm^3)
-  kMass,             ///< kg (g)
-  kForce,            ///< N (kN)
-  kAngularVelocity,  ///< rad/s (rpm)
-  kAngle,            ///< rad (deg)
-};
+/// Kind of physical quantity a key holds; decides the accepted units (the one unit table:
+/// core/units.hpp).
+using core::Unit;
 
 /// Error in a configuration: names the file, the key and the value.
 class ConfigError : public std::invalid_argument {

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <unordered_map>
+
+#include "pipelines/common/body_template.hpp"
 
 namespace pipelines {
 namespace {
@@ -146,68 +146,6 @@ dem::Settings read_settings(const Config& cfg, const std::string& p) {
   return s;
 }
 
-dem::BodyTemplate read_template_json(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open the clump template");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
-  }
-  const std::string where = file.string();
-  auto need = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
-    if (!o.is_object() || !o.contains(key))
-      throw std::invalid_argument(where + ": missing field '" + key + "'");
-    return o.at(key);
-  };
-  double unit = 1.0;
-  const std::string lu = j.value("length_unit", "m");
-  if (lu == "mm")
-    unit = 1e-3;
-  else if (lu != "m")
-    throw std::invalid_argument(where + ": length_unit = \"" + lu + "\"; expected \"m\" or \"mm\"");
-  dem::BodyTemplate t;
-  t.name = j.value("name", file.stem().string());
-  const auto& spheres = need(j, "spheres");
-  if (!spheres.is_array() || spheres.empty())
-    throw std::invalid_argument(where + ": 'spheres' must be a non-empty array");
-  try {
-    for (std::size_t k = 0; k < spheres.size(); ++k) {
-      const auto& s = spheres[k];
-      const auto& c = need(s, "center");
-      const double r = need(s, "radius").get<double>() * unit;
-      if (!c.is_array() || c.size() != 3)
-        throw std::invalid_argument(where + ": spheres[" + std::to_string(k) + "].center: expected [x, y, z]");
-      if (!(r > 0))
-        throw std::invalid_argument(where + ": spheres[" + std::to_string(k) + "].radius = " +
-                                    std::to_string(r / unit) + " " + lu + "; radii must be > 0");
-      t.centers.push_back({c[0].get<double>() * unit, c[1].get<double>() * unit, c[2].get<double>() * unit});
-      t.radii.push_back(r);
-    }
-    if (j.contains("mass_properties")) {
-      const auto& mp = j.at("mass_properties");
-      t.has_mass_properties = true;
-      t.mass_density = need(mp, "density").get<double>();
-      if (!(t.mass_density > 0))
-        throw std::invalid_argument(where + ": mass_properties.density must be > 0 kg/m^3");
-      t.mass.mass = need(mp, "mass").get<double>();
-      t.mass.volume = mp.value("volume", t.mass.mass / t.mass_density);
-      const auto& com = need(mp, "center_of_mass");
-      t.mass.center_of_mass = {com.at(0).get<double>() * unit, com.at(1).get<double>() * unit,
-                               com.at(2).get<double>() * unit};
-      const auto& in = need(mp, "inertia");
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) t.mass.inertia[a * 3 + b] = in.at(a).at(b).get<double>() * unit * unit;
-      if (!(t.mass.mass > 0))
-        throw std::invalid_argument(where + ": mass_properties.mass must be > 0 kg");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(where + ": wrong type in a field: " + e.what());
-  }
-  return t;
-}
-
 std::vector<dem::Vec3> place_spheres_in_cylinder(const std::vector<double>& radii,
                                                  dem::Vec3 base, double cyl_r, double z_min,
                                                  double z_max, std::uint64_t seed) {
@@ -331,7 +269,7 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     std::filesystem::path file = cfg.string(k + ".file");
     if (file.is_relative()) file = std::filesystem::path(cfg.origin()).parent_path() / file;
     try {
-      dem::BodyTemplate t = read_template_json(file);
+      dem::BodyTemplate t = read_body_template(file);
       t.name = name;
       s.templates.push_back(std::move(t));
     } catch (const std::exception& e) {

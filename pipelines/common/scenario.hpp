@@ -20,10 +20,6 @@ std::vector<dem::Wall> read_walls(const Config& cfg, const dem::MaterialTable& m
 /// Reads a `[simulation]`-style table of run settings at `prefix`.
 dem::Settings read_settings(const Config& cfg, const std::string& prefix);
 
-/// Reads a clump template JSON file (format in docs/scenario.md, written by `gangue clump`).
-/// \throws std::invalid_argument / std::runtime_error naming the file and the field.
-dem::BodyTemplate read_template_json(const std::filesystem::path& file);
-
 struct SphereSpec {
   double radius = 0;  ///< [m]
   int material = 0;

@@ -93,8 +93,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
                  {"solid_volume_m3", ps.volume},
                  {"mean_size_mm", run.mean_size * 1e3},
                  {"largest_length_mm", ps.largest_length * 1e3}};
-  for (int k = 0; k < kShapeClasses; ++k)
-    j["sample"]["shape_count"][std::string(shape_name(ShapeClass(k)))] = ps.shape_count[k];
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
+    j["sample"]["shape_count"][std::string(core::shape_name(core::ShapeClass(k)))] = ps.shape_count[k];
   for (const ClassStats& c : ps.classes)
     j["sample"]["classes"].push_back({{"resolved_mm", {c.lower * 1e3, c.upper * 1e3}},
                                       {"table_percent", c.table_percent},

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/shape_library.hpp"
+#include "pipelines/common/body_template.hpp"
 #include "pipelines/common/scenario.hpp"
 
 namespace pipelines {
@@ -23,41 +25,6 @@ double positive(const Config& cfg, const std::string& key, Unit u, double fallba
 }
 
 }  // namespace
-
-std::array<double, kShapeClasses> read_library_shape_ratio(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open the shape library");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || !j.contains("shape_ratio"))
-    throw std::invalid_argument(file.string() + ": no 'shape_ratio' field");
-  const nlohmann::json& r = j.at("shape_ratio");
-  std::array<double, kShapeClasses> out{};
-  try {
-    if (r.is_array()) {
-      if (r.size() != kShapeClasses)
-        throw std::invalid_argument(
-            file.string() + ": shape_ratio has " + std::to_string(r.size()) +
-            " entries; expected 5 (ellipsoid, cone, sheet, prism, cylinder)");
-      for (int k = 0; k < kShapeClasses; ++k) out[k] = r[k].get<double>();
-    } else if (r.is_object()) {
-      for (auto it = r.begin(); it != r.end(); ++it) {
-        std::string name = it.key();
-        std::transform(name.begin(), name.end(), name.begin(), ::tolower);
-        out[static_cast<int>(shape_from_name(name))] = it.value().get<double>();
-      }
-    } else {
-      throw std::invalid_argument(file.string() + ": shape_ratio must be an object or an array");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(file.string() + ": shape_ratio: " + e.what());
-  }
-  return out;
-}
 
 CompressSpec read_compress_spec(const Config& cfg) {
   CompressSpec s;
@@ -107,22 +74,23 @@ CompressSpec read_compress_spec(const Config& cfg) {
     cfg.fail("shapes.library", "give either shapes.ratio or shapes.library, not both");
   if (cfg.has("shapes.ratio")) {
     const std::vector<double> r = cfg.numbers("shapes.ratio", Unit::kNone);
-    if (r.size() != kShapeClasses)
-      cfg.fail("shapes.ratio", "expected 5 numbers: ellipsoid, cone, sheet, prism, cylinder");
+    if (r.size() != core::kNumShapeClasses)
+      cfg.fail("shapes.ratio", "expected " + std::to_string(core::kNumShapeClasses) +
+                                   " numbers: " + core::shape_class_list());
     std::copy(r.begin(), r.end(), f.shape_ratio.begin());
   } else if (cfg.has("shapes.library")) {
     const std::filesystem::path lib = relative_to(cfg, cfg.string("shapes.library"));
     try {
-      f.shape_ratio = read_library_shape_ratio(lib);
+      f.shape_ratio = core::read_library(lib).shape_ratio;
     } catch (const std::exception& e) {
       cfg.fail("shapes.library", e.what());
     }
   }
   double ratio_sum = 0;
-  for (int k = 0; k < kShapeClasses; ++k) {
+  for (int k = 0; k < core::kNumShapeClasses; ++k) {
     if (!(f.shape_ratio[k] >= 0))
       cfg.fail(cfg.has("shapes.ratio") ? "shapes.ratio" : "shapes.library",
-               "the ratio of '" + std::string(shape_name(ShapeClass(k))) + "' is " +
+               "the ratio of '" + std::string(core::shape_name(core::ShapeClass(k))) + "' is " +
                    std::to_string(f.shape_ratio[k]) + "; ratios must be >= 0");
     ratio_sum += f.shape_ratio[k];
   }
@@ -137,8 +105,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
   f.resolution.min_radius_fraction = cfg.number_or("shapes.min_radius_fraction", Unit::kNone, 0.6);
   if (!(f.resolution.min_radius_fraction > 0 && f.resolution.min_radius_fraction <= 1))
     cfg.fail("shapes.min_radius_fraction", "expected a value in (0, 1]");
-  for (int k = 0; k < kShapeClasses; ++k) {
-    const std::string key = "shapes." + std::string(shape_name(ShapeClass(k)));
+  for (int k = 0; k < core::kNumShapeClasses; ++k) {
+    const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
     ShapeSpec& sh = f.shapes[k];
     sh.elongation = cfg.number_or(key + ".elongation", Unit::kNone, sh.elongation);
     if (!(sh.elongation >= 1)) cfg.fail(key + ".elongation", "L/I must be >= 1");
@@ -147,7 +115,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.fail(key + ".flatness", "S/I must be in (0, 1]");
     if (cfg.has(key + ".template")) {
       try {
-        sh.file_template = read_template_json(relative_to(cfg, cfg.string(key + ".template")));
+        sh.file_template = read_body_template(relative_to(cfg, cfg.string(key + ".template")));
       } catch (const std::exception& e) {
         cfg.fail(key + ".template", e.what());
       }
@@ -163,7 +131,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     // elongation is its longest over its intermediate bounding-box extent.
     double longest = 0;
     std::string longest_class;
-    for (int k = 0; k < kShapeClasses; ++k) {
+    for (int k = 0; k < core::kNumShapeClasses; ++k) {
       if (!(f.shape_ratio[k] > 0)) continue;
       double elongation = f.shapes[k].elongation;
       if (f.shapes[k].file_template) {
@@ -174,7 +142,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
       }
       if (elongation * f.grading.d_max > longest) {
         longest = elongation * f.grading.d_max;
-        longest_class = std::string(shape_name(ShapeClass(k))) +
+        longest_class = std::string(core::shape_name(core::ShapeClass(k))) +
                         (f.shapes[k].file_template ? " (template file)" : "");
       }
     }

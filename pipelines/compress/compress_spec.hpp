@@ -81,9 +81,4 @@ struct CompressSpec {
 /// \throws ConfigError naming the file, key and value.
 CompressSpec read_compress_spec(const Config& cfg);
 
-/// Shape ratio (by number, the five classes) from a `gangue shape` library.json: its
-/// `shape_ratio` field, an object {"ellipsoid": 3, ...} or an array in class order.
-/// \throws std::invalid_argument / std::runtime_error naming the file and the field.
-std::array<double, kShapeClasses> read_library_shape_ratio(const std::filesystem::path& file);
-
 }  // namespace pipelines

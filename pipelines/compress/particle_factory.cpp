@@ -38,7 +38,7 @@ struct UnitShape {
   double length = 1;       ///< L of the unit template [m]
 };
 
-UnitShape unit_shape(ShapeClass c, const ShapeSpec& s, const TemplateResolution& res,
+UnitShape unit_shape(core::ShapeClass c, const ShapeSpec& s, const TemplateResolution& res,
                      double density) {
   UnitShape u;
   if (s.file_template) {
@@ -63,19 +63,19 @@ UnitShape unit_shape(ShapeClass c, const ShapeSpec& s, const TemplateResolution&
     for (double& v : u.tmpl.mass.inertia) v *= f;
     u.tmpl.mass_density = density;
   }
-  u.tmpl.name = std::string(shape_name(c));
+  u.tmpl.name = std::string(core::shape_name(c));
   return u;
 }
 
 }  // namespace
 
-std::array<ShapeSpec, kShapeClasses> default_shapes() {
-  std::array<ShapeSpec, kShapeClasses> s;
-  s[0].elongation = 1.4, s[0].flatness = 0.8;  // ellipsoid
-  s[1].elongation = 1.6, s[1].flatness = 0.8;  // cone
-  s[2].elongation = 1.6, s[2].flatness = 0.5;  // sheet
-  s[3].elongation = 1.5, s[3].flatness = 0.7;  // prism
-  s[4].elongation = 1.8, s[4].flatness = 0.9;  // cylinder
+std::array<ShapeSpec, core::kNumShapeClasses> default_shapes() {
+  std::array<ShapeSpec, core::kNumShapeClasses> s;
+  for (core::ShapeClass c : core::kShapeClasses) {
+    const core::ShapeProportions p = core::default_proportions(c);
+    s[static_cast<int>(c)].elongation = p.elongation;
+    s[static_cast<int>(c)].flatness = p.flatness;
+  }
   return s;
 }
 
@@ -89,19 +89,19 @@ void validate(const FactorySpec& s) {
                                 " mm; must be > 0 and below D (" +
                                 std::to_string(s.grading.d_max * 1e3) + " mm)");
   double sum = 0;
-  for (int k = 0; k < kShapeClasses; ++k) {
+  for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const double r = s.shape_ratio[k];
     if (!(r >= 0) || !std::isfinite(r))
-      throw std::invalid_argument("shape ratio of '" + std::string(shape_name(ShapeClass(k))) +
+      throw std::invalid_argument("shape ratio of '" + std::string(core::shape_name(core::ShapeClass(k))) +
                                   "' = " + std::to_string(r) + "; ratios must be >= 0");
     sum += r;
   }
   if (!(sum > 0)) throw std::invalid_argument("shape ratios are all zero; give at least one > 0");
-  for (int k = 0; k < kShapeClasses; ++k) {
+  for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const ShapeSpec& sh = s.shapes[k];
     if (sh.file_template) continue;
     if (!(sh.elongation >= 1) || !(sh.flatness > 0 && sh.flatness <= 1))
-      throw std::invalid_argument("shape '" + std::string(shape_name(ShapeClass(k))) +
+      throw std::invalid_argument("shape '" + std::string(core::shape_name(core::ShapeClass(k))) +
                                   "': elongation L/I = " + std::to_string(sh.elongation) +
                                   " (must be >= 1), flatness S/I = " + std::to_string(sh.flatness) +
                                   " (must be in (0, 1])");
@@ -111,9 +111,9 @@ void validate(const FactorySpec& s) {
 
 ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
   validate(spec);
-  std::array<UnitShape, kShapeClasses> unit;
-  for (int k = 0; k < kShapeClasses; ++k)
-    unit[k] = unit_shape(ShapeClass(k), spec.shapes[k], spec.resolution, spec.density);
+  std::array<UnitShape, core::kNumShapeClasses> unit;
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
+    unit[k] = unit_shape(core::ShapeClass(k), spec.shapes[k], spec.resolution, spec.density);
   double ratio_sum = 0;
   for (double r : spec.shape_ratio) ratio_sum += r;
 
@@ -144,7 +144,7 @@ ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
       // Shape by number, then size on the Talbol curve within the class.
       double pick = uniform01(rng) * ratio_sum;
       int k = 0;
-      while (k + 1 < kShapeClasses && (pick >= spec.shape_ratio[k] || spec.shape_ratio[k] == 0)) {
+      while (k + 1 < core::kNumShapeClasses && (pick >= spec.shape_ratio[k] || spec.shape_ratio[k] == 0)) {
         pick -= spec.shape_ratio[k];
         ++k;
       }
@@ -166,7 +166,7 @@ ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
       }
       Particle p;
       p.sieve_class = static_cast<int>(c);
-      p.shape = ShapeClass(k);
+      p.shape = core::ShapeClass(k);
       p.size = d;
       p.length = unit[k].length * d;
       p.mass = unit_mass * d * d * d;
@@ -268,7 +268,7 @@ std::vector<Placement> place_particles(const ParticleSet& set, double radius, do
     }
     if (!found) {
       std::ostringstream s;
-      s << "could not place particle " << idx << " (" << shape_name(set.particles[idx].shape)
+      s << "could not place particle " << idx << " (" << core::shape_name(set.particles[idx].shape)
         << ", I = " << set.particles[idx].size * 1e3 << " mm) without overlap in the fill cylinder "
         << "of radius " << radius * 1e3 << " mm and height " << height * 1e3
         << " mm; raise deposition.fill_height";

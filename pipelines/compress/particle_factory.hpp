@@ -35,18 +35,17 @@ struct ShapeSpec {
   std::optional<dem::BodyTemplate> file_template;
 };
 
-/// Default proportions of the five classes (L/I, S/I), chosen for the source study's classes:
-/// ellipsoid 1.4/0.8, cone 1.6/0.8, sheet 1.6/0.5, prism 1.5/0.7, cylinder 1.8/0.9.
-std::array<ShapeSpec, kShapeClasses> default_shapes();
+/// The classes' default proportions, core::default_proportions.
+std::array<ShapeSpec, core::kNumShapeClasses> default_shapes();
 
 struct FactorySpec {
   double target_mass = 2.0;  ///< [kg], > 0
   Grading grading;           ///< n, D, sieves
   double cutoff = 0.005;     ///< smallest resolved sieve size [m], in (0, D)
   FinesPolicy fines = FinesPolicy::kKeepFraction;
-  /// Shape mix by number: ellipsoid, cone, sheet, prism, cylinder [-], >= 0, not all zero.
-  std::array<double, kShapeClasses> shape_ratio{3.0, 1.2, 2.3, 1.5, 2.0};
-  std::array<ShapeSpec, kShapeClasses> shapes = default_shapes();
+  /// Shape mix by number, ShapeClass order [-], >= 0, not all zero (default: the study's).
+  std::array<double, core::kNumShapeClasses> shape_ratio{3.0, 1.2, 2.3, 1.5, 2.0};
+  std::array<ShapeSpec, core::kNumShapeClasses> shapes = default_shapes();
   TemplateResolution resolution;
   double density = 2700.0;  ///< particle material density [kg/m^3], > 0
 };
@@ -57,7 +56,7 @@ void validate(const FactorySpec& s);
 /// One generated particle.
 struct Particle {
   int sieve_class = 0;  ///< index into the grading classes
-  ShapeClass shape = ShapeClass::kEllipsoid;
+  core::ShapeClass shape = core::ShapeClass::kEllipsoid;
   double size = 0;    ///< sieve size = intermediate dimension I [m]
   double length = 0;  ///< longest dimension L [m] (bounding box of the template)
   double mass = 0;    ///< [kg]
@@ -77,7 +76,7 @@ struct ParticleSet {
   std::vector<dem::BodyTemplate> templates;  ///< one per particle, with mass properties
   std::vector<Particle> particles;
   std::vector<ClassStats> classes;
-  std::array<int, kShapeClasses> shape_count{};
+  std::array<int, core::kNumShapeClasses> shape_count{};
   double mass = 0, volume = 0;  ///< totals [kg], [m^3]
   long n_spheres = 0;
   double largest_length = 0;  ///< largest L [m]

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "core/file_names.hpp"
 #include "pipelines/common/output.hpp"
 
 namespace pipelines {
@@ -111,12 +112,6 @@ cv::Scalar viridis(double t) {
   const int k = std::clamp(static_cast<int>(t * 255), 0, 255);
   const cv::Vec3b c = lut.at<cv::Vec3b>(0, k);
   return cv::Scalar(c[0], c[1], c[2]);
-}
-
-std::string safe_name(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
-  return o;
 }
 
 /// Vertical section (x-z plane) of the force-chain network of one state.
@@ -330,7 +325,7 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
   std::vector<const StateSnapshot*> st;
   std::vector<std::size_t> seen;
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    const std::string f = "force_chains_" + safe_name(names[k]) + ".png";
+    const std::string f = "force_chains_" + core::file_stem(names[k]) + ".png";
     force_chain_plot(run, run.snapshots[idx[k]], names[k], strong_fraction, slab, out / f);
     files.push_back(f);
     if (std::find(seen.begin(), seen.end(), idx[k]) == seen.end()) {

@@ -7,9 +7,6 @@
 namespace pipelines {
 namespace {
 
-constexpr std::array<std::string_view, kShapeClasses> kNames = {"ellipsoid", "cone", "sheet",
-                                                                "prism", "cylinder"};
-
 /// Class profile in the mid-plane: the half-thickness t (along z) at (x, y) and the half-width
 /// w (along y) at x, for half-dimensions a >= b >= c. Outside the outline t <= 0.
 struct Profile {
@@ -43,20 +40,11 @@ Profile profile(ShapeClass k, double x, double y, double a, double b, double c) 
 
 }  // namespace
 
-std::string_view shape_name(ShapeClass c) { return kNames[static_cast<int>(c)]; }
-
-ShapeClass shape_from_name(std::string_view name) {
-  for (int k = 0; k < kShapeClasses; ++k)
-    if (kNames[k] == name) return static_cast<ShapeClass>(k);
-  throw std::invalid_argument("unknown shape class '" + std::string(name) +
-                              "'; expected ellipsoid, cone, sheet, prism or cylinder");
-}
-
 dem::BodyTemplate make_shape_template(ShapeClass k, double L, double I, double S,
                                       const TemplateResolution& res) {
   if (!(S > 0.0 && I >= S && L >= I))
     throw std::invalid_argument(
-        "shape '" + std::string(shape_name(k)) + "': dimensions L = " + std::to_string(L) +
+        "shape '" + std::string(core::shape_name(k)) + "': dimensions L = " + std::to_string(L) +
         ", I = " + std::to_string(I) + ", S = " + std::to_string(S) + " m; need L >= I >= S > 0");
   if (res.spheres_along < 1 || res.max_rows < 1 || !(res.max_spacing > 0.0) ||
       !(res.min_radius_fraction > 0.0 && res.min_radius_fraction <= 1.0))
@@ -74,7 +62,7 @@ dem::BodyTemplate make_shape_template(ShapeClass k, double L, double I, double S
       std::max(res.spheres_along,
                static_cast<int>(std::ceil((L - 2.0 * r_mid) / (res.max_spacing * r_mid))) + 1);
   dem::BodyTemplate t;
-  t.name = std::string(shape_name(k));
+  t.name = std::string(core::shape_name(k));
   for (int i = 0; i < nx; ++i) {
     const double x = -a + (i + 0.5) * (2.0 * a / nx);
     const Profile p = profile(k, x, 0.0, a, b, c);

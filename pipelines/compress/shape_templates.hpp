@@ -14,16 +14,13 @@
 #include <string>
 #include <string_view>
 
+#include "core/shape_class.hpp"
 #include "dem/system.hpp"
 
 namespace pipelines {
 
-enum class ShapeClass { kEllipsoid = 0, kCone, kSheet, kPrism, kCylinder };
-inline constexpr int kShapeClasses = 5;
-/// "ellipsoid", "cone", "sheet", "prism", "cylinder".
-std::string_view shape_name(ShapeClass c);
-/// Inverse of shape_name. \throws std::invalid_argument listing the five names.
-ShapeClass shape_from_name(std::string_view name);
+/// The classes are core's (core/shape_class.hpp).
+using core::ShapeClass;
 
 /// Resolution of a parametric template.
 struct TemplateResolution {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "core/shape_library.hpp"
+
 #include "clump/mesh_io.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/common/config.hpp"
@@ -292,11 +294,13 @@ TEST_F(BadInput, NegativeOrAllZeroShapeRatiosAreRefused) {
   // The same from a shape library.
   std::string text = kTinyCompress;
   text.replace(text.find("ratio = [1, 0, 0, 0, 0]"), 23, "library = \"lib.json\"");
-  write("lib.json",
-        R"({"shape_ratio": {"ellipsoid": 0, "cone": 0, "sheet": 0, "prism": 0, "cylinder": 0}})");
+  core::ShapeLibrary lib;
+  lib.sieve_edges_mm = {0, 10, 20};
+  write("lib.json", core::library_to_json(lib));  // no particles: all ratios zero
   expect_refused(compress({}, text),
                  {"tiny.toml", "shapes.library", "lib.json", "all shape ratios are zero"}, out());
-  write("lib.json", R"({"shape_ratio": [1, 0, -0.5, 0, 0]})");
+  lib.shape_ratio = {1, 0, -0.5, 0, 0};
+  write("lib.json", core::library_to_json(lib));
   expect_refused(compress({}, text), {"shapes.library", "lib.json", "sheet", "-0.5", ">= 0"},
                  out());
 }

@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include "core/shape_library.hpp"
+
 namespace pipelines {
 namespace {
 
@@ -51,20 +53,28 @@ TEST(CompressSpec, BadInputIsRefusedNamingKeyAndValue) {
   expect_refused("compression.frcition=1", "compression.frcition", "unknown");
 }
 
-TEST(CompressSpec, LibraryShapeRatioIsReadAsObjectOrArray) {
-  const auto dir = std::filesystem::temp_directory_path();
-  {
-    std::ofstream o(dir / "pipes_lib_obj.json");
-    o << R"({"shape_ratio": {"ellipsoid": 3, "cone": 1.2, "sheet": 2.3, "prism": 1.5, "cylinder": 2}})";
+TEST(CompressSpec, ShapesLibraryTakesTheLibrarysShapeRatio) {
+  const auto lib = std::filesystem::temp_directory_path() / "pipes_spec_library.json";
+  core::ShapeLibrary l;
+  l.sieve_edges_mm = {0, 10, 20};
+  l.shape_ratio = {0.1, 0.2, 0.3, 0.4, 0.0};
+  std::ofstream(lib) << core::library_to_json(l);
+  std::string text = sample_text();  // shapes.library instead of the sample's shapes.ratio
+  text.replace(text.find("ratio = [3, 1.2"), 5, "#atio");
+  const Config cfg =
+      Config::parse(text, "n04.toml", {"shapes.library=\"" + lib.string() + "\""});
+  const CompressSpec s = read_compress_spec(cfg);
+  EXPECT_EQ(s.factory.shape_ratio, l.shape_ratio);
+  std::ofstream(lib) << R"({"shape_ratio": [1, 2, 3, 4, 5]})";  // not a gangue library
+  try {
+    read_compress_spec(
+        Config::parse(text, "n04.toml", {"shapes.library=\"" + lib.string() + "\""}));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("shapes.library"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("gangue.shape.library/1"), std::string::npos);
   }
-  {
-    std::ofstream o(dir / "pipes_lib_arr.json");
-    o << R"({"shape_ratio": [1, 2, 3, 4, 5]})";
-  }
-  EXPECT_DOUBLE_EQ(read_library_shape_ratio(dir / "pipes_lib_obj.json")[1], 1.2);
-  EXPECT_DOUBLE_EQ(read_library_shape_ratio(dir / "pipes_lib_arr.json")[4], 5.0);
-  std::filesystem::remove(dir / "pipes_lib_obj.json");
-  std::filesystem::remove(dir / "pipes_lib_arr.json");
+  std::filesystem::remove(lib);
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ TEST(ParticleFactory, IsReproducibleAndFollowsTheShapeRatioByNumber) {
     EXPECT_EQ(a.particles[k].size, b.particles[k].size);
   const double n = static_cast<double>(a.particles.size());
   const double ratio[5] = {3, 1.2, 2.3, 1.5, 2};
-  for (int k = 0; k < kShapeClasses; ++k)
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
     EXPECT_NEAR(a.shape_count[k] / n, ratio[k] / 10.0, 4 * std::sqrt(0.3 * 0.7 / n)) << k;
 }
 
