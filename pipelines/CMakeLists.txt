@@ -17,6 +17,7 @@ add_library(gangue_compress
   compress/analysis.cpp
   compress/plots.cpp
   compress/vtk_output.cpp
+  compress/compress_summary.cpp
   compress/compress_report.cpp
   compress/sweep.cpp
 )
@@ -28,6 +29,7 @@ target_link_libraries(gangue_compress
 
 add_library(gangue_cli
   cli/common_options.cpp
+  cli/subprocess.cpp
   cli/dem.cpp
   cli/run.cpp
   cli/shape.cpp

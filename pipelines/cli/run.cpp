@@ -1,9 +1,5 @@
 // gangue run [PROJECT.toml]: photographs -> shape library -> clump templates -> compression
 // test -> report.md, each stage in its own subfolder and skipped when its inputs are unchanged.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
@@ -23,12 +19,13 @@
 #include <vector>
 
 #include "pipelines/cli/commands.hpp"
+#include "pipelines/cli/subprocess.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/hash.hpp"
 #include "pipelines/common/output.hpp"
+#include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/compress/compress_summary.hpp"
 #include "shape/scale.hpp"
-
-extern char** environ;
 
 namespace pipelines {
 namespace fs = std::filesystem;
@@ -38,48 +35,17 @@ namespace {
 
 constexpr const char* kShapeNames[5] = {"ellipsoid", "cone", "sheet", "prism", "cylinder"};
 
-// The running stage's process: SIGINT / SIGTERM reaching `gangue run` are passed on to it
-// once (it runs in its own process group, so a Ctrl-C from the terminal reaches it only
-// through us and the compress stage gets exactly one request to checkpoint and stop).
-volatile pid_t g_child = 0;
-
-extern "C" void forward_signal(int sig) {
-  if (g_child > 0) kill(g_child, sig);
-}
-
 /// Runs this executable with `args` (a subcommand) and waits; throws naming the stage.
-void run_self(const std::string& stage, const std::vector<std::string>& args) {
-  std::vector<std::string> full = {fs::read_symlink("/proc/self/exe").string()};
-  full.insert(full.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : full) argv.push_back(a.data());
-  argv.push_back(nullptr);
+void run_stage_process(const std::string& stage, const std::vector<std::string>& args) {
   std::cerr << "gangue run: [" << stage << "] gangue";
-  for (std::size_t i = 1; i < full.size(); ++i) std::cerr << " " << full[i];
+  for (const std::string& x : args) std::cerr << " " << x;
   std::cerr << "\n";
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  struct sigaction sa {}, old_int {}, old_term {};
-  sa.sa_handler = forward_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  int status = 0;
-  if (rc == 0) {
-    g_child = pid;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    g_child = 0;
+  int code = 0;
+  try {
+    code = run_self(args);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  if (rc != 0) throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   if (code == 128 + SIGINT || code == 128 + SIGTERM)
     throw CommandExit("run: the " + stage + " stage was interrupted" +
                           (stage == "compress"
@@ -123,89 +89,67 @@ std::string fmt(double v, int prec = 3) {
 
 /// The compression section of report.md from compress/summary.json: sample, bed, loading,
 /// moduli, typical points, force chains (strong > fraction x max force) and motion, as tables.
-std::string compression_tables(const json& s) {
+std::string compression_tables(const CompressSummary& s) {
   std::ostringstream r;
-  auto num = [](const json& o, const char* k) {
-    return o.is_object() && o.contains(k) && o.at(k).is_number() ? o.at(k).get<double>() : NAN;
-  };
-  const json none = json::object();
-  const json& sample = s.contains("sample") ? s.at("sample") : none;
-  const json& bed = s.contains("bed") ? s.at("bed") : none;
-  const json& load = s.contains("loading") ? s.at("loading") : none;
-  r << "**Sample**: " << sample.value("particles", 0) << " particles (" << sample.value("spheres", 0)
-    << " spheres), " << fmt(num(sample, "mass_kg")) << " kg, mean sieve size "
-    << fmt(num(sample, "mean_size_mm")) << " mm, longest particle "
-    << fmt(num(sample, "largest_length_mm")) << " mm.\n\n";
-  if (sample.contains("shape_count")) {
-    r << "| shape |";
-    for (const char* k : kShapeNames) r << " " << k << " |";
-    r << "\n|---|---|---|---|---|---|\n| particles |";
-    for (const char* k : kShapeNames) r << " " << sample.at("shape_count").value(k, 0) << " |";
-    r << "\n\n";
-  }
+  const SummarySample& sample = s.sample;
+  const SummaryBed& bed = s.bed;
+  const SummaryLoading& load = s.loading;
+  r << "**Sample**: " << sample.particles << " particles (" << sample.spheres << " spheres), "
+    << fmt(sample.mass_kg) << " kg, mean sieve size " << fmt(sample.mean_size_mm)
+    << " mm, longest particle " << fmt(sample.largest_length_mm) << " mm.\n\n";
+  r << "| shape |";
+  for (const char* k : kShapeNames) r << " " << k << " |";
+  r << "\n|---|---|---|---|---|---|\n| particles |";
+  for (int k = 0; k < 5; ++k) r << " " << sample.shape_count[k] << " |";
+  r << "\n\n";
   r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles |\n"
        "|---|---|---|---|---|---|\n";
-  for (const json& c : sample.value("classes", json::array())) {
-    const json range = c.value("resolved_mm", json::array());
-    const bool empty = c.value("count", 0) == 0;
+  for (const SummaryClass& c : sample.classes) {
     r << "| "
-      << (range.size() == 2 && !empty
-              ? fmt(range[0].get<double>()) + "–" + fmt(range[1].get<double>())
-              : std::string("(not resolved)"))
-      << " | " << fmt(num(c, "table_percent"), 4) << " | " << fmt(num(c, "target_kg")) << " | "
-      << fmt(num(c, "mass_kg")) << " | " << fmt(num(c, "percent"), 4) << " | "
-      << c.value("count", 0) << " |\n";
+      << (c.count != 0 ? fmt(c.resolved_mm[0]) + "–" + fmt(c.resolved_mm[1])
+                       : std::string("(not resolved)"))
+      << " | " << fmt(c.table_percent, 4) << " | " << fmt(c.target_kg) << " | " << fmt(c.mass_kg)
+      << " | " << fmt(c.percent, 4) << " | " << c.count << " |\n";
   }
-  r << "\n**Bed after deposition**: height " << fmt(num(bed, "height_mm")) << " mm (highest top "
-    << fmt(num(bed, "top_max_mm")) << " mm), porosity " << fmt(num(bed, "porosity")) << ", dry density "
-    << fmt(num(bed, "dry_density_kg_m3"), 4) << " kg/m³, settled after "
-    << fmt(num(bed, "deposition_time_s")) << " s simulated.\n\n";
-  r << "**Loading**: " << load.value("stop_reason", "") << "; final stress "
-    << fmt(num(load, "final_stress_MPa")) << " MPa at strain " << fmt(num(load, "final_strain"))
-    << ", final porosity " << fmt(num(load, "final_porosity")) << ", platen at "
-    << fmt(num(load, "rate_m_s")) << " m/s from H0 = " << fmt(num(load, "initial_height_mm"))
-    << " mm";
-  if (load.contains("quasi_static"))
-    r << "; inertial number ≤ " << fmt(num(load.at("quasi_static"), "inertial_number_max"))
-      << ", kinetic / elastic energy ≤ "
-      << fmt(num(load.at("quasi_static"), "kinetic_elastic_ratio_max"));
+  r << "\n**Bed after deposition**: height " << fmt(bed.height_mm) << " mm (highest top "
+    << fmt(bed.top_max_mm) << " mm), porosity " << fmt(bed.porosity) << ", dry density "
+    << fmt(bed.dry_density_kg_m3, 4) << " kg/m³, settled after " << fmt(bed.deposition_time_s)
+    << " s simulated.\n\n";
+  r << "**Loading**: " << load.stop_reason << "; final stress " << fmt(load.final_stress_MPa)
+    << " MPa at strain " << fmt(load.final_strain) << ", final porosity "
+    << fmt(load.final_porosity) << ", platen at " << fmt(load.rate_m_s) << " m/s from H0 = "
+    << fmt(load.initial_height_mm) << " mm";
+  r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
+    << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
-  if (s.contains("moduli")) {
+  if (!s.moduli.empty()) {
     r << "| compression modulus E_s | stress MPa | strain | E_s MPa |\n|---|---|---|---|\n";
-    for (const json& m : s.at("moduli")) {
-      const json st = m.value("stress_MPa", json::array()), sn = m.value("strain", json::array());
-      if (st.size() != 2 || sn.size() != 2) continue;
-      r << "| | " << fmt(st[0].get<double>()) << "–" << fmt(st[1].get<double>()) << " | "
-        << fmt(sn[0].get<double>()) << "–" << fmt(sn[1].get<double>()) << " | "
-        << fmt(num(m, "modulus_MPa")) << " |\n";
-    }
+    for (const SummaryModulus& m : s.moduli)
+      r << "| | " << fmt(m.stress_MPa[0]) << "–" << fmt(m.stress_MPa[1]) << " | "
+        << fmt(m.strain[0]) << "–" << fmt(m.strain[1]) << " | " << fmt(m.modulus_MPa) << " |\n";
     r << "\n";
   }
-  if (s.contains("states")) {
+  if (!s.states.empty()) {
     r << "Force chains (particle–particle contacts in compression; strong: |F| above the "
          "strong fraction of the largest force):\n\n"
          "| state | strain | stress MPa | chains | strong | weak | max force N | mean force N | "
          "coordination |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const json& m : s.at("states"))
-      r << "| " << m.value("state", "") << " | " << fmt(num(m, "strain")) << " | "
-        << fmt(num(m, "stress_MPa")) << " | " << m.value("force_chains", 0) << " | "
-        << m.value("strong_chains", 0) << " | " << m.value("weak_chains", 0) << " | "
-        << fmt(num(m, "max_contact_force_N"), 4) << " | " << fmt(num(m, "mean_contact_force_N"))
-        << " | " << fmt(num(m, "coordination_number")) << " |\n";
+    for (const SummaryState& m : s.states)
+      r << "| " << m.state << " | " << fmt(m.strain) << " | " << fmt(m.stress_MPa) << " | "
+        << m.force_chains << " | " << m.strong_chains << " | " << m.weak_chains << " | "
+        << fmt(m.max_contact_force_N, 4) << " | " << fmt(m.mean_contact_force_N) << " | "
+        << fmt(m.coordination_number) << " |\n";
     r << "\n";
   }
-  if (s.contains("motion")) {
+  if (!s.motion.empty()) {
     r << "Motion between states (mean displacement / mean angular speed, lower | middle | upper "
          "third):\n\n| from → to | displacement mm | angular speed rad/s |\n|---|---|---|\n";
-    for (const json& m : s.at("motion")) {
-      auto thirds = [&](const char* k) {
-        const json& t = m.contains(k) ? m.at(k) : json::object();
-        return fmt(num(t, "lower")) + " \\| " + fmt(num(t, "middle")) + " \\| " +
-               fmt(num(t, "upper"));
-      };
-      r << "| " << m.value("from", "") << " → " << m.value("to", "") << " | "
-        << thirds("mean_displacement_mm") << " | " << thirds("mean_angular_speed_rad_s") << " |\n";
-    }
+    auto thirds = [](const Thirds& t) {
+      return fmt(t[0]) + " \\| " + fmt(t[1]) + " \\| " + fmt(t[2]);
+    };
+    for (const SummaryMotion& m : s.motion)
+      r << "| " << m.from << " → " << m.to << " | " << thirds(m.mean_displacement_mm) << " | "
+        << thirds(m.mean_angular_speed_rad_s) << " |\n";
     r << "\n";
   }
   return r.str();
@@ -247,128 +191,161 @@ std::string make_report(const fs::path& out, const std::string& project) {
   }
   r << "\n## 3. Confined compression (`compress/`)\n\n";
   const fs::path cdir = out / "compress";
-  json plots = json::array();
+  std::vector<std::string> plots;
   if (fs::exists(cdir / "summary.json")) {
-    const json s = read_json(cdir / "summary.json");
+    const CompressSummary s = read_compress_summary(cdir / "summary.json");
     r << compression_tables(s);
-    if (s.contains("files") && s.at("files").contains("plots")) plots = s.at("files").at("plots");
+    if (s.plot_files) plots = *s.plot_files;
     r << "Full summary: `compress/summary.json`; ParaView: `compress/particles.pvd`, "
          "`compress/contacts.pvd`, `compress/walls.pvd`.\n\n";
   }
-  for (const json& p : plots)
-    if (p.is_string() && fs::exists(cdir / p.get<std::string>()))
-      r << "![" << p.get<std::string>() << "](compress/" << p.get<std::string>() << ")\n\n";
+  for (const std::string& p : plots)
+    if (fs::exists(cdir / p)) r << "![" << p << "](compress/" << p << ")\n\n";
   return r.str();
 }
 
-void run_project(const RunArgs& a) {
-  apply_threads(a.common.threads);
-  fs::path project = a.project;
-  if (project.empty()) project = "samples/run/project.toml";
-  // --set compress.KEY=V goes to the compression config; every other --set to the project.
-  std::vector<std::string> project_sets, compress_sets;
-  for (const std::string& s : a.common.set)
-    (s.rfind("compress.", 0) == 0 && s.rfind("compress.config", 0) != 0 ? compress_sets : project_sets)
-        .push_back(s);
-  const Config cfg = Config::load(project, project_sets);
-  const fs::path base = fs::absolute(project).parent_path();
-  auto rel = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : base / p; };
-
-  // --- read and check everything first --------------------------------------------------
+/// A project file read and checked: everything the stages need, before any of them runs.
+struct Project {
+  fs::path file;                            ///< as given
+  std::vector<std::string> compress_sets;   ///< --set compress.KEY=V, without "compress."
   std::vector<fs::path> photos;
-  for (const std::string& p : cfg.strings("shape.photos")) {
-    const fs::path f = rel(p);
+  bool scaled = false;
+  double mm_per_px = 0;
+  std::string marker;
+  long spheres = 12;
+  fs::path compress_config;
+};
+
+/// Reads the project file and checks every stage's settings (photos and scale, clump
+/// options, the whole compression config) so that a bad value stops the run before the
+/// first stage. \throws ConfigError naming the file, key and value.
+Project read_project(const RunArgs& a) {
+  Project p;
+  p.file = a.project.empty() ? fs::path("samples/run/project.toml") : fs::path(a.project);
+  // --set compress.KEY=V goes to the compression config; every other --set to the project.
+  std::vector<std::string> project_sets;
+  for (const std::string& s : a.common.set)
+    if (s.rfind("compress.", 0) == 0 && s.rfind("compress.config", 0) != 0)
+      p.compress_sets.push_back(s.substr(9));
+    else
+      project_sets.push_back(s);
+  const Config cfg = Config::load(p.file, project_sets);
+  const fs::path base = fs::absolute(p.file).parent_path();
+  auto rel = [&](const std::string& f) { return fs::path(f).is_absolute() ? fs::path(f) : base / f; };
+  for (const std::string& ph : cfg.strings("shape.photos")) {
+    const fs::path f = rel(ph);
     if (!fs::exists(f)) cfg.fail("shape.photos", "'" + f.string() + "' does not exist");
-    photos.push_back(f);
+    p.photos.push_back(f);
   }
-  if (photos.empty()) cfg.fail("shape.photos", "give at least one photo or folder");
-  const bool scaled = cfg.has("shape.mm_per_px");
-  const double mm_per_px = cfg.number_or("shape.mm_per_px", Unit::kNone, 0.0);
-  if (scaled && !(mm_per_px > 0)) cfg.fail("shape.mm_per_px", "must be > 0 mm per pixel");
-  const std::string marker = cfg.string_or("shape.marker", "");
-  if (!marker.empty()) {
-    if (scaled) cfg.fail("shape.marker", "give shape.marker or shape.mm_per_px, not both");
+  if (p.photos.empty()) cfg.fail("shape.photos", "give at least one photo or folder");
+  p.scaled = cfg.has("shape.mm_per_px");
+  p.mm_per_px = cfg.number_or("shape.mm_per_px", Unit::kNone, 0.0);
+  if (p.scaled && !(p.mm_per_px > 0)) cfg.fail("shape.mm_per_px", "must be > 0 mm per pixel");
+  p.marker = cfg.string_or("shape.marker", "");
+  if (!p.marker.empty()) {
+    if (p.scaled) cfg.fail("shape.marker", "give shape.marker or shape.mm_per_px, not both");
     try {
-      shape::parse_scale_marker(marker);
+      shape::parse_scale_marker(p.marker);
     } catch (const std::invalid_argument& e) {
       cfg.fail("shape.marker", e.what());
     }
   }
-  const long spheres = cfg.integer_or("clump.spheres", 12);
-  if (spheres < 1 || spheres > 2000) cfg.fail("clump.spheres", "expected 1 to 2000 spheres");
-  const fs::path compress_cfg = rel(cfg.string("compress.config"));
-  if (!fs::exists(compress_cfg)) cfg.fail("compress.config", "'" + compress_cfg.string() + "' does not exist");
+  p.spheres = cfg.integer_or("clump.spheres", p.spheres);
+  if (p.spheres < 1 || p.spheres > 2000) cfg.fail("clump.spheres", "expected 1 to 2000 spheres");
+  p.compress_config = rel(cfg.string("compress.config"));
+  if (!fs::exists(p.compress_config))
+    cfg.fail("compress.config", "'" + p.compress_config.string() + "' does not exist");
   cfg.check_unused();
+  // The compression config as the compress stage will read it, but with its own shape
+  // ratio and templates (the library's are known only after the shape stage).
+  read_compress_spec(Config::load(p.compress_config, p.compress_sets));
+  return p;
+}
 
-  const fs::path out = fs::absolute(a.common.out);
-  prepare_output_dir(out, true);  // stages decide themselves what to redo (manifest)
-  const fs::path manifest_path = out / "manifest.json";
-  json manifest = fs::exists(manifest_path) ? read_json(manifest_path) : json::object();
-  if (fs::exists(manifest_path) && !a.common.force && manifest.value("project", "") != fs::absolute(project).string())
-    throw std::runtime_error(out.string() + ": holds the results of another project (" +
-                             manifest.value("project", "?") + "); choose another --out or --force");
-  manifest["project"] = fs::absolute(project).string();
-  const std::string seed = std::to_string(a.common.seed);
+/// The stages' record in OUT/manifest.json: which inputs (hash) each stage last finished
+/// with, and which one was started and not finished (a compress stage then resumes).
+class StageRunner {
+ public:
+  StageRunner(fs::path out, const fs::path& project, const CommonOptions& common)
+      : out_(std::move(out)), path_(out_ / "manifest.json"), common_(common) {
+    manifest_ = fs::exists(path_) ? read_json(path_) : json::object();
+    const std::string abs = fs::absolute(project).string();
+    if (fs::exists(path_) && !common.force && manifest_.value("project", "") != abs)
+      throw std::runtime_error(out_.string() + ": holds the results of another project (" +
+                               manifest_.value("project", "?") +
+                               "); choose another --out or --force");
+    manifest_["project"] = abs;
+  }
 
-  auto up_to_date = [&](const Stage& s) {
-    return !a.common.force && manifest.contains("stages") && manifest["stages"].contains(s.name) &&
-           manifest["stages"][s.name].value("hash", "") == s.hash && fs::exists(out / s.name);
-  };
-  auto finish = [&](const Stage& s) {
-    manifest["stages"][s.name] = {{"hash", s.hash}, {"args", s.args}};
-    write_file_atomic(manifest_path, manifest.dump(2) + "\n");
-  };
-  auto run_stage = [&](Stage s) {
+  /// Runs `s` unless it finished before with the same inputs.
+  void run(const Stage& s) {
     if (up_to_date(s)) {
       std::cerr << "gangue run: [" << s.name << "] inputs unchanged (" << s.hash << "), skipped\n";
       return;
     }
     // An interrupted compress stage with the same inputs continues from its checkpoint.
-    const bool resume = s.name == "compress" && !a.common.force &&
-                        manifest.value("started", json::object()).value(s.name, "") == s.hash &&
-                        fs::exists(out / s.name / "checkpoint.bin");
-    manifest["started"][s.name] = s.hash;
-    write_file_atomic(manifest_path, manifest.dump(2) + "\n");
+    const bool resume = s.name == "compress" && !common_.force &&
+                        manifest_.value("started", json::object()).value(s.name, "") == s.hash &&
+                        fs::exists(out_ / s.name / "checkpoint.bin");
+    manifest_["started"][s.name] = s.hash;
+    save();
     if (resume) {
-      std::vector<std::string> args = {"compress", "--resume", (out / s.name).string()};
-      if (a.common.threads > 0) args.insert(args.end(), {"--threads", std::to_string(a.common.threads)});
-      std::cerr << "gangue run: [" << s.name << "] resuming the interrupted run from its checkpoint\n";
-      run_self(s.name, args);
+      std::vector<std::string> args = {"compress", "--resume", (out_ / s.name).string()};
+      if (common_.threads > 0)
+        args.insert(args.end(), {"--threads", std::to_string(common_.threads)});
+      std::cerr << "gangue run: [" << s.name
+                << "] resuming the interrupted run from its checkpoint\n";
+      run_stage_process(s.name, args);
     } else {
-      run_self(s.name, s.args);
+      run_stage_process(s.name, s.args);
     }
-    manifest["started"].erase(s.name);
-    finish(s);
-  };
+    manifest_["started"].erase(s.name);
+    manifest_["stages"][s.name] = {{"hash", s.hash}, {"args", s.args}};
+    save();
+  }
 
-  // 1. shape
+ private:
+  bool up_to_date(const Stage& s) const {
+    return !common_.force && manifest_.contains("stages") &&
+           manifest_["stages"].contains(s.name) &&
+           manifest_["stages"][s.name].value("hash", "") == s.hash && fs::exists(out_ / s.name);
+  }
+  void save() const { write_file_atomic(path_, manifest_.dump(2) + "\n"); }
+
+  fs::path out_, path_;
+  const CommonOptions& common_;
+  json manifest_;
+};
+
+Stage shape_stage(const Project& p, const fs::path& out) {
   Stage shape{"shape", "", {"shape"}};
-  for (const fs::path& p : photos) shape.args.push_back(p.string());
+  for (const fs::path& f : p.photos) shape.args.push_back(f.string());
   shape.args.insert(shape.args.end(), {"--out", (out / "shape").string(), "--force"});
-  if (scaled) shape.args.insert(shape.args.end(), {"--mm-per-px", std::to_string(mm_per_px)});
-  if (!marker.empty()) shape.args.insert(shape.args.end(), {"--marker", marker});
-  {
-    Hash h;
-    for (const fs::path& p : photos) h.add_tree(p);
-    for (const std::string& x : shape.args) h.add(x);
-    shape.hash = h.hex();
-  }
-  run_stage(shape);
+  if (p.scaled) shape.args.insert(shape.args.end(), {"--mm-per-px", std::to_string(p.mm_per_px)});
+  if (!p.marker.empty()) shape.args.insert(shape.args.end(), {"--marker", p.marker});
+  Hash h;
+  for (const fs::path& f : p.photos) h.add_tree(f);
+  for (const std::string& x : shape.args) h.add(x);
+  shape.hash = h.hex();
+  return shape;
+}
 
-  // 2. clump: one template per (size class, shape class) of the library.
+/// One clump template per (size class, shape class) of the library.
+Stage clump_stage(const Project& p, const fs::path& out) {
   const fs::path library = out / "shape" / "library.json";
-  Stage clump{"clump", "", {"clump", "--library", library.string(), "--spheres", std::to_string(spheres),
-                            "--out", (out / "clump").string(), "--force", "--quiet"}};
-  {
-    Hash h;
-    h.add_file(library);
-    for (const std::string& x : clump.args) h.add(x);
-    clump.hash = h.hex();
-  }
-  run_stage(clump);
+  Stage clump{"clump", "", {"clump", "--library", library.string(), "--spheres",
+                            std::to_string(p.spheres), "--out", (out / "clump").string(),
+                            "--force", "--quiet"}};
+  Hash h;
+  h.add_file(library);
+  for (const std::string& x : clump.args) h.add(x);
+  clump.hash = h.hex();
+  return clump;
+}
 
-  // 3. compress with the library's shape ratio and, per class, the template of its most
-  //    populous size class.
+/// Per shape class: its particle count and the template of its most populous size class.
+std::map<std::string, std::pair<int, std::string>> best_templates(const fs::path& out) {
+  const fs::path library = out / "shape" / "library.json";
   const json lib = read_json(library);
   std::map<std::string, std::pair<int, std::string>> best;  // shape -> (count, template file)
   for (const json& c : lib.value("classes", json::array())) {
@@ -378,12 +355,21 @@ void run_project(const RunArgs& a) {
     for (char& ch : name)
       if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
     const fs::path t = out / "clump" / (name + ".json");
-    if (count > 0 && fs::exists(t) && count > best[shape_name].first) best[shape_name] = {count, t.string()};
+    if (count > 0 && fs::exists(t) && count > best[shape_name].first)
+      best[shape_name] = {count, t.string()};
   }
+  return best;
+}
+
+/// The compression test with the library's shape ratio and, per class, the template of its
+/// most populous size class.
+Stage compress_stage(const Project& p, const fs::path& out, const CommonOptions& common) {
+  const auto best = best_templates(out);
   std::vector<double> ratio(5, 0.0);
-  for (int k = 0; k < 5; ++k) ratio[k] = best.count(kShapeNames[k]) ? best[kShapeNames[k]].first : 0.0;
+  for (int k = 0; k < 5; ++k)
+    ratio[k] = best.count(kShapeNames[k]) ? best.at(kShapeNames[k]).first : 0.0;
   if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
-    throw std::runtime_error(library.string() +
+    throw std::runtime_error((out / "shape" / "library.json").string() +
                              ": no shape class has both counted particles and a clump template "
                              "in " + (out / "clump").string() +
                              "; the compress stage needs at least one (see " +
@@ -391,23 +377,33 @@ void run_project(const RunArgs& a) {
   std::string ratio_str = "[";
   for (int k = 0; k < 5; ++k) ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
   ratio_str += "]";
-  Stage compress{"compress", "", {"compress", compress_cfg.string(), "--out", (out / "compress").string(),
-                                  "--force", "--seed", seed, "--set", "shapes.ratio=" + ratio_str}};
+  Stage compress{"compress", "", {"compress", p.compress_config.string(), "--out",
+                                  (out / "compress").string(), "--force", "--seed",
+                                  std::to_string(common.seed), "--set", "shapes.ratio=" + ratio_str}};
   for (const auto& [shape_name, v] : best)
-    compress.args.insert(compress.args.end(), {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
-  for (const std::string& s : compress_sets) compress.args.insert(compress.args.end(), {"--set", s.substr(9)});
-  if (a.common.threads > 0) compress.args.insert(compress.args.end(), {"--threads", std::to_string(a.common.threads)});
-  {
-    Hash h;
-    h.add_file(compress_cfg);
-    for (const auto& [shape_name, v] : best) h.add_file(v.second);
-    for (const std::string& x : compress.args) h.add(x);
-    compress.hash = h.hex();
-  }
-  run_stage(compress);
+    compress.args.insert(compress.args.end(),
+                         {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
+  for (const std::string& s : p.compress_sets) compress.args.insert(compress.args.end(), {"--set", s});
+  if (common.threads > 0)
+    compress.args.insert(compress.args.end(), {"--threads", std::to_string(common.threads)});
+  Hash h;
+  h.add_file(p.compress_config);
+  for (const auto& [shape_name, v] : best) h.add_file(v.second);
+  for (const std::string& x : compress.args) h.add(x);
+  compress.hash = h.hex();
+  return compress;
+}
 
-  // 4. report
-  write_file_atomic(out / "report.md", make_report(out, project.string()));
+void run_project(const RunArgs& a) {
+  apply_threads(a.common.threads);
+  const Project p = read_project(a);
+  const fs::path out = fs::absolute(a.common.out);
+  prepare_output_dir(out, true);  // stages decide themselves what to redo (manifest)
+  StageRunner stages(out, p.file, a.common);
+  stages.run(shape_stage(p, out));
+  stages.run(clump_stage(p, out));
+  stages.run(compress_stage(p, out, a.common));
+  write_file_atomic(out / "report.md", make_report(out, p.file.string()));
   std::cout << "gangue run: done; report in " << (out / "report.md").string() << "\n";
 }
 

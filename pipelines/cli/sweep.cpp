@@ -1,6 +1,4 @@
 // gangue sweep [CONFIG] --n 0.3,0.4,...: one compression test per n, then a comparison.
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -9,12 +7,11 @@
 #include <memory>
 
 #include "pipelines/cli/commands.hpp"
+#include "pipelines/cli/subprocess.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/output.hpp"
 #include "pipelines/compress/sweep.hpp"
-
-extern char** environ;
 
 namespace pipelines {
 namespace {
@@ -66,8 +63,7 @@ void run_sweep(const SweepArgs& a) {
     char name[32];
     std::snprintf(name, sizeof name, "n%g", ns[k]);
     const std::filesystem::path dir = a.common.out / name;
-    std::vector<std::string> args{"/proc/self/exe",
-                                  "compress",
+    std::vector<std::string> args{"compress",
                                   a.config,
                                   "--out",
                                   dir.string(),
@@ -80,13 +76,7 @@ void run_sweep(const SweepArgs& a) {
                                   "--set",
                                   "grading.n=" + std::to_string(ns[k])};
     for (const std::string& s : a.common.set) args.insert(args.end(), {"--set", s});
-    std::vector<char*> argv;
-    for (std::string& s : args) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("cannot start the compression run for n = " + std::to_string(ns[k]));
-    running[pid] = k;
+    running[spawn_self(args)] = k;
     std::cerr << "gangue sweep: started n = " << ns[k] << " (" << jobs << " at a time, " << threads
               << " threads each) -> " << dir.string() << "\n";
   };
@@ -97,12 +87,11 @@ void run_sweep(const SweepArgs& a) {
   }
   while (next < ns.size() || !running.empty()) {
     while (next < ns.size() && static_cast<int>(running.size()) < jobs) start(next++);
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const auto [pid, code] = wait_any_child();
     if (pid < 0) break;
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    const bool ok = code == 0;
     std::cerr << "gangue sweep: n = " << ns[it->second] << (ok ? " done" : " FAILED") << "\n";
     if (!ok) ++failures;
     running.erase(it);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pipelines/compress/compression.hpp"
+#include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
 

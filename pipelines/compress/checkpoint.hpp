@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "dem/system.hpp"
-#include "pipelines/compress/compression.hpp"
+#include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
 

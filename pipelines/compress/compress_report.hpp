@@ -1,13 +1,15 @@
 #pragma once
-/// \file Writes the results of a compression run: stress_strain.csv, summary.json (with the
-/// Table 4-like table), plots and the VTK time series; returns the terminal report.
+/// \file Writes the results of a compression run: stress_strain.csv, summary.json (the typed
+/// CompressSummary, with the Table 4-like table), plots and the VTK time series; returns the
+/// terminal report.
 
 #include <filesystem>
 #include <string>
 
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/compress_spec.hpp"
-#include "pipelines/compress/compression.hpp"
+#include "pipelines/compress/compress_summary.hpp"
+#include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
 
@@ -15,7 +17,13 @@ struct CompressReport {
   std::string text;  ///< the closing report for the terminal
   MacroAnalysis macro;
   std::vector<MicroState> micro;  ///< at the analysis states, by strain
+  CompressSummary summary;        ///< as written to summary.json
 };
+
+/// stress_strain.csv: one row per curve point (stress in MPa, the tangent modulus of `macro`).
+/// \throws std::runtime_error on I/O failure.
+void write_stress_strain_csv(const std::filesystem::path& file, const CompressionRun& run,
+                             const MacroAnalysis& macro);
 
 /// Analyses `run` and writes every result file into `out` (which must exist), each through
 /// AtomicFile. \throws std::runtime_error on I/O failure.

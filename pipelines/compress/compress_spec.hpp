@@ -3,6 +3,7 @@
 /// structs before anything runs. Every key is documented in docs/compress.md.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,8 @@ struct CheckpointSpec {
 
 struct CompressSpec {
   FactorySpec factory;
+  std::string particle_material_name = "gangue";  ///< sample.material
+  std::string wall_material_name = "steel";       ///< drum.material
   DrumSpec drum;
   dem::Settings settings;
   dem::MaterialTable materials;
@@ -77,8 +80,21 @@ struct CompressSpec {
   CheckpointSpec checkpoint;
 };
 
-/// Reads and validates the whole configuration; refuses unknown keys.
-/// \throws ConfigError naming the file, key and value.
+/// A value of a CompressSpec that breaks a rule; `key` is its configuration key
+/// (docs/compress.md), what() reads "key: message".
+class SpecError : public std::invalid_argument {
+ public:
+  SpecError(std::string key, std::string message)
+      : std::invalid_argument(key + ": " + message), key(std::move(key)), message(std::move(message)) {}
+  std::string key, message;
+};
+
+/// Checks every rule of docs/compress.md on a spec (however it was made).
+/// \throws SpecError naming the key.
+void validate(const CompressSpec& s);
+
+/// Reads the whole configuration (a key left out keeps the struct's default), validates it
+/// and refuses unknown keys. \throws ConfigError naming the file, key and value.
 CompressSpec read_compress_spec(const Config& cfg);
 
 /// Shape ratio (by number, the five classes) from a `gangue shape` library.json: its

@@ -12,86 +12,12 @@
 
 #include "dem/system.hpp"
 #include "pipelines/compress/compress_spec.hpp"
-#include "pipelines/compress/particle_factory.hpp"
+#include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
 
-/// The packed bed after deposition.
-struct BedState {
-  double time = 0;  ///< deposition time simulated [s]
-  long steps = 0;
-  double wall_seconds = 0;  ///< [s]
-  double rms_speed = 0;     ///< at the end [m/s]
-  /// Bed height [m]: the mean over a grid of 10 x 10 columns (those inside 0.8 drum radius)
-  /// of the highest sphere top in each column.
-  double height = 0;
-  double top_max = 0;      ///< highest sphere top [m]
-  double porosity = 0;     ///< 1 - solid volume / (drum area x height) [-]
-  double dry_density = 0;  ///< particle mass / (drum area x height) [kg/m^3]
-};
-
-/// One row of stress_strain.csv; forces averaged over the steps since the previous row.
-struct CurvePoint {
-  long step = 0;
-  double time = 0;             ///< since the start of loading [s]
-  double platen_z = 0;         ///< [m]
-  double strain = 0;           ///< platen displacement / initial height [-]
-  double stress = 0;           ///< platen force / drum area [Pa]
-  double stress_bottom = 0;    ///< floor force / drum area [Pa]
-  double porosity = 0;         ///< 1 - solid volume / (drum area x platen height) [-]
-  double kinetic = 0;          ///< kinetic energy (translational + rotational) [J]
-  double elastic = 0;          ///< elastic energy in the contacts [J]
-  double inertial_number = 0;  ///< I = (v/H) d_mean sqrt(rho / sigma) [-] (0 if sigma <= 0)
-  long contacts = 0;           ///< sphere-sphere contacts
-};
-
-/// A stored state for the micro analysis, plots and VTK.
-struct StateSnapshot {
-  std::string label;  ///< "initial", "strain 0.040", "stress 2 MPa", "final"
-  long step = 0;
-  double time = 0, strain = 0, stress = 0, platen_z = 0;
-  std::vector<dem::Vec3> body_pos, body_vel, body_omega;
-  std::vector<dem::Quat> body_quat;
-  std::vector<dem::Vec3> body_contact_force;  ///< resultant of contact forces on each body [N]
-  std::vector<dem::Vec3> sphere_pos;
-  std::vector<dem::ContactRecord> contacts;
-};
-
-/// Everything a run produces.
-struct CompressionRun {
-  ParticleSet particles;
-  BedState bed;
-  std::vector<CurvePoint> curve;
-  std::vector<StateSnapshot> snapshots;
-  double drum_radius = 0;     ///< [m]
-  double area = 0;            ///< drum cross-section [m^2]
-  double initial_height = 0;  ///< platen height at first touch, H0 [m]
-  double mean_size = 0;       ///< mean sieve size by number [m]
-  double dt = 0, rayleigh_time = 0;
-  int n_spheres = 0;
-  std::vector<double> sphere_radius;
-  std::vector<int32_t> sphere_body;
-  std::vector<int32_t> body_first_sphere, body_sphere_count;
-  std::vector<dem::Wall> walls;  ///< as at the end of the run
-  int platen_wall = 0, floor_wall = 0, drum_wall = 0;
-  bool target_reached = false;
-  std::string stop_reason;
-  long loading_steps = 0;
-  double loading_wall_seconds = 0;
-  std::vector<std::string> warnings;
-};
-
 /// Receives progress lines (the library never prints).
 using ProgressFn = std::function<void(const std::string&)>;
-
-/// Identity of the run a checkpoint belongs to (written into every checkpoint; a resume
-/// refuses a configuration whose resolved text hashes differently).
-struct RunIdentity {
-  std::string config_file;             ///< absolute path of the configuration
-  std::vector<std::string> overrides;  ///< --set key=value, in order
-  std::uint64_t config_hash = 0;       ///< FNV-1a of Config::resolved_toml()
-  std::uint64_t seed = 0;
-};
 
 /// Checkpointing and interruption of a run. Checkpoints are taken between deposition checks
 /// and between curve rows, every spec.checkpoint interval, and when stop_requested() is true

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "pipelines/compress/analysis.hpp"
-#include "pipelines/compress/compression.hpp"
+#include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
 

@@ -8,12 +8,12 @@
 #include <sstream>
 
 #include "pipelines/common/output.hpp"
+#include "pipelines/compress/compress_summary.hpp"
 #include "pipelines/compress/plots.hpp"
 
 namespace pipelines {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-double get(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 std::string cell(double v, const char* f = "%.6g") {
   if (!std::isfinite(v)) return "";
   char b[32];
@@ -23,31 +23,23 @@ std::string cell(double v, const char* f = "%.6g") {
 }  // namespace
 
 SweepRow read_sweep_row(const std::filesystem::path& dir, double n) {
-  const std::filesystem::path f = dir / "summary.json";
-  std::ifstream in(f);
-  if (!in) throw std::runtime_error(f.string() + ": missing (the run failed?)");
-  nlohmann::json j;
-  try {
-    in >> j;
-    SweepRow r;
-    r.n = n;
-    r.porosity = get(j.at("bed").at("porosity"));
-    r.dry_density = get(j.at("bed").at("dry_density_kg_m3"));
-    r.strain_1 = get(j.at("strain_at").at("1_MPa"));
-    r.strain_2 = get(j.at("strain_at").at("2_MPa"));
-    r.strain_4 = get(j.at("strain_at").at("4_MPa"));
-    for (const auto& m : j.at("moduli")) {
-      r.moduli.push_back(get(m.at("modulus_MPa")) * 1e6);
-      r.intervals.push_back(cell(m.at("stress_MPa")[0].get<double>(), "%g") + "-" +
-                            cell(m.at("stress_MPa")[1].get<double>(), "%.3g") + " MPa");
-    }
-    r.final_stress = get(j.at("loading").at("final_stress_MPa")) * 1e6;
-    r.final_strain = get(j.at("loading").at("final_strain"));
-    r.target_reached = j.at("loading").at("target_reached").get<bool>();
-    return r;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(f.string() + ": unexpected content: " + e.what());
+  const CompressSummary j = read_compress_summary(dir / "summary.json");
+  SweepRow r;
+  r.n = n;
+  r.porosity = j.bed.porosity;
+  r.dry_density = j.bed.dry_density_kg_m3;
+  r.strain_1 = j.strain_at_MPa(1);
+  r.strain_2 = j.strain_at_MPa(2);
+  r.strain_4 = j.strain_at_MPa(4);
+  for (const SummaryModulus& m : j.moduli) {
+    r.moduli.push_back(m.modulus_MPa * 1e6);
+    r.intervals.push_back(cell(m.stress_MPa[0], "%g") + "-" + cell(m.stress_MPa[1], "%.3g") +
+                          " MPa");
   }
+  r.final_stress = j.loading.final_stress_MPa * 1e6;
+  r.final_strain = j.loading.final_strain;
+  r.target_reached = j.loading.target_reached;
+  return r;
 }
 
 std::string sweep_csv(const std::vector<SweepRow>& rows) {

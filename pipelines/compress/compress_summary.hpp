@@ -1,0 +1,168 @@
+#pragma once
+/// \file summary.json of a compression run as a typed record: the one schema, with its one
+/// writer (to_json) and reader (from_json). `gangue compress` fills it from the run,
+/// `gangue run` and `gangue sweep` read it back; nobody looks keys up by hand.
+///
+/// Fields carry the units of the file (mm, MPa, kN ... as their names say), so that a
+/// summary read back and written again is the same text.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipelines/compress/analysis.hpp"
+#include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/compress/run_records.hpp"
+
+namespace pipelines {
+
+/// Lower, middle and upper third of the bed height.
+using Thirds = std::array<double, 3>;
+
+struct SummaryClass {
+  std::array<double, 2> resolved_mm{};  ///< resolved size range [mm]
+  double table_percent = 0;             ///< Talbol class fraction [%]
+  double target_kg = 0, mass_kg = 0;    ///< [kg]
+  double percent = 0;                   ///< of the sample's mass [%]
+  int count = 0;
+};
+
+struct SummarySample {
+  std::uint64_t particles = 0;
+  long spheres = 0;
+  double mass_kg = 0, solid_volume_m3 = 0, mean_size_mm = 0, largest_length_mm = 0;
+  std::array<int, kShapeClasses> shape_count{};  ///< in class order
+  std::vector<SummaryClass> classes;
+};
+
+struct SummaryBed {
+  double height_mm = 0;
+  std::string height_rule;
+  double top_max_mm = 0, porosity = 0, dry_density_kg_m3 = 0;
+  double deposition_time_s = 0;
+  long deposition_steps = 0;
+  double deposition_wall_s = 0, final_rms_speed_m_s = 0;
+};
+
+struct SummaryDem {
+  double dt_s = 0, rayleigh_time_min_s = 0, dt_over_rayleigh = 0;
+  long spheres = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Quasi-static checks over the loaded rows.
+struct SummaryQuasiStatic {
+  std::string rule;
+  double inertial_number_max = 0, inertial_number_mean = 0, kinetic_elastic_ratio_max = 0;
+};
+
+struct SummaryLoading {
+  double rate_m_s = 0, initial_height_mm = 0, target_stress_MPa = 0;
+  bool target_reached = false;
+  std::string stop_reason;
+  double final_stress_MPa = 0, final_strain = 0, final_porosity = 0;
+  long steps = 0;
+  double wall_s = 0;
+  SummaryQuasiStatic quasi_static;
+};
+
+struct SummaryModulus {
+  std::array<double, 2> stress_MPa{};  ///< interval [MPa]
+  std::array<double, 2> strain{};      ///< [-] (NaN: not reached)
+  double modulus_MPa = 0;              ///< (NaN: not reached)
+};
+
+/// Strain at a fixed stress (the `strain_at` table).
+struct SummaryStrainAt {
+  double stress_MPa = 0;
+  double strain = 0;  ///< NaN: not reached
+};
+
+struct SummaryTypicalPoint {
+  std::string name;
+  double strain = 0, stress_MPa = 0;
+};
+
+struct SummaryExperimentPoint {
+  double stress_MPa = 0, strain_measured = 0, strain_simulated = 0, relative_error = 0;
+};
+
+struct SummaryExperiment {
+  std::string file;
+  double relative_error_max = 0, relative_error_mean = 0;  ///< NaN if no point compared
+  std::vector<SummaryExperimentPoint> points;
+};
+
+/// One analysed state (force chains, structure).
+struct SummaryState {
+  std::string state;
+  double strain = 0, stress_MPa = 0, height_mm = 0;
+  long force_chains = 0, strong_chains = 0, weak_chains = 0;
+  double strong_fraction = 0;
+  double max_contact_force_N = 0, max_wall_contact_force_N = 0, mean_contact_force_N = 0;
+  double coordination_number = 0;
+  std::array<long, 3> chains_by_third{}, strong_by_third{};
+  Thirds max_force_by_third_N{};
+  double resultant_mean_N = 0, resultant_mean_abs_cos_to_vertical = 0,
+         resultant_mostly_vertical_fraction = 0, resultant_radially_outward_fraction = 0;
+  std::vector<double> porosity_by_height;
+};
+
+/// A row of the Table 4-like table (the typical points).
+struct SummaryTable4Row {
+  std::string point;
+  double stress_MPa = 0;
+  long force_chains = 0;
+  double max_contact_force_N = 0;
+};
+
+struct SummaryMotion {
+  std::string from, to;
+  Thirds max_displacement_mm{}, mean_displacement_mm{}, mean_vertical_displacement_mm{};
+  Thirds max_rotation_deg{}, mean_angular_speed_rad_s{};
+};
+
+/// Everything in summary.json. Optional parts (absent keys) are empty vectors / nullopt.
+struct CompressSummary {
+  std::string config;
+  SummarySample sample;
+  SummaryBed bed;
+  SummaryDem dem;
+  SummaryLoading loading;
+  std::vector<SummaryModulus> moduli;
+  std::vector<SummaryStrainAt> strain_at;
+  std::vector<SummaryTypicalPoint> typical_points;
+  std::optional<SummaryExperiment> experiment;
+  std::vector<SummaryState> states;
+  std::vector<SummaryTable4Row> table4;
+  std::vector<SummaryMotion> motion;
+  std::optional<std::vector<std::string>> plot_files, vtk_files;  ///< files.plots / files.vtk
+
+  /// strain_at for `stress_MPa`; NaN if absent or not reached.
+  double strain_at_MPa(double stress_MPa) const;
+};
+
+/// The summary of an analysed run (files.* left empty: the writers fill them).
+CompressSummary make_compress_summary(const CompressSpec& spec, const CompressionRun& run,
+                                      const MacroAnalysis& macro,
+                                      const std::vector<MicroState>& micro,
+                                      const std::vector<MotionStats>& motion,
+                                      const std::string& config_name);
+
+/// The JSON schema: NaN is written as null and read back as NaN.
+nlohmann::json to_json(const CompressSummary& s);
+/// \throws nlohmann::json::exception on a missing key or a wrong type.
+CompressSummary compress_summary_from_json(const nlohmann::json& j);
+
+/// Reads OUT/summary.json. \throws std::runtime_error naming the file (missing, not JSON,
+/// unexpected content).
+CompressSummary read_compress_summary(const std::filesystem::path& file);
+
+/// The closing report for the terminal.
+std::string summary_text(const CompressSummary& s, const std::filesystem::path& out);
+
+}  // namespace pipelines
