@@ -1,7 +1,7 @@
 #pragma once
-/// \file Quality of a clump against its source surface, with the definitions of
-/// ../shared/data/meshes/CLUMP_BASELINE.md (voxel volumes at 150 cells along the longest side,
-/// area-weighted surface samples, mass-matched inertia).
+/// \file Quality of a clump against its source surface, with the definitions of the
+/// "Metrics" section of clump/README.md (voxel volumes at 150 cells along the longest side,
+/// area-weighted surface samples, mass-matched inertia), the ones CLUMP was measured with.
 
 #include <cstdint>
 #include <vector>

@@ -44,7 +44,7 @@ std::string template_to_json(const ClumpTemplate& t) {
                           {"from", "source surface, divergence theorem (Eberly 2009)"}};
   if (t.has_metrics) {
     const ClumpMetrics& q = t.metrics;
-    j["metrics"] = {{"definitions", "../shared/data/meshes/CLUMP_BASELINE.md; distances / d_eq"},
+    j["metrics"] = {{"definitions", "clump/README.md#metrics; distances / d_eq"},
                     {"n_spheres", q.n_spheres},
                     {"r_min_m", q.r_min},
                     {"r_max_m", q.r_max},
