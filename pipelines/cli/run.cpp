@@ -1,10 +1,10 @@
 // gangue run [PROJECT.toml]: photographs -> shape library -> clump templates -> compression
 // test -> report.md, each stage in its own subfolder and skipped when its inputs are unchanged.
 #include <algorithm>
-#include <cerrno>
-#include <csignal>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -47,12 +47,12 @@ void run_stage_process(const std::string& stage, const std::vector<std::string>&
     throw std::runtime_error("gangue run: cannot start the " + stage + " stage");
   }
   if (code == 128 + SIGINT || code == 128 + SIGTERM)
-    throw CommandExit("run: the " + stage + " stage was interrupted" +
-                          (stage == "compress"
-                               ? "; its checkpoint is kept: run the same gangue run again to "
-                                 "resume it"
-                               : "; run the same gangue run again to redo it"),
-                      code);
+    throw CommandExit(
+        "run: the " + stage + " stage was interrupted" +
+            (stage == "compress" ? "; its checkpoint is kept: run the same gangue run again to "
+                                   "resume it"
+                                 : "; run the same gangue run again to redo it"),
+        code);
   if (code != 0)
     throw std::runtime_error("gangue run: the " + stage +
                              " stage failed (see its message above); later stages not run");
@@ -102,7 +102,8 @@ std::string compression_tables(const CompressSummary& s) {
   r << "\n|---|---|---|---|---|---|\n| particles |";
   for (int k = 0; k < 5; ++k) r << " " << sample.shape_count[k] << " |";
   r << "\n\n";
-  r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles |\n"
+  r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles "
+       "|\n"
        "|---|---|---|---|---|---|\n";
   for (const SummaryClass& c : sample.classes) {
     r << "| "
@@ -117,8 +118,8 @@ std::string compression_tables(const CompressSummary& s) {
     << " s simulated.\n\n";
   r << "**Loading**: " << load.stop_reason << "; final stress " << fmt(load.final_stress_MPa)
     << " MPa at strain " << fmt(load.final_strain) << ", final porosity "
-    << fmt(load.final_porosity) << ", platen at " << fmt(load.rate_m_s) << " m/s from H0 = "
-    << fmt(load.initial_height_mm) << " mm";
+    << fmt(load.final_porosity) << ", platen at " << fmt(load.rate_m_s)
+    << " m/s from H0 = " << fmt(load.initial_height_mm) << " mm";
   r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
@@ -172,7 +173,8 @@ std::string make_report(const fs::path& out, const std::string& project) {
     }
     r << "\n\n";
   }
-  r << "| size class | shape | count | L mm | I mm | S mm | elongation I/L | circularity | roundness |\n"
+  r << "| size class | shape | count | L mm | I mm | S mm | elongation I/L | circularity | "
+       "roundness |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   auto num = [](const json& o, const char* k) {
     return o.contains(k) && o.at(k).is_number() ? o.at(k).get<double>() : NAN;
@@ -180,9 +182,10 @@ std::string make_report(const fs::path& out, const std::string& project) {
   for (const json& c : lib.value("classes", json::array())) {
     const json mi = c.value("mean_indices", json::object());
     r << "| " << c.value("size_class", "") << " | " << c.value("shape", "") << " | "
-      << c.value("count", 0) << " | " << fmt(num(c, "mean_L_mm")) << " | " << fmt(num(c, "mean_I_mm"))
-      << " | " << fmt(num(c, "mean_S_mm")) << " | " << fmt(num(mi, "elongation_I_L")) << " | "
-      << fmt(num(mi, "circularity")) << " | " << fmt(num(mi, "roundness")) << " |\n";
+      << c.value("count", 0) << " | " << fmt(num(c, "mean_L_mm")) << " | "
+      << fmt(num(c, "mean_I_mm")) << " | " << fmt(num(c, "mean_S_mm")) << " | "
+      << fmt(num(mi, "elongation_I_L")) << " | " << fmt(num(mi, "circularity")) << " | "
+      << fmt(num(mi, "roundness")) << " |\n";
   }
   r << "\nOverlays: `shape/overlays/`.\n\n## 2. Clump templates (`clump/`)\n\n";
   if (fs::exists(out / "clump" / "clumps.md")) {
@@ -206,8 +209,8 @@ std::string make_report(const fs::path& out, const std::string& project) {
 
 /// A project file read and checked: everything the stages need, before any of them runs.
 struct Project {
-  fs::path file;                            ///< as given
-  std::vector<std::string> compress_sets;   ///< --set compress.KEY=V, without "compress."
+  fs::path file;                           ///< as given
+  std::vector<std::string> compress_sets;  ///< --set compress.KEY=V, without "compress."
   std::vector<fs::path> photos;
   bool scaled = false;
   double mm_per_px = 0;
@@ -231,7 +234,9 @@ Project read_project(const RunArgs& a) {
       project_sets.push_back(s);
   const Config cfg = Config::load(p.file, project_sets);
   const fs::path base = fs::absolute(p.file).parent_path();
-  auto rel = [&](const std::string& f) { return fs::path(f).is_absolute() ? fs::path(f) : base / f; };
+  auto rel = [&](const std::string& f) {
+    return fs::path(f).is_absolute() ? fs::path(f) : base / f;
+  };
   for (const std::string& ph : cfg.strings("shape.photos")) {
     const fs::path f = rel(ph);
     if (!fs::exists(f)) cfg.fail("shape.photos", "'" + f.string() + "' does not exist");
@@ -306,8 +311,7 @@ class StageRunner {
 
  private:
   bool up_to_date(const Stage& s) const {
-    return !common_.force && manifest_.contains("stages") &&
-           manifest_["stages"].contains(s.name) &&
+    return !common_.force && manifest_.contains("stages") && manifest_["stages"].contains(s.name) &&
            manifest_["stages"][s.name].value("hash", "") == s.hash && fs::exists(out_ / s.name);
   }
   void save() const { write_file_atomic(path_, manifest_.dump(2) + "\n"); }
@@ -333,9 +337,10 @@ Stage shape_stage(const Project& p, const fs::path& out) {
 /// One clump template per (size class, shape class) of the library.
 Stage clump_stage(const Project& p, const fs::path& out) {
   const fs::path library = out / "shape" / "library.json";
-  Stage clump{"clump", "", {"clump", "--library", library.string(), "--spheres",
-                            std::to_string(p.spheres), "--out", (out / "clump").string(),
-                            "--force", "--quiet"}};
+  Stage clump{"clump",
+              "",
+              {"clump", "--library", library.string(), "--spheres", std::to_string(p.spheres),
+               "--out", (out / "clump").string(), "--force", "--quiet"}};
   Hash h;
   h.add_file(library);
   for (const std::string& x : clump.args) h.add(x);
@@ -371,19 +376,23 @@ Stage compress_stage(const Project& p, const fs::path& out, const CommonOptions&
   if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
     throw std::runtime_error((out / "shape" / "library.json").string() +
                              ": no shape class has both counted particles and a clump template "
-                             "in " + (out / "clump").string() +
+                             "in " +
+                             (out / "clump").string() +
                              "; the compress stage needs at least one (see " +
                              (out / "shape" / "report.json").string() + ": were particles found?)");
   std::string ratio_str = "[";
   for (int k = 0; k < 5; ++k) ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
   ratio_str += "]";
-  Stage compress{"compress", "", {"compress", p.compress_config.string(), "--out",
-                                  (out / "compress").string(), "--force", "--seed",
-                                  std::to_string(common.seed), "--set", "shapes.ratio=" + ratio_str}};
+  Stage compress{
+      "compress",
+      "",
+      {"compress", p.compress_config.string(), "--out", (out / "compress").string(), "--force",
+       "--seed", std::to_string(common.seed), "--set", "shapes.ratio=" + ratio_str}};
   for (const auto& [shape_name, v] : best)
     compress.args.insert(compress.args.end(),
                          {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
-  for (const std::string& s : p.compress_sets) compress.args.insert(compress.args.end(), {"--set", s});
+  for (const std::string& s : p.compress_sets)
+    compress.args.insert(compress.args.end(), {"--set", s});
   if (common.threads > 0)
     compress.args.insert(compress.args.end(), {"--threads", std::to_string(common.threads)});
   Hash h;
@@ -413,7 +422,8 @@ void register_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
       "run", "photographs -> shape library -> clump templates -> compression test -> report");
-  cmd->add_option("project", args->project, "project file (TOML, docs/run.md); default: the samples")
+  cmd->add_option("project", args->project,
+                  "project file (TOML, docs/run.md); default: the samples")
       ->check(CLI::ExistingFile);
   add_common_options(*cmd, args->common, "out/run");
   cmd->callback([args] { run_project(*args); });

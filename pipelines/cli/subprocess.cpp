@@ -56,7 +56,8 @@ std::pair<pid_t, int> wait_any_child() {
 }
 
 int run_self(const std::vector<std::string>& args) {
-  struct sigaction sa {}, old_int {}, old_term {};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = forward_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);

@@ -1,4 +1,6 @@
 // gangue sweep [CONFIG] --n 0.3,0.4,...: one compression test per n, then a comparison.
+#include "pipelines/compress/sweep.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,10 +10,9 @@
 
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/cli/subprocess.hpp"
-#include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/output.hpp"
-#include "pipelines/compress/sweep.hpp"
+#include "pipelines/compress/compress_spec.hpp"
 
 namespace pipelines {
 namespace {

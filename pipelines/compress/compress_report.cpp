@@ -84,8 +84,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     m.label = name;
     rep.micro.push_back(m);
   }
-  rep.summary =
-      make_compress_summary(spec, run, rep.macro, rep.micro, motion_between(run, states), config_name);
+  rep.summary = make_compress_summary(spec, run, rep.macro, rep.micro, motion_between(run, states),
+                                      config_name);
 
   // Plots and VTK, then summary.json (which lists their files).
   std::vector<std::size_t> state_idx;
@@ -101,9 +101,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
                                                      spec.analysis.strong_fraction, slab, out);
   }
   if (spec.output.vtk)
-    rep.summary.vtk_files = write_vtk_series(run, state_idx, state_names,
-                                             spec.analysis.strong_fraction,
-                                             spec.output.vtk_contacts, out);
+    rep.summary.vtk_files = write_vtk_series(
+        run, state_idx, state_names, spec.analysis.strong_fraction, spec.output.vtk_contacts, out);
   write_file_atomic(out / "summary.json", to_json(rep.summary).dump(2) + "\n");
   rep.text = summary_text(rep.summary, out);
   return rep;

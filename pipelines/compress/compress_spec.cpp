@@ -161,8 +161,7 @@ void validate(const CompressSpec& s) {
           "expected 1..10");
   require(a.strong_fraction > 0 && a.strong_fraction < 1, "analysis.strong_fraction",
           "expected (0, 1)");
-  require(a.section_thickness >= 0, "analysis.section_thickness",
-          "must be >= 0 (0 = automatic)");
+  require(a.section_thickness >= 0, "analysis.section_thickness", "must be >= 0 (0 = automatic)");
   require(a.height_bins >= 1 && a.height_bins <= 100, "analysis.height_bins", "expected 1..100");
   require(s.checkpoint.wall_interval >= 0, "checkpoint.wall_interval",
           "must be >= 0 (0 = no periodic checkpoints)");
@@ -221,8 +220,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     }
   }
   TemplateResolution& res = f.resolution;
-  res.spheres_along =
-      static_cast<int>(cfg.integer_or("shapes.spheres_along", res.spheres_along));
+  res.spheres_along = static_cast<int>(cfg.integer_or("shapes.spheres_along", res.spheres_along));
   res.max_rows = static_cast<int>(cfg.integer_or("shapes.max_rows", res.max_rows));
   res.max_spacing = cfg.number_or("shapes.max_spacing", Unit::kNone, res.max_spacing);
   res.min_radius_fraction =
@@ -288,7 +286,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
     // shape ratio from shapes.library, the largest size from the last of grading.sieves.
     std::string key = e.key;
     if (key == "shapes.ratio" && !cfg.has(key) && cfg.has("shapes.library")) key = "shapes.library";
-    if (key == "grading.d_max" && !cfg.has(key) && cfg.has("grading.sieves")) key = "grading.sieves";
+    if (key == "grading.d_max" && !cfg.has(key) && cfg.has("grading.sieves"))
+      key = "grading.sieves";
     cfg.fail(key, e.message);
   }
   cfg.check_unused();

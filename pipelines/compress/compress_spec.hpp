@@ -85,7 +85,9 @@ struct CompressSpec {
 class SpecError : public std::invalid_argument {
  public:
   SpecError(std::string key, std::string message)
-      : std::invalid_argument(key + ": " + message), key(std::move(key)), message(std::move(message)) {}
+      : std::invalid_argument(key + ": " + message),
+        key(std::move(key)),
+        message(std::move(message)) {}
   std::string key, message;
 };
 

@@ -63,15 +63,12 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
                                 100.0 * c.mass / ps.mass,
                                 c.count});
 
-  s.bed = {run.bed.height * 1e3,
-           "mean over 10x10 columns (inside 0.8 R) of the highest sphere top",
-           run.bed.top_max * 1e3,
-           run.bed.porosity,
-           run.bed.dry_density,
-           run.bed.time,
-           run.bed.steps,
-           run.bed.wall_seconds,
-           run.bed.rms_speed};
+  s.bed = {
+      run.bed.height * 1e3,  "mean over 10x10 columns (inside 0.8 R) of the highest sphere top",
+      run.bed.top_max * 1e3, run.bed.porosity,
+      run.bed.dry_density,   run.bed.time,
+      run.bed.steps,         run.bed.wall_seconds,
+      run.bed.rms_speed};
   s.dem = {run.dt, run.rayleigh_time, run.dt / run.rayleigh_time, run.n_spheres, run.warnings};
 
   // Quasi-static checks over the loaded part (stress above 5 % of the final stress).
@@ -96,13 +93,12 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
   l.final_porosity = run.curve.back().porosity;
   l.steps = run.loading_steps;
   l.wall_s = run.loading_wall_seconds;
-  l.quasi_static = {"rows with stress > 5 % of the final stress", i_max,
-                    n_q ? i_mean / n_q : 0.0, ratio_max};
+  l.quasi_static = {"rows with stress > 5 % of the final stress", i_max, n_q ? i_mean / n_q : 0.0,
+                    ratio_max};
 
   for (const ModulusInterval& m : macro.moduli)
-    s.moduli.push_back({{m.stress_lo * 1e-6, m.stress_hi * 1e-6},
-                        {m.strain_lo, m.strain_hi},
-                        m.modulus * 1e-6});
+    s.moduli.push_back(
+        {{m.stress_lo * 1e-6, m.stress_hi * 1e-6}, {m.strain_lo, m.strain_hi}, m.modulus * 1e-6});
   for (double st : {1e6, 2e6, 4e6})
     s.strain_at.push_back({st * 1e-6, strain_at_stress(run.curve, st)});
   for (const TypicalPoint& t : macro.typical)
@@ -143,8 +139,7 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     st.resultant_radially_outward_fraction = m.resultant_outward_fraction;
     st.porosity_by_height = m.porosity_by_height;
     s.states.push_back(st);
-    if (m.label.size() == 1)
-      s.table4.push_back({m.label, m.stress * 1e-6, m.chains, m.max_force});
+    if (m.label.size() == 1) s.table4.push_back({m.label, m.stress * 1e-6, m.chains, m.max_force});
   }
   for (const MotionStats& m : motion) {
     SummaryMotion x;
@@ -166,12 +161,9 @@ json to_json(const CompressSummary& s) {
   json j;
   j["config"] = s.config;
   const SummarySample& sa = s.sample;
-  j["sample"] = {{"particles", sa.particles},
-                 {"spheres", sa.spheres},
-                 {"mass_kg", sa.mass_kg},
-                 {"solid_volume_m3", sa.solid_volume_m3},
-                 {"mean_size_mm", sa.mean_size_mm},
-                 {"largest_length_mm", sa.largest_length_mm}};
+  j["sample"] = {{"particles", sa.particles},       {"spheres", sa.spheres},
+                 {"mass_kg", sa.mass_kg},           {"solid_volume_m3", sa.solid_volume_m3},
+                 {"mean_size_mm", sa.mean_size_mm}, {"largest_length_mm", sa.largest_length_mm}};
   for (int k = 0; k < kShapeClasses; ++k)
     j["sample"]["shape_count"][std::string(shape_name(ShapeClass(k)))] = sa.shape_count[k];
   for (const SummaryClass& c : sa.classes)
@@ -216,7 +208,8 @@ json to_json(const CompressSummary& s) {
     j["moduli"].push_back({{"stress_MPa", m.stress_MPa},
                            {"strain", {num(m.strain[0]), num(m.strain[1])}},
                            {"modulus_MPa", num(m.modulus_MPa)}});
-  for (const SummaryStrainAt& a : s.strain_at) j["strain_at"][strain_at_key(a.stress_MPa)] = num(a.strain);
+  for (const SummaryStrainAt& a : s.strain_at)
+    j["strain_at"][strain_at_key(a.stress_MPa)] = num(a.strain);
   for (const SummaryTypicalPoint& t : s.typical_points)
     j["typical_points"].push_back(
         {{"name", t.name}, {"strain", t.strain}, {"stress_MPa", t.stress_MPa}});
@@ -232,41 +225,41 @@ json to_json(const CompressSummary& s) {
                                            {"relative_error", p.relative_error}});
   }
   for (const SummaryState& m : s.states)
-    j["states"].push_back(
-        {{"state", m.state},
-         {"strain", m.strain},
-         {"stress_MPa", m.stress_MPa},
-         {"height_mm", m.height_mm},
-         {"force_chains", m.force_chains},
-         {"strong_chains", m.strong_chains},
-         {"weak_chains", m.weak_chains},
-         {"strong_fraction", m.strong_fraction},
-         {"max_contact_force_N", m.max_contact_force_N},
-         {"max_wall_contact_force_N", m.max_wall_contact_force_N},
-         {"mean_contact_force_N", m.mean_contact_force_N},
-         {"coordination_number", m.coordination_number},
-         {"chains_by_third", thirds(m.chains_by_third)},
-         {"strong_by_third", thirds(m.strong_by_third)},
-         {"max_force_by_third_N", thirds(m.max_force_by_third_N)},
-         {"resultant_force",
-          {{"mean_N", m.resultant_mean_N},
-           {"mean_abs_cos_to_vertical", m.resultant_mean_abs_cos_to_vertical},
-           {"mostly_vertical_fraction", m.resultant_mostly_vertical_fraction},
-           {"radially_outward_fraction", m.resultant_radially_outward_fraction}}},
-         {"porosity_by_height", m.porosity_by_height}});
+    j["states"].push_back({{"state", m.state},
+                           {"strain", m.strain},
+                           {"stress_MPa", m.stress_MPa},
+                           {"height_mm", m.height_mm},
+                           {"force_chains", m.force_chains},
+                           {"strong_chains", m.strong_chains},
+                           {"weak_chains", m.weak_chains},
+                           {"strong_fraction", m.strong_fraction},
+                           {"max_contact_force_N", m.max_contact_force_N},
+                           {"max_wall_contact_force_N", m.max_wall_contact_force_N},
+                           {"mean_contact_force_N", m.mean_contact_force_N},
+                           {"coordination_number", m.coordination_number},
+                           {"chains_by_third", thirds(m.chains_by_third)},
+                           {"strong_by_third", thirds(m.strong_by_third)},
+                           {"max_force_by_third_N", thirds(m.max_force_by_third_N)},
+                           {"resultant_force",
+                            {{"mean_N", m.resultant_mean_N},
+                             {"mean_abs_cos_to_vertical", m.resultant_mean_abs_cos_to_vertical},
+                             {"mostly_vertical_fraction", m.resultant_mostly_vertical_fraction},
+                             {"radially_outward_fraction", m.resultant_radially_outward_fraction}}},
+                           {"porosity_by_height", m.porosity_by_height}});
   for (const SummaryTable4Row& r : s.table4)
     j["table4"].push_back({{"point", r.point},
                            {"stress_MPa", r.stress_MPa},
                            {"force_chains", r.force_chains},
                            {"max_contact_force_N", r.max_contact_force_N}});
   for (const SummaryMotion& m : s.motion)
-    j["motion"].push_back({{"from", m.from},
-                           {"to", m.to},
-                           {"max_displacement_mm", thirds(m.max_displacement_mm)},
-                           {"mean_displacement_mm", thirds(m.mean_displacement_mm)},
-                           {"mean_vertical_displacement_mm", thirds(m.mean_vertical_displacement_mm)},
-                           {"max_rotation_deg", thirds(m.max_rotation_deg)},
-                           {"mean_angular_speed_rad_s", thirds(m.mean_angular_speed_rad_s)}});
+    j["motion"].push_back(
+        {{"from", m.from},
+         {"to", m.to},
+         {"max_displacement_mm", thirds(m.max_displacement_mm)},
+         {"mean_displacement_mm", thirds(m.mean_displacement_mm)},
+         {"mean_vertical_displacement_mm", thirds(m.mean_vertical_displacement_mm)},
+         {"max_rotation_deg", thirds(m.max_rotation_deg)},
+         {"mean_angular_speed_rad_s", thirds(m.mean_angular_speed_rad_s)}});
   if (s.plot_files) j["files"]["plots"] = *s.plot_files;
   if (s.vtk_files) j["files"]["vtk"] = *s.vtk_files;
   return j;
@@ -283,7 +276,8 @@ CompressSummary compress_summary_from_json(const json& j) {
   s.sample.mean_size_mm = get_num(sa, "mean_size_mm");
   s.sample.largest_length_mm = get_num(sa, "largest_length_mm");
   for (int k = 0; k < kShapeClasses; ++k)
-    s.sample.shape_count[k] = sa.at("shape_count").at(std::string(shape_name(ShapeClass(k)))).get<int>();
+    s.sample.shape_count[k] =
+        sa.at("shape_count").at(std::string(shape_name(ShapeClass(k)))).get<int>();
   for (const json& c : sa.value("classes", json::array()))
     s.sample.classes.push_back({c.at("resolved_mm").get<std::array<double, 2>>(),
                                 get_num(c, "table_percent"), get_num(c, "target_kg"),
@@ -409,7 +403,8 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
                 static_cast<std::size_t>(s.sample.particles), s.sample.spheres, s.sample.mass_kg,
                 s.bed.height_mm, s.bed.porosity, s.bed.dry_density_kg_m3);
   t << buf;
-  std::snprintf(buf, sizeof buf, "loading: %s; inertial number max %.2g, kinetic/elastic max %.2g\n",
+  std::snprintf(buf, sizeof buf,
+                "loading: %s; inertial number max %.2g, kinetic/elastic max %.2g\n",
                 s.loading.stop_reason.c_str(), s.loading.quasi_static.inertial_number_max,
                 s.loading.quasi_static.kinetic_elastic_ratio_max);
   t << buf;

@@ -193,6 +193,17 @@ TEST_F(BadInput, EmptyPhotoListOfAProjectIsRefused) {
   expect_refused(r, {"project.toml", "shape.photos", "[]", "at least one photo"}, out());
 }
 
+TEST_F(BadInput, ABadCompressionValueStopsGangueRunBeforeTheShapeStage) {
+  write("photos/a.png", "x");
+  const fs::path cfg = write("tiny.toml", kTinyCompress);
+  const fs::path project = write(
+      "project.toml", "[shape]\nphotos = [\"photos\"]\n[compress]\nconfig = \"" + cfg.string() + "\"\n");
+  const Result r = gangue({"run", project.string(), "--out", out().string(), "--set",
+                           "compress.compression.max_strain=1.5"});
+  expect_refused(r, {"tiny.toml", "compression.max_strain", "1.5", "(0, 1)"}, out());
+  EXPECT_EQ(r.output.find("[shape]"), std::string::npos) << "no stage ran:\n" << r.output;
+}
+
 TEST_F(BadInput, CorruptImageIsRefusedNamingTheFileAndNothingIsWritten) {
   const fs::path bad = write("pebble.png", "\x89PNG\r\n\x1a\n but then nothing an image holds");
   const Result r = gangue({"shape", bad.string(), "--out", out().string(), "-q"});

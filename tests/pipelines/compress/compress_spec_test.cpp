@@ -69,3 +69,45 @@ TEST(CompressSpec, LibraryShapeRatioIsReadAsObjectOrArray) {
 
 }  // namespace
 }  // namespace pipelines
+
+namespace pipelines {
+namespace {
+
+TEST(CompressSpec, ValidateNamesTheKeyOfASpecMadeInCode) {
+  CompressSpec s;
+  EXPECT_NO_THROW(validate(s)) << "the struct defaults are a valid test";
+  auto key_of = [](const CompressSpec& bad) -> std::string {
+    try {
+      validate(bad);
+    } catch (const SpecError& e) {
+      return e.key;
+    }
+    return "(accepted)";
+  };
+  CompressSpec a = s;
+  a.loading.max_strain = 1.2;
+  EXPECT_EQ(key_of(a), "compression.max_strain");
+  CompressSpec b = s;
+  b.factory.grading.d_max = 0.05;  // the last sieve stays 40 mm
+  EXPECT_EQ(key_of(b), "grading.d_max");
+  CompressSpec c = s;
+  c.factory.shapes[2].flatness = 0;
+  EXPECT_EQ(key_of(c), "shapes.sheet.flatness");
+  CompressSpec d = s;
+  d.deposition.min_time = 2.0;  // above max_time 1 s
+  EXPECT_EQ(key_of(d), "deposition.min_time");
+}
+
+TEST(CompressSpec, AKeyLeftOutKeepsTheStructDefault) {
+  const Config cfg = Config::parse(sample_text(), "n04.toml");
+  const CompressSpec read = read_compress_spec(cfg);
+  const CompressSpec def;
+  // Keys n04.toml does not set: the reader's value is the struct's.
+  EXPECT_EQ(read.factory.resolution.spheres_along, def.factory.resolution.spheres_along);
+  EXPECT_EQ(read.analysis.height_bins, def.analysis.height_bins);
+  EXPECT_EQ(read.checkpoint.wall_interval, def.checkpoint.wall_interval);
+  EXPECT_EQ(read.deposition.fill_height, def.deposition.fill_height);
+}
+
+}  // namespace
+}  // namespace pipelines
