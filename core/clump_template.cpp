@@ -85,7 +85,7 @@ std::string template_to_json(const ClumpTemplateRecord& t) {
   }
   if (t.metrics) {
     const TemplateMetrics& q = *t.metrics;
-    j["metrics"] = {{"definitions", "../shared/data/meshes/CLUMP_BASELINE.md; distances / d_eq"},
+    j["metrics"] = {{"definitions", "clump/README.md#metrics; distances / d_eq"},
                     {"n_spheres", q.n_spheres},
                     {"r_min_m", q.r_min_m},
                     {"r_max_m", q.r_max_m},

@@ -18,6 +18,7 @@ add_library(gangue_compress
   compress/analysis.cpp
   compress/plots.cpp
   compress/vtk_output.cpp
+  compress/compress_summary.cpp
   compress/compress_report.cpp
   compress/sweep.cpp
 )
@@ -29,6 +30,7 @@ target_link_libraries(gangue_compress
 
 add_library(gangue_cli
   cli/common_options.cpp
+  cli/subprocess.cpp
   cli/dem.cpp
   cli/run.cpp
   cli/shape.cpp
