@@ -100,10 +100,16 @@ void validate(const CompressSpec& s) {
   try {
     validate(f.grading);
   } catch (const std::invalid_argument& e) {
-    const bool n_bad = !(f.grading.n > 0 && f.grading.n <= 1);
-    const bool d_bad = !(f.grading.d_max > 0) || f.grading.sieves.empty() ||
-                       std::abs(f.grading.sieves.back() - f.grading.d_max) > 1e-9 * f.grading.d_max;
-    throw SpecError(n_bad ? "grading.n" : d_bad ? "grading.d_max" : "grading.sieves", e.what());
+    const Grading& g = f.grading;
+    bool list_bad = g.sieves.empty();
+    for (std::size_t q = 0; q < g.sieves.size(); ++q)
+      list_bad |= !(g.sieves[q] > 0) || (q > 0 && !(g.sieves[q] > g.sieves[q - 1]));
+    // The checks of validate(Grading), in its order; a last sieve unlike D names D.
+    const char* key = !(g.n > 0 && g.n <= 1) ? "grading.n"
+                      : !(g.d_max > 0)        ? "grading.d_max"
+                      : list_bad              ? "grading.sieves"
+                                              : "grading.d_max";
+    throw SpecError(key, e.what());
   }
   require(f.cutoff > 0 && f.cutoff < f.grading.d_max, "grading.cutoff",
           "must be > 0 and below D (grading.d_max)");
