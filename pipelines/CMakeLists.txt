@@ -17,6 +17,7 @@ add_library(gangue_compress
   compress/analysis.cpp
   compress/plots.cpp
   compress/vtk_output.cpp
+  compress/study.cpp
   compress/compress_summary.cpp
   compress/compress_report.cpp
   compress/sweep.cpp

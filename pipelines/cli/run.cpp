@@ -120,6 +120,9 @@ std::string compression_tables(const CompressSummary& s) {
     << " MPa at strain " << fmt(load.final_strain) << ", final porosity "
     << fmt(load.final_porosity) << ", platen at " << fmt(load.rate_m_s)
     << " m/s from H0 = " << fmt(load.initial_height_mm) << " mm";
+  r << " (platen " << fmt(load.platen_diameter_mm) << " mm; stress: " << load.stress_rule
+    << "; the curve starts when the platen carries " << fmt(load.seating_stress_kPa)
+    << " kPa, after " << fmt(load.approach_mm) << " mm of approach)";
   r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
@@ -141,6 +144,38 @@ std::string compression_tables(const CompressSummary& s) {
         << fmt(m.max_contact_force_N, 4) << " | " << fmt(m.mean_contact_force_N) << " | "
         << fmt(m.coordination_number) << " |\n";
     r << "\n";
+  }
+  if (!s.table4.empty()) {
+    r << "Table 4 (sphere–sphere contacts in compression, as EDEM counts them; strong / weak: "
+         "above / below 1/3 of the state's largest particle–particle force, and above / below "
+         "the mean force, Radjai et al. 1998):\n\n"
+         "| state | stress MPa | strain | contacts | particle pairs | max force N | strong | "
+         "weak | strong (mean split) | weak (mean split) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const SummaryTable4Row& t : s.table4)
+      r << "| " << t.point << " | " << fmt(t.stress_MPa) << " | " << fmt(t.strain) << " | "
+        << t.contacts << " | " << t.particle_pairs << " | " << fmt(t.max_contact_force_N, 4)
+        << " | " << t.strong << " | " << t.weak << " | " << t.strong_mean << " | "
+        << t.weak_mean << " |\n";
+    r << "\n";
+  }
+  if (s.study) {
+    const SummaryStudy& c = *s.study;
+    r << "**Beside the source study** (" << c.source << "); E_R with " << c.denominator
+      << ":\n\n| stress MPa | strain (study) | strain (ours) | E_R |\n|---|---|---|---|\n";
+    for (const SummaryStudyPoint& p : c.points)
+      r << "| " << fmt(p.stress_MPa) << " | " << fmt(p.strain_study) << " | " << fmt(p.strain)
+        << " | " << fmt(p.E_R) << " |\n";
+    r << "| mean | | | " << fmt(c.mean_E_R) << " (the study's own simulation vs lab: "
+      << fmt(c.study_own_mean_E_R) << ") |\n\n";
+    r << "| stress MPa | contacts (study) | contacts (ours) | max contact force N (study) | "
+         "max contact force N (ours) |\n|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < c.contacts.size() && k < c.max_contact_force_N.size(); ++k)
+      r << "| " << fmt(c.contacts[k].stress_MPa) << " | " << fmt(c.contacts[k].study, 6) << " | "
+        << fmt(c.contacts[k].ours, 6) << " | " << fmt(c.max_contact_force_N[k].study, 5) << " | "
+        << fmt(c.max_contact_force_N[k].ours, 5) << " |\n";
+    r << "\nPorosity (ours; the study gives none): bed " << fmt(c.porosity_bed) << ", final "
+      << fmt(c.porosity_final) << ". The curve plot draws the study's points.\n\n";
   }
   if (!s.motion.empty()) {
     r << "Motion between states (mean displacement / mean angular speed, lower | middle | upper "

@@ -219,8 +219,9 @@ MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, doub
   m.label = s.label;
   m.strain = s.strain;
   m.stress = s.stress;
-  m.height = s.platen_z;
-  const double H = s.platen_z;
+  // The bed height of the state (H0 (1 - strain), the platen's height under a full platen).
+  const double H = run.initial_height > 0 ? run.initial_height * (1.0 - s.strain) : s.platen_z;
+  m.height = H;
   double fsum = 0;
   std::set<std::pair<int, int>> touching;
   for (const dem::ContactRecord& c : s.contacts) {
@@ -250,6 +251,11 @@ MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, doub
     }
   }
   m.mean_force = m.chains ? fsum / m.chains : 0.0;
+  m.pairs = static_cast<long>(touching.size());
+  for (const dem::ContactRecord& c : s.contacts) {
+    if (c.wall >= 0 || !(c.normal_force > 0)) continue;
+    (dem::norm(c.force) > m.mean_force ? m.strong_mean : m.weak_mean) += 1;
+  }
   const int nb = static_cast<int>(s.body_pos.size());
   m.coordination = nb ? 2.0 * touching.size() / nb : 0.0;
   // Resultant force directions.

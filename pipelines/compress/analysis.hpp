@@ -72,8 +72,14 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve,
 struct MicroState {
   std::string label;
   double strain = 0, stress = 0, height = 0;  ///< [-], [Pa], platen height [m]
-  long chains = 0;                      ///< particle-particle contacts carrying a compressive force
-  long strong = 0, weak = 0;            ///< force > / <= strong_fraction x max
+  /// Particle-particle contacts carrying a compressive force, counted sphere-sphere (as EDEM
+  /// counts contacts: two clumps touching with two sphere pairs are two contacts).
+  long chains = 0;
+  long pairs = 0;             ///< distinct particle pairs among them
+  long strong = 0, weak = 0;  ///< force > / <= strong_fraction x max_force (the study's rule)
+  /// The mean-force split of Radjai et al. (1998, PRL 80, 61): strong above the mean
+  /// particle-particle force, weak at or below it.
+  long strong_mean = 0, weak_mean = 0;
   double max_force = 0;                 ///< largest particle-particle contact force [N]
   double max_wall_force = 0;            ///< largest particle-wall contact force [N]
   double mean_force = 0;                ///< [N]

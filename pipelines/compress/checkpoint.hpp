@@ -28,6 +28,8 @@ struct RunCursor {
   std::uint64_t next_user = 0;   ///< index of the next analysis.stresses state
   double deposition_wall_seconds = 0;  ///< wall time spent so far, over all sessions [s]
   double loading_wall_seconds = 0;     ///< [s]
+  bool seated = false;   ///< the platen has carried the seating stress (the curve started)
+  double seating_z = 0;  ///< platen height then [m]
 };
 
 struct CompressCheckpoint {

@@ -56,12 +56,12 @@ void write_stress_strain_csv(const std::filesystem::path& file, const Compressio
   AtomicFile f(file);
   std::ostream& o = f.stream();
   o << "step,time_s,platen_z_m,strain,stress_MPa,stress_bottom_MPa,tangent_modulus_MPa,porosity,"
-       "kinetic_J,elastic_J,kinetic_elastic_ratio,inertial_number,contacts\n";
+       "kinetic_J,elastic_J,kinetic_elastic_ratio,inertial_number,contacts,bed_height_m\n";
   for (std::size_t k = 0; k < run.curve.size(); ++k) {
     const CurvePoint& p = run.curve[k];
     csv_row(o, p.step, p.time, p.platen_z, p.strain, p.stress * 1e-6, p.stress_bottom * 1e-6,
             macro.tangent[k] * 1e-6, p.porosity, p.kinetic, p.elastic,
-            p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts);
+            p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts, p.height);
   }
   f.commit();
 }
@@ -97,8 +97,22 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
   if (spec.output.plots) {
     const double slab =
         spec.analysis.section_thickness > 0 ? spec.analysis.section_thickness : 2.0 * run.mean_size;
+    CurveNotes notes;
+    char cap[160];
+    std::snprintf(cap, sizeof cap, "%s: %zu particles; %s %.0f mm in the %.0f mm drum",
+                  std::filesystem::path(config_name).filename().string().c_str(),
+                  run.particles.particles.size(),
+                  run.platen_radius < run.drum_radius ? "indenter" : "full platen",
+                  2e3 * run.platen_radius, 2e3 * run.drum_radius);
+    notes.caption = cap;
+    if (rep.summary.study) {
+      for (const SummaryStudyPoint& p : rep.summary.study->points)
+        notes.reference.push_back({p.strain_study, p.stress_MPa * 1e6});
+      notes.reference_name = "source study";
+    }
     rep.summary.plot_files = write_compression_plots(run, rep.macro, state_idx, state_names,
-                                                     spec.analysis.strong_fraction, slab, out);
+                                                     spec.analysis.strong_fraction, slab, out,
+                                                     notes);
   }
   if (spec.output.vtk)
     rep.summary.vtk_files = write_vtk_series(

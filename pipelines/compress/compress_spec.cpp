@@ -151,6 +151,11 @@ void validate(const CompressSpec& s) {
           "must be >= 0 and below deposition.max_time");
   const LoadingSpec& l = s.loading;
   require(l.rate > 0, "compression.rate", "must be > 0");
+  require(l.platen_diameter >= 0 && l.platen_diameter <= s.drum.diameter,
+          "compression.platen_diameter",
+          "must be in (0, drum.diameter] (0 or absent = the drum's diameter)");
+  require(l.seating_stress > 0 && l.seating_stress < l.target_stress,
+          "compression.seating_stress", "must be > 0 and below compression.target_stress");
   require(l.target_stress > 0, "compression.target_stress", "must be > 0");
   require(l.max_strain > 0 && l.max_strain < 1, "compression.max_strain",
           "expected a value in (0, 1)");
@@ -257,6 +262,9 @@ CompressSpec read_compress_spec(const Config& cfg) {
   d.max_time = cfg.number_or("deposition.max_time", Unit::kTime, d.max_time);
   LoadingSpec& l = s.loading;
   l.rate = cfg.number_or("compression.rate", Unit::kVelocity, l.rate);
+  l.platen_diameter =
+      cfg.number_or("compression.platen_diameter", Unit::kLength, l.platen_diameter);
+  l.seating_stress = cfg.number_or("compression.seating_stress", Unit::kPressure, l.seating_stress);
   l.target_stress = cfg.number_or("compression.target_stress", Unit::kPressure, l.target_stress);
   l.max_strain = cfg.number_or("compression.max_strain", Unit::kNone, l.max_strain);
   l.record_strain = cfg.number_or("compression.record_strain", Unit::kNone, l.record_strain);
@@ -278,6 +286,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
   a.section_thickness =
       cfg.number_or("analysis.section_thickness", Unit::kLength, a.section_thickness);
   a.height_bins = static_cast<int>(cfg.integer_or("analysis.height_bins", a.height_bins));
+  a.compare_study = cfg.boolean_or("analysis.compare_study", a.compare_study);
   s.output.plots = cfg.boolean_or("output.plots", s.output.plots);
   s.output.vtk = cfg.boolean_or("output.vtk", s.output.vtk);
   s.output.vtk_contacts = cfg.boolean_or("output.vtk_contacts", s.output.vtk_contacts);

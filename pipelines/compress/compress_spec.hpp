@@ -33,7 +33,13 @@ struct DepositionSpec {
 
 /// Displacement-controlled loading by the top platen.
 struct LoadingSpec {
-  double rate = 0.1;               ///< platen speed [m/s], > 0
+  double rate = 0.1;  ///< platen speed [m/s], > 0
+  /// Diameter of the loading platen [m]; 0 = the drum's (the lab's full platen). The study's
+  /// simulation loads with a 60 mm indenter in the 120 mm drum. In (0, drum diameter].
+  double platen_diameter = 0;
+  /// The platen "carries load" from the first curve row whose platen stress reaches this
+  /// [Pa]: strain and the curve start there (the seating load of an oedometer test).
+  double seating_stress = 5e3;
   double target_stress = 4.5e6;    ///< stop at this platen stress [Pa]
   double max_strain = 0.4;         ///< or at this strain [-]
   double record_strain = 0.0005;   ///< strain between rows of stress_strain.csv [-]
@@ -48,7 +54,10 @@ struct AnalysisSpec {
   std::filesystem::path experimental;  ///< optional CSV of a measured curve (stress, strain)
   double strong_fraction = 1.0 / 3.0;  ///< strong chain: force > fraction x max force [-]
   double section_thickness = 0;        ///< slab of the force-chain picture [m]; 0 = 2 x mean size
-  int height_bins = 10;                ///< porosity-by-height slices [-]
+  int height_bins = 10;
+  /// Set the run beside the source study's published points (compress/study.hpp) in
+  /// summary.json (`comparison.study`), the terminal report, report.md and the curve plot.
+  bool compare_study = false;                ///< porosity-by-height slices [-]
 };
 
 /// Files written besides stress_strain.csv and summary.json.

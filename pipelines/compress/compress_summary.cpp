@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "pipelines/compress/study.hpp"
+
 namespace pipelines {
 namespace {
 
@@ -63,12 +65,16 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
                                 100.0 * c.mass / ps.mass,
                                 c.count});
 
-  s.bed = {
-      run.bed.height * 1e3,  "mean over 10x10 columns (inside 0.8 R) of the highest sphere top",
-      run.bed.top_max * 1e3, run.bed.porosity,
-      run.bed.dry_density,   run.bed.time,
-      run.bed.steps,         run.bed.wall_seconds,
-      run.bed.rms_speed};
+  s.bed = {run.bed.height * 1e3,
+           "mean over 10x10 columns (inside 0.8 R) of the highest sphere top; H0, strain, porosity "
+           "and dry density all use it",
+           run.bed.top_max * 1e3,
+           run.bed.porosity,
+           run.bed.dry_density,
+           run.bed.time,
+           run.bed.steps,
+           run.bed.wall_seconds,
+           run.bed.rms_speed};
   s.dem = {run.dt, run.rayleigh_time, run.dt / run.rayleigh_time, run.n_spheres, run.warnings};
 
   // Quasi-static checks over the loaded part (stress above 5 % of the final stress).
@@ -91,6 +97,16 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
   l.final_stress_MPa = s_final * 1e-6;
   l.final_strain = run.curve.back().strain;
   l.final_porosity = run.curve.back().porosity;
+  l.final_floor_stress_MPa = run.curve.back().stress_bottom * 1e-6;
+  l.final_dry_density_kg_m3 =
+      run.curve.back().height > 0 ? ps.mass / (run.area * run.curve.back().height) : kNaN;
+  l.platen_diameter_mm = 2 * run.platen_radius * 1e3;
+  l.stress_rule =
+      run.platen_radius < run.drum_radius
+          ? "platen (indenter) force / platen area; floor stress = floor force / drum area"
+          : "platen force / drum area; floor stress = floor force / drum area";
+  l.seating_stress_kPa = spec.loading.seating_stress * 1e-3;
+  l.approach_mm = (run.bed.top_max - run.seating_z) * 1e3;
   l.steps = run.loading_steps;
   l.wall_s = run.loading_wall_seconds;
   l.quasi_static = {"rows with stress > 5 % of the final stress", i_max, n_q ? i_mean / n_q : 0.0,
@@ -123,6 +139,9 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     st.force_chains = m.chains;
     st.strong_chains = m.strong;
     st.weak_chains = m.weak;
+    st.particle_pairs = m.pairs;
+    st.strong_chains_mean = m.strong_mean;
+    st.weak_chains_mean = m.weak_mean;
     st.strong_fraction = m.chains ? double(m.strong) / m.chains : 0.0;
     st.max_contact_force_N = m.max_force;
     st.max_wall_contact_force_N = m.max_wall_force;
@@ -139,8 +158,13 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     st.resultant_radially_outward_fraction = m.resultant_outward_fraction;
     st.porosity_by_height = m.porosity_by_height;
     s.states.push_back(st);
-    if (m.label.size() == 1) s.table4.push_back({m.label, m.stress * 1e-6, m.chains, m.max_force});
   }
+  bool any_stress_state = false;
+  for (const MicroState& m : micro) any_stress_state |= m.label.rfind("stress ", 0) == 0;
+  for (const MicroState& m : micro)
+    if (any_stress_state ? m.label.rfind("stress ", 0) == 0 : m.label.size() == 1)
+      s.table4.push_back({m.label, m.stress * 1e-6, m.strain, m.chains, m.pairs, m.max_force,
+                          m.strong, m.weak, m.strong_mean, m.weak_mean, m.mean_force});
   for (const MotionStats& m : motion) {
     SummaryMotion x;
     x.from = m.from;
@@ -154,7 +178,51 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     }
     s.motion.push_back(x);
   }
+  if (spec.analysis.compare_study) s.study = compare_with_study(s, run);
   return s;
+}
+
+SummaryStudy compare_with_study(const CompressSummary& s, const CompressionRun& run) {
+  const StudyReference& ref = source_study();
+  SummaryStudy c;
+  c.source = ref.source;
+  c.denominator = "the study's strain: E_R = |strain - strain_study| / strain_study";
+  double sum = 0, max = 0;
+  int n = 0;
+  for (const StudyPoint& p : ref.strain) {
+    const double e = strain_at_stress(run.curve, p.stress);
+    const double er = std::abs(e - p.value) / p.value;
+    c.points.push_back({p.stress * 1e-6, p.value, e, er});
+    if (std::isfinite(er)) {
+      sum += er;
+      max = std::max(max, er);
+      ++n;
+    }
+  }
+  c.mean_E_R = n ? sum / n : kNaN;
+  c.max_E_R = n ? max : kNaN;
+  c.study_own_mean_E_R = ref.own_mean_error;
+  c.study_own_max_E_R = ref.own_max_error;
+  // Ours at a study stress: the analysed state "stress X MPa" (analysis.stresses).
+  auto state_at = [&](double stress) -> const SummaryState* {
+    char label[48];
+    std::snprintf(label, sizeof label, "stress %g MPa", stress * 1e-6);
+    for (const SummaryState& st : s.states)
+      if (st.state == label) return &st;
+    return nullptr;
+  };
+  for (const StudyPoint& p : ref.contacts) {
+    const SummaryState* st = state_at(p.stress);
+    c.contacts.push_back({p.stress * 1e-6, p.value, st ? double(st->force_chains) : kNaN});
+  }
+  for (const StudyPoint& p : ref.max_force) {
+    const SummaryState* st = state_at(p.stress);
+    c.max_contact_force_N.push_back(
+        {p.stress * 1e-6, p.value, st ? st->max_contact_force_N : kNaN});
+  }
+  c.porosity_bed = s.bed.porosity;
+  c.porosity_final = s.loading.final_porosity;
+  return c;
 }
 
 json to_json(const CompressSummary& s) {
@@ -197,6 +265,12 @@ json to_json(const CompressSummary& s) {
                   {"final_stress_MPa", l.final_stress_MPa},
                   {"final_strain", l.final_strain},
                   {"final_porosity", l.final_porosity},
+                  {"final_floor_stress_MPa", l.final_floor_stress_MPa},
+                  {"final_dry_density_kg_m3", l.final_dry_density_kg_m3},
+                  {"platen_diameter_mm", l.platen_diameter_mm},
+                  {"stress_rule", l.stress_rule},
+                  {"seating_stress_kPa", l.seating_stress_kPa},
+                  {"approach_mm", l.approach_mm},
                   {"steps", l.steps},
                   {"wall_s", l.wall_s},
                   {"quasi_static",
@@ -232,6 +306,9 @@ json to_json(const CompressSummary& s) {
                            {"force_chains", m.force_chains},
                            {"strong_chains", m.strong_chains},
                            {"weak_chains", m.weak_chains},
+                           {"particle_pairs", m.particle_pairs},
+                           {"strong_chains_mean_split", m.strong_chains_mean},
+                           {"weak_chains_mean_split", m.weak_chains_mean},
                            {"strong_fraction", m.strong_fraction},
                            {"max_contact_force_N", m.max_contact_force_N},
                            {"max_wall_contact_force_N", m.max_wall_contact_force_N},
@@ -249,8 +326,15 @@ json to_json(const CompressSummary& s) {
   for (const SummaryTable4Row& r : s.table4)
     j["table4"].push_back({{"point", r.point},
                            {"stress_MPa", r.stress_MPa},
-                           {"force_chains", r.force_chains},
-                           {"max_contact_force_N", r.max_contact_force_N}});
+                           {"strain", r.strain},
+                           {"contacts", r.contacts},
+                           {"particle_pairs", r.particle_pairs},
+                           {"max_contact_force_N", r.max_contact_force_N},
+                           {"strong", r.strong},
+                           {"weak", r.weak},
+                           {"strong_mean_split", r.strong_mean},
+                           {"weak_mean_split", r.weak_mean},
+                           {"mean_contact_force_N", r.mean_contact_force_N}});
   for (const SummaryMotion& m : s.motion)
     j["motion"].push_back(
         {{"from", m.from},
@@ -260,6 +344,27 @@ json to_json(const CompressSummary& s) {
          {"mean_vertical_displacement_mm", thirds(m.mean_vertical_displacement_mm)},
          {"max_rotation_deg", thirds(m.max_rotation_deg)},
          {"mean_angular_speed_rad_s", thirds(m.mean_angular_speed_rad_s)}});
+  if (s.study) {
+    const SummaryStudy& c = *s.study;
+    json& o = j["comparison"]["study"];
+    o["source"] = c.source;
+    o["denominator"] = c.denominator;
+    for (const SummaryStudyPoint& p : c.points)
+      o["points"].push_back({{"stress_MPa", p.stress_MPa},
+                             {"strain_study", p.strain_study},
+                             {"strain", num(p.strain)},
+                             {"E_R", num(p.E_R)}});
+    o["mean_E_R"] = num(c.mean_E_R);
+    o["max_E_R"] = num(c.max_E_R);
+    o["study_own_E_R"] = {{"mean", c.study_own_mean_E_R}, {"max", c.study_own_max_E_R}};
+    for (const SummaryStudyValue& v : c.contacts)
+      o["contacts"].push_back(
+          {{"stress_MPa", v.stress_MPa}, {"study", v.study}, {"ours", num(v.ours)}});
+    for (const SummaryStudyValue& v : c.max_contact_force_N)
+      o["max_contact_force_N"].push_back(
+          {{"stress_MPa", v.stress_MPa}, {"study", v.study}, {"ours", num(v.ours)}});
+    o["porosity"] = {{"bed", c.porosity_bed}, {"final", c.porosity_final}, {"study", nullptr}};
+  }
   if (s.plot_files) j["files"]["plots"] = *s.plot_files;
   if (s.vtk_files) j["files"]["vtk"] = *s.vtk_files;
   return j;
@@ -306,6 +411,12 @@ CompressSummary compress_summary_from_json(const json& j) {
   sl.final_stress_MPa = get_num(l, "final_stress_MPa");
   sl.final_strain = get_num(l, "final_strain");
   sl.final_porosity = get_num(l, "final_porosity");
+  sl.final_floor_stress_MPa = get_num(l, "final_floor_stress_MPa");
+  sl.final_dry_density_kg_m3 = get_num(l, "final_dry_density_kg_m3");
+  sl.platen_diameter_mm = get_num(l, "platen_diameter_mm");
+  sl.stress_rule = l.at("stress_rule").get<std::string>();
+  sl.seating_stress_kPa = get_num(l, "seating_stress_kPa");
+  sl.approach_mm = get_num(l, "approach_mm");
   sl.steps = l.at("steps").get<long>();
   sl.wall_s = get_num(l, "wall_s");
   const json& q = l.at("quasi_static");
@@ -344,6 +455,9 @@ CompressSummary compress_summary_from_json(const json& j) {
     st.force_chains = m.at("force_chains").get<long>();
     st.strong_chains = m.at("strong_chains").get<long>();
     st.weak_chains = m.at("weak_chains").get<long>();
+    st.particle_pairs = m.at("particle_pairs").get<long>();
+    st.strong_chains_mean = m.at("strong_chains_mean_split").get<long>();
+    st.weak_chains_mean = m.at("weak_chains_mean_split").get<long>();
     st.strong_fraction = get_num(m, "strong_fraction");
     st.max_contact_force_N = get_num(m, "max_contact_force_N");
     st.max_wall_contact_force_N = get_num(m, "max_wall_contact_force_N");
@@ -362,7 +476,11 @@ CompressSummary compress_summary_from_json(const json& j) {
   }
   for (const json& r : j.value("table4", json::array()))
     s.table4.push_back({r.at("point").get<std::string>(), get_num(r, "stress_MPa"),
-                        r.at("force_chains").get<long>(), get_num(r, "max_contact_force_N")});
+                        get_num(r, "strain"), r.at("contacts").get<long>(),
+                        r.at("particle_pairs").get<long>(), get_num(r, "max_contact_force_N"),
+                        r.at("strong").get<long>(), r.at("weak").get<long>(),
+                        r.at("strong_mean_split").get<long>(), r.at("weak_mean_split").get<long>(),
+                        get_num(r, "mean_contact_force_N")});
   for (const json& m : j.value("motion", json::array()))
     s.motion.push_back({m.at("from").get<std::string>(), m.at("to").get<std::string>(),
                         get_thirds<double>(m.at("max_displacement_mm")),
@@ -370,6 +488,27 @@ CompressSummary compress_summary_from_json(const json& j) {
                         get_thirds<double>(m.at("mean_vertical_displacement_mm")),
                         get_thirds<double>(m.at("max_rotation_deg")),
                         get_thirds<double>(m.at("mean_angular_speed_rad_s"))});
+  if (j.contains("comparison") && j.at("comparison").contains("study")) {
+    const json& o = j.at("comparison").at("study");
+    SummaryStudy c;
+    c.source = o.at("source").get<std::string>();
+    c.denominator = o.at("denominator").get<std::string>();
+    for (const json& p : o.at("points"))
+      c.points.push_back({get_num(p, "stress_MPa"), get_num(p, "strain_study"),
+                          get_num(p, "strain"), get_num(p, "E_R")});
+    c.mean_E_R = get_num(o, "mean_E_R");
+    c.max_E_R = get_num(o, "max_E_R");
+    c.study_own_mean_E_R = get_num(o.at("study_own_E_R"), "mean");
+    c.study_own_max_E_R = get_num(o.at("study_own_E_R"), "max");
+    for (const json& v : o.at("contacts"))
+      c.contacts.push_back({get_num(v, "stress_MPa"), get_num(v, "study"), get_num(v, "ours")});
+    for (const json& v : o.at("max_contact_force_N"))
+      c.max_contact_force_N.push_back(
+          {get_num(v, "stress_MPa"), get_num(v, "study"), get_num(v, "ours")});
+    c.porosity_bed = get_num(o.at("porosity"), "bed");
+    c.porosity_final = get_num(o.at("porosity"), "final");
+    s.study = c;
+  }
   if (j.contains("files")) {
     const json& f = j.at("files");
     if (f.contains("plots")) s.plot_files = f.at("plots").get<std::vector<std::string>>();
@@ -419,6 +558,29 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
                   m.state.c_str(), m.strain, m.stress_MPa, m.force_chains, m.strong_chains,
                   m.max_contact_force_N, m.coordination_number);
     t << buf;
+  }
+  if (s.study) {
+    const SummaryStudy& c = *s.study;
+    t << "  beside the source study (E_R = |strain - strain_study| / strain_study):\n";
+    for (const SummaryStudyPoint& p : c.points) {
+      std::snprintf(buf, sizeof buf, "    %5.2f MPa: strain %.4f, study %.3f, E_R %.3f\n",
+                    p.stress_MPa, p.strain, p.strain_study, p.E_R);
+      t << buf;
+    }
+    std::snprintf(buf, sizeof buf, "    mean E_R %.3f (the study's own simulation vs lab: %.2f)\n",
+                  c.mean_E_R, c.study_own_mean_E_R);
+    t << buf;
+    for (std::size_t k = 0; k < c.contacts.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "    %5.2f MPa: contacts %.0f (study %.0f)",
+                    c.contacts[k].stress_MPa, c.contacts[k].ours, c.contacts[k].study);
+      t << buf;
+      if (k < c.max_contact_force_N.size()) {
+        std::snprintf(buf, sizeof buf, ", max contact force %.0f N (study %.0f N)",
+                      c.max_contact_force_N[k].ours, c.max_contact_force_N[k].study);
+        t << buf;
+      }
+      t << "\n";
+    }
   }
   t << "results in " << out.string() << "\n";
   return t.str();

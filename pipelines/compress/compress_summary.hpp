@@ -65,6 +65,12 @@ struct SummaryLoading {
   bool target_reached = false;
   std::string stop_reason;
   double final_stress_MPa = 0, final_strain = 0, final_porosity = 0;
+  double final_floor_stress_MPa = 0;   ///< floor force / drum area at the end
+  double final_dry_density_kg_m3 = 0;  ///< mass / (drum area x bed height) at the end
+  double platen_diameter_mm = 0;       ///< the drum's (full platen) or an indenter's
+  std::string stress_rule;             ///< how `stress` is defined
+  double seating_stress_kPa = 0;       ///< the curve starts when the platen carries this
+  double approach_mm = 0;              ///< platen travel from the highest grain to seating
   long steps = 0;
   double wall_s = 0;
   SummaryQuasiStatic quasi_static;
@@ -102,6 +108,8 @@ struct SummaryState {
   std::string state;
   double strain = 0, stress_MPa = 0, height_mm = 0;
   long force_chains = 0, strong_chains = 0, weak_chains = 0;
+  long particle_pairs = 0;                            ///< distinct particle pairs in contact
+  long strong_chains_mean = 0, weak_chains_mean = 0;  ///< Radjai's mean-force split
   double strong_fraction = 0;
   double max_contact_force_N = 0, max_wall_contact_force_N = 0, mean_contact_force_N = 0;
   double coordination_number = 0;
@@ -112,18 +120,46 @@ struct SummaryState {
   std::vector<double> porosity_by_height;
 };
 
-/// A row of the Table 4-like table (the typical points).
+/// A row of Table 4 (the study's micro table): at the analysis.stresses states when there
+/// are any (the study's 0.1 / 1.1 / 1.78 / 3.7 MPa for its samples), else at the typical points.
 struct SummaryTable4Row {
-  std::string point;
-  double stress_MPa = 0;
-  long force_chains = 0;
+  std::string point;  ///< state label ("stress 1.1 MPa", or "A", "B", ...)
+  double stress_MPa = 0, strain = 0;
+  long contacts = 0;  ///< sphere-sphere contacts in compression (the study's EDEM count)
+  long particle_pairs = 0;
   double max_contact_force_N = 0;
+  /// Strong / weak: above / at or below 1/3 (analysis.strong_fraction) of this state's largest
+  /// particle-particle force (the study's rule); and above / below the mean force (Radjai 1998).
+  long strong = 0, weak = 0, strong_mean = 0, weak_mean = 0;
+  double mean_contact_force_N = 0;
 };
 
 struct SummaryMotion {
   std::string from, to;
   Thirds max_displacement_mm{}, mean_displacement_mm{}, mean_vertical_displacement_mm{};
   Thirds max_rotation_deg{}, mean_angular_speed_rad_s{};
+};
+
+/// Our value beside the study's at one stress.
+struct SummaryStudyValue {
+  double stress_MPa = 0;
+  double study = 0, ours = 0;  ///< ours NaN: that state was not reached or not analysed
+};
+
+/// One strain point: E_R = |strain - strain_study| / strain_study.
+struct SummaryStudyPoint {
+  double stress_MPa = 0, strain_study = 0, strain = 0, E_R = 0;
+};
+
+/// `comparison.study`: the run beside the source study (analysis.compare_study).
+struct SummaryStudy {
+  std::string source;
+  std::string denominator;  ///< how E_R is formed
+  std::vector<SummaryStudyPoint> points;
+  double mean_E_R = 0, max_E_R = 0;                      ///< over the points reached (NaN if none)
+  double study_own_mean_E_R = 0, study_own_max_E_R = 0;  ///< the study's simulation vs lab
+  std::vector<SummaryStudyValue> contacts, max_contact_force_N;
+  double porosity_bed = 0, porosity_final = 0;  ///< ours (the study gives none) [-]
 };
 
 /// Everything in summary.json. Optional parts (absent keys) are empty vectors / nullopt.
@@ -140,6 +176,7 @@ struct CompressSummary {
   std::vector<SummaryState> states;
   std::vector<SummaryTable4Row> table4;
   std::vector<SummaryMotion> motion;
+  std::optional<SummaryStudy> study;                              ///< comparison.study
   std::optional<std::vector<std::string>> plot_files, vtk_files;  ///< files.plots / files.vtk
 
   /// strain_at for `stress_MPa`; NaN if absent or not reached.
@@ -152,6 +189,10 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
                                       const std::vector<MicroState>& micro,
                                       const std::vector<MotionStats>& motion,
                                       const std::string& config_name);
+
+/// The run beside the source study's points (compress/study.hpp): strain at its four stresses
+/// with E_R each and mean, contacts and largest contact force at its analysed states.
+SummaryStudy compare_with_study(const CompressSummary& s, const CompressionRun& run);
 
 /// The JSON schema: NaN is written as null and read back as NaN.
 nlohmann::json to_json(const CompressSummary& s);

@@ -132,6 +132,9 @@ DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const Progr
   CompressionRun run;
   run.drum_radius = 0.5 * spec.drum.diameter;
   run.area = std::numbers::pi * run.drum_radius * run.drum_radius;
+  run.platen_radius =
+      spec.loading.platen_diameter > 0 ? 0.5 * spec.loading.platen_diameter : run.drum_radius;
+  run.platen_area = std::numbers::pi * run.platen_radius * run.platen_radius;
 
   // --- particles and placement ----------------------------------------------------------
   run.particles = make_particles(spec.factory, seed);
@@ -168,7 +171,7 @@ DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const Progr
   platen.material = spec.wall_material;
   platen.point = {0, 0, drum.length};
   platen.normal = {0, 0, -1};
-  platen.radius = run.drum_radius;
+  platen.radius = run.platen_radius;  // a finite disc: the full platen or an indenter
   run.platen_wall = sys.add_wall(platen);
   for (std::size_t i = 0; i < ps.particles.size(); ++i) {
     const int t = sys.add_template(ps.templates[ps.particles[i].tmpl]);
@@ -259,9 +262,13 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   auto last_print = Clock::now();
 
   // --- loading ----------------------------------------------------------------------------
+  // The platen starts on the highest grain and moves down at the constant rate. The curve
+  // starts when it first carries the seating stress (rows before are the approach, not
+  // strain); from there the bed height is H0 = the mean surface after deposition minus the
+  // platen travel, so strain, porosity and dry density share one height.
   if (!resumed) {
-    run.initial_height = run.bed.top_max;  // the platen touches the highest particle
-    sys.set_wall_position(run.platen_wall, {0, 0, run.initial_height});
+    run.initial_height = run.bed.height;
+    sys.set_wall_position(run.platen_wall, {0, 0, run.bed.top_max});
   }
   const double h0 = run.initial_height;
   sys.set_wall_velocity(run.platen_wall, {0, 0, -spec.loading.rate});
@@ -275,25 +282,19 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     p.step = sys.step_count() - step0;
     p.time = sys.time() - time0;
     p.platen_z = sys.walls()[run.platen_wall].point.z;
-    p.strain = (h0 - p.platen_z) / h0;
-    p.stress = f_platen / run.area;
+    p.strain = cursor.seated ? (cursor.seating_z - p.platen_z) / h0 : 0.0;
+    p.stress = f_platen / run.platen_area;
     p.stress_bottom = f_floor / run.area;
-    p.porosity = 1.0 - ps.volume / (run.area * p.platen_z);
+    p.height = h0 * (1.0 - p.strain);
+    p.porosity = 1.0 - ps.volume / (run.area * p.height);
     const dem::Energy e = sys.energy();
     p.kinetic = e.kinetic_translational + e.kinetic_rotational;
     p.elastic = e.elastic;
     p.inertial_number =
-        p.stress > 0 ? (L.rate / p.platen_z) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
+        p.stress > 0 ? (L.rate / p.height) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
     p.contacts = sys.n_pair_contacts();
     return p;
   };
-  if (!resumed) {
-    run.curve.push_back(
-        point_now(sys.wall_force(run.platen_wall).z, -sys.wall_force(run.floor_wall).z));
-    run.snapshots.push_back(take_snapshot(sys, "initial", 0, 0, 0, run.curve.back().stress, h0));
-    cursor.next_snapshot = L.snapshot_strain;
-    cursor.next_user = 0;
-  }
   double& next_snapshot = cursor.next_snapshot;
   std::uint64_t& next_user = cursor.next_user;
   const auto t_load = Clock::now();
@@ -306,6 +307,35 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       sys.step(1);
       fp += sys.wall_force(run.platen_wall).z;
       ff -= sys.wall_force(run.floor_wall).z;
+    }
+    if (!cursor.seated) {
+      if (fp / record_every / run.platen_area < L.seating_stress) {
+        // max_strain counts from seating; a platen halfway down the bed and still not
+        // carrying the seating stress means a broken test, not a soft one.
+        const double z = sys.walls()[run.platen_wall].point.z;
+        if (z < 0.5 * h0)
+          throw std::runtime_error(
+              fmt("loading: the platen is at %.1f mm, half the bed height H0 = %.1f mm, and has "
+                  "never carried compression.seating_stress = %.3g kPa; lower it",
+                  z * 1e3, h0 * 1e3, L.seating_stress * 1e-3));
+        cursor.loading_wall_seconds += seconds_since(t_load) - counted;
+        counted = seconds_since(t_load);
+        ck.at_boundary(sys, run, cursor, say);
+        continue;
+      }
+      cursor.seated = true;
+      cursor.seating_z = sys.walls()[run.platen_wall].point.z;
+      run.seating_z = cursor.seating_z;
+      run.curve.push_back(point_now(fp / record_every, ff / record_every));
+      const CurvePoint& p0 = run.curve.back();
+      run.snapshots.push_back(
+          take_snapshot(sys, "initial", p0.step, p0.time, 0, p0.stress, p0.platen_z));
+      next_snapshot = L.snapshot_strain;
+      next_user = 0;
+      say(fmt("loading: the platen carries %.3g kPa after %.2f mm of travel: strain 0, bed "
+              "height H0 = %.1f mm",
+              p0.stress * 1e-3, (run.bed.top_max - p0.platen_z) * 1e3, h0 * 1e3));
+      continue;
     }
     const CurvePoint p = point_now(fp / record_every, ff / record_every);
     run.curve.push_back(p);
@@ -408,6 +438,7 @@ CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckp
   CompressionRun& run = bed.run;
   run.bed = saved.bed;
   run.initial_height = saved.initial_height;
+  run.seating_z = saved.cursor.seating_z;
   run.curve = saved.curve;
   run.snapshots = saved.snapshots;
   run.warnings = saved.warnings;

@@ -122,7 +122,7 @@ std::string safe_name(const std::string& s) {
 /// Vertical section (x-z plane) of the force-chain network of one state.
 void force_chain_plot(const CompressionRun& run, const StateSnapshot& s, const std::string& name,
                       double strong_fraction, double slab, const std::filesystem::path& file) {
-  const double R = run.drum_radius, H = run.initial_height * 1.05;
+  const double R = run.drum_radius, H = std::max(run.initial_height, run.bed.top_max) * 1.05;
   const int w_px = 560;
   const double ppm = (w_px - 140) / (2 * R);
   const int h_px = static_cast<int>(H * ppm) + 150;
@@ -135,7 +135,8 @@ void force_chain_plot(const CompressionRun& run, const StateSnapshot& s, const s
   cv::line(img, map(-R, 0), map(-R, H), kBlack, 2);
   cv::line(img, map(R, 0), map(R, H), kBlack, 2);
   cv::line(img, map(-R, 0), map(R, 0), kBlack, 2);
-  cv::line(img, map(-R, s.platen_z), map(R, s.platen_z), kBlack, 3);
+  const double rp = run.platen_radius > 0 ? run.platen_radius : R;
+  cv::line(img, map(-rp, s.platen_z), map(rp, s.platen_z), kBlack, 3);
   // Sphere sections in the slab.
   for (std::size_t k = 0; k < s.sphere_pos.size(); ++k) {
     const dem::Vec3 p = s.sphere_pos[k];
@@ -185,7 +186,7 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
                      double slab, const std::filesystem::path& file) {
   const StateSnapshot& a = *st.front();
   const StateSnapshot& b = *st.back();
-  const double R = run.drum_radius, H = run.initial_height * 1.05;
+  const double R = run.drum_radius, H = std::max(run.initial_height, run.bed.top_max) * 1.05;
   const int panel_w = 460;
   const double ppm = (panel_w - 60) / (2 * R);
   const int plot_h = static_cast<int>(H * ppm);
@@ -287,7 +288,8 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
                                                  const std::vector<std::size_t>& idx,
                                                  const std::vector<std::string>& names,
                                                  double strong_fraction, double slab,
-                                                 const std::filesystem::path& out) {
+                                                 const std::filesystem::path& out,
+                                                 const CurveNotes& notes) {
   std::vector<std::string> files;
   // Stress-strain curve with the typical points.
   {
@@ -297,12 +299,19 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
       e1 = std::max(e1, p.strain);
       s1 = std::max(s1, p.stress * 1e-6);
     }
+    for (const auto& [e, s] : notes.reference) e1 = std::max(e1, e);
     Axes ax{cv::Rect(95, 55, 620, 460), 0, std::max(e1 * 1.05, 1e-3), 0, std::max(s1 * 1.08, 1e-3)};
     ax.draw(img, "Confined compression: platen stress vs strain", "strain [-]", "stress [MPa]");
     std::vector<cv::Point> pts;
     for (const CurvePoint& p : run.curve)
       pts.push_back(ax.map(p.strain, std::max(0.0, p.stress * 1e-6)));
     cv::polylines(img, pts, false, kBlue, 2, cv::LINE_AA);
+    if (!notes.caption.empty()) text(img, notes.caption, {95, 46}, 0.42);
+    const cv::Scalar kGreen(40, 150, 40);
+    for (const auto& [e, s] : notes.reference) {
+      const cv::Point p = ax.map(e, s * 1e-6);
+      cv::rectangle(img, {p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, kGreen, 2, cv::LINE_AA);
+    }
     for (const TypicalPoint& t : macro.typical) {
       const cv::Point p = ax.map(t.strain, t.stress * 1e-6);
       cv::circle(img, p, 6, kRed, -1, cv::LINE_AA);
@@ -316,6 +325,11 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
     ly += 22;
     cv::circle(img, {742, ly - 4}, 5, kRed, -1);
     text(img, "typical points", {760, ly}, 0.42);
+    if (!notes.reference.empty()) {
+      ly += 22;
+      cv::rectangle(img, {737, ly - 9}, {747, ly + 1}, kGreen, 2);
+      text(img, notes.reference_name, {760, ly}, 0.42);
+    }
     ly += 30;
     for (const ModulusInterval& m : macro.moduli) {
       char b[80];

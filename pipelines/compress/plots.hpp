@@ -14,6 +14,14 @@
 
 namespace pipelines {
 
+/// What the curve plot says besides the curve: which sample and platen, and reference points
+/// (e.g. the source study's) drawn on it.
+struct CurveNotes {
+  std::string caption;                                  ///< "ci.toml, full platen 60 mm"
+  std::vector<std::pair<double, double>> reference;     ///< (strain [-], stress [Pa])
+  std::string reference_name;                           ///< legend of the reference points
+};
+
 /// Writes stress_strain.png, force_chains_<state>.png (one per analysis state) and
 /// trajectories.png into `out`; returns the file names. `slab`: thickness [m] of the
 /// vertical section y in [-slab/2, slab/2] that is drawn.
@@ -22,7 +30,8 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
                                                  const std::vector<std::size_t>& state_index,
                                                  const std::vector<std::string>& state_name,
                                                  double strong_fraction, double slab,
-                                                 const std::filesystem::path& out);
+                                                 const std::filesystem::path& out,
+                                                 const CurveNotes& notes = {});
 
 /// One series of a line chart.
 struct PlotSeries {

@@ -20,7 +20,8 @@ struct BedState {
   double wall_seconds = 0;  ///< [s]
   double rms_speed = 0;     ///< at the end [m/s]
   /// Bed height [m]: the mean over a grid of 10 x 10 columns (those inside 0.8 drum radius)
-  /// of the highest sphere top in each column.
+  /// of the highest sphere top in each column (the mean surface). The one bed height: H0,
+  /// strain, porosity and dry density all use it.
   double height = 0;
   double top_max = 0;      ///< highest sphere top [m]
   double porosity = 0;     ///< 1 - solid volume / (drum area x height) [-]
@@ -30,15 +31,17 @@ struct BedState {
 /// One row of stress_strain.csv; forces averaged over the steps since the previous row.
 struct CurvePoint {
   long step = 0;
-  double time = 0;             ///< since the start of loading [s]
-  double platen_z = 0;         ///< [m]
-  double strain = 0;           ///< platen displacement / initial height [-]
-  double stress = 0;           ///< platen force / drum area [Pa]
+  double time = 0;      ///< since the start of loading [s]
+  double platen_z = 0;  ///< [m]
+  /// Platen travel since it first carried load (seating) / H0, the bed height [-].
+  double strain = 0;
+  double stress = 0;           ///< platen force / platen area [Pa]
   double stress_bottom = 0;    ///< floor force / drum area [Pa]
-  double porosity = 0;         ///< 1 - solid volume / (drum area x platen height) [-]
+  double height = 0;           ///< bed height H0 (1 - strain) [m]
+  double porosity = 0;         ///< 1 - solid volume / (drum area x bed height) [-]
   double kinetic = 0;          ///< kinetic energy (translational + rotational) [J]
   double elastic = 0;          ///< elastic energy in the contacts [J]
-  double inertial_number = 0;  ///< I = (v/H) d_mean sqrt(rho / sigma) [-] (0 if sigma <= 0)
+  double inertial_number = 0;  ///< I = (v/H) d_mean sqrt(rho / sigma), H the bed height [-]
   long contacts = 0;           ///< sphere-sphere contacts
 };
 
@@ -62,7 +65,10 @@ struct CompressionRun {
   std::vector<StateSnapshot> snapshots;
   double drum_radius = 0;     ///< [m]
   double area = 0;            ///< drum cross-section [m^2]
-  double initial_height = 0;  ///< platen height at first touch, H0 [m]
+  double platen_radius = 0;   ///< [m] (the drum's for a full platen)
+  double platen_area = 0;     ///< [m^2]
+  double initial_height = 0;  ///< H0: the bed height after deposition (BedState::height) [m]
+  double seating_z = 0;       ///< platen height when it first carried load [m]
   double mean_size = 0;       ///< mean sieve size by number [m]
   double dt = 0, rayleigh_time = 0;
   int n_spheres = 0;

@@ -114,11 +114,12 @@ void write_walls_vtp(std::ostream& o, const CompressionRun& run, const StateSnap
   std::vector<std::vector<int>> polys;
   std::vector<int> wall_id;
   auto disk = [&](double z, int id) {
+    const double r = run.walls[id].radius > 0 ? run.walls[id].radius : R;
     std::vector<int> poly;
     for (int k = 0; k < kSeg; ++k) {
       const double a = 2 * std::numbers::pi * k / kSeg;
       poly.push_back(static_cast<int>(pts.size()));
-      pts.push_back({R * std::cos(a), R * std::sin(a), z});
+      pts.push_back({r * std::cos(a), r * std::sin(a), z});
     }
     polys.push_back(poly);
     wall_id.push_back(id);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "tests/pipelines/compress/synthetic_run.hpp"
+
 namespace pipelines {
 namespace {
 
@@ -85,6 +87,31 @@ TEST(Analysis, ReadsExperimentalCsvAndNamesBadLines) {
 TEST(Analysis, RotationAngleOfAQuarterTurn) {
   const dem::Quat a{}, b = dem::quat_from_rotation_vector({0, 0, M_PI / 2});
   EXPECT_NEAR(rotation_angle(a, b), M_PI / 2, 1e-12);
+}
+
+// Four sphere-sphere contacts of 2, 3, 4 and 11 N between the same two particles: four
+// contacts (EDEM counts sphere pairs) but one particle pair; the study's rule (> 11/3 N) makes
+// 4 and 11 N strong, Radjai's mean split (> 5 N) only 11 N.
+TEST(Analysis, StrongAndWeakByTheStudysRuleAndByTheMeanForce) {
+  const CompressionRun run = testing::synthetic_run();
+  StateSnapshot s = run.snapshots[1];
+  const dem::ContactRecord proto = s.contacts[0];
+  s.contacts.clear();
+  for (double f : {2.0, 3.0, 4.0, 11.0}) {
+    dem::ContactRecord c = proto;
+    c.force = {0, 0, f};
+    c.normal_force = f;
+    s.contacts.push_back(c);
+  }
+  const MicroState m = analyse_state(s, run, 1.0 / 3.0, 4);
+  EXPECT_EQ(m.chains, 4);
+  EXPECT_EQ(m.pairs, 1);
+  EXPECT_DOUBLE_EQ(m.max_force, 11.0);
+  EXPECT_DOUBLE_EQ(m.mean_force, 5.0);
+  EXPECT_EQ(m.strong, 2);
+  EXPECT_EQ(m.weak, 2);
+  EXPECT_EQ(m.strong_mean, 1);
+  EXPECT_EQ(m.weak_mean, 3);
 }
 
 }  // namespace

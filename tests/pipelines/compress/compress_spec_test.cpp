@@ -111,3 +111,23 @@ TEST(CompressSpec, AKeyLeftOutKeepsTheStructDefault) {
 
 }  // namespace
 }  // namespace pipelines
+
+namespace pipelines {
+namespace {
+
+TEST(CompressSpec, TheStudysIndenterAndTheLabsPlatenAreBothSamples) {
+  const CompressSpec sim = read_compress_spec(
+      Config::load(std::string(GANGUE_SOURCE_DIR) + "/samples/compress/n04.toml", {}));
+  EXPECT_DOUBLE_EQ(sim.loading.platen_diameter, 0.060);
+  EXPECT_TRUE(sim.analysis.compare_study);
+  EXPECT_EQ(sim.analysis.stresses, (std::vector<double>{0.1e6, 1.1e6, 1.78e6, 3.7e6}));
+  const CompressSpec lab = read_compress_spec(
+      Config::load(std::string(GANGUE_SOURCE_DIR) + "/samples/compress/n04_lab.toml", {}));
+  EXPECT_DOUBLE_EQ(lab.loading.platen_diameter, lab.drum.diameter);
+  expect_refused("compression.platen_diameter=\"130 mm\"", "compression.platen_diameter",
+                 "130 mm");
+  expect_refused("compression.seating_stress=\"5 MPa\"", "compression.seating_stress", "5 MPa");
+}
+
+}  // namespace
+}  // namespace pipelines

@@ -59,5 +59,30 @@ TEST(CompressSummary, AFileWithAMissingKeyIsRefusedNamingTheFile) {
   std::filesystem::remove(f);
 }
 
+TEST(CompressSummary, BesideTheStudyStrainsAndRelativeErrors) {
+  const CompressionRun run = testing::synthetic_run();
+  CompressSpec spec;
+  spec.analysis.compare_study = true;
+  const MacroAnalysis macro = analyse_macro(run.curve, {0.5e6}, 2);
+  const CompressSummary s = make_compress_summary(spec, run, macro, {}, {}, "synthetic.toml");
+  ASSERT_TRUE(s.study.has_value());
+  const SummaryStudy& c = *s.study;
+  ASSERT_EQ(c.points.size(), 4u);
+  // Rows every 0.0025 strain with stress (k / 20)^2 MPa: 0.1 MPa lies between k = 6 (0.09) and
+  // k = 7 (0.1225 MPa), linearly interpolated; 1.1 MPa and above are never reached.
+  const double e01 = 0.015 + 0.0025 * (0.1 - 0.09) / (0.1225 - 0.09);
+  EXPECT_NEAR(c.points[0].strain, e01, 1e-12);
+  EXPECT_NEAR(c.points[0].E_R, (0.046 - e01) / 0.046, 1e-12);
+  EXPECT_DOUBLE_EQ(c.points[3].strain_study, 0.173);
+  EXPECT_TRUE(std::isnan(c.points[1].strain));
+  EXPECT_NEAR(c.mean_E_R, (0.046 - e01) / 0.046, 1e-12) << "the mean is over the points reached";
+  EXPECT_DOUBLE_EQ(c.contacts[1].study, 13571);
+  EXPECT_DOUBLE_EQ(c.max_contact_force_N[0].study, 466);
+  const nlohmann::json j = to_json(s);
+  EXPECT_DOUBLE_EQ(j["comparison"]["study"]["points"][2]["stress_MPa"].get<double>(), 1.78);
+  EXPECT_TRUE(j["comparison"]["study"]["points"][2]["E_R"].is_null());
+  EXPECT_EQ(to_json(compress_summary_from_json(j)).dump(), j.dump());
+}
+
 }  // namespace
 }  // namespace pipelines

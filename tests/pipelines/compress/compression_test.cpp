@@ -46,6 +46,19 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
   EXPECT_LT(run.curve.back().porosity, run.curve.front().porosity);
   EXPECT_GT(run.bed.porosity, 0.3);
   EXPECT_LT(run.bed.porosity, 0.6);
+  // One bed height: the curve starts at strain 0 with the bed's porosity (the mean surface,
+  // H0 = bed height) when the platen first carries the seating stress, and porosity never
+  // rises while the platen goes down. Noise allowed: 1e-12 (rounding only; H = H0 (1 - strain)
+  // and the platen moves at constant speed).
+  EXPECT_DOUBLE_EQ(run.initial_height, run.bed.height);
+  EXPECT_LT(run.bed.height, run.bed.top_max);
+  EXPECT_EQ(run.curve.front().strain, 0.0);
+  EXPECT_GE(run.curve.front().stress, spec.loading.seating_stress);
+  EXPECT_NEAR(run.curve.front().porosity, run.bed.porosity, 1e-12);
+  for (std::size_t k = 1; k < run.curve.size(); ++k)
+    ASSERT_LE(run.curve[k].porosity, run.curve[k - 1].porosity + 1e-12) << "row " << k;
+  // The platen's approach before it carried load is not strain.
+  EXPECT_GT(run.bed.top_max - run.seating_z, 0.0);
 
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "pipes_ci_test";
   std::filesystem::remove_all(out);
@@ -98,6 +111,30 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
   EXPECT_GT(lines, 0);
   EXPECT_EQ(polys, 2 + 48);
   std::filesystem::remove_all(out);
+}
+
+// The study's indenter: a platen of half the drum's diameter. Its stress is its force over
+// its own area (a quarter of the drum's); the floor carries that force plus the weight, less
+// what the drum wall takes by friction, over the whole section.
+TEST(Compression, IndenterStressIsItsForceOverItsAreaSlow) {
+  const CompressSpec spec = spec_of(
+      "ci.toml", {"sample.mass=\"0.02 kg\"", "drum.diameter=\"30 mm\"", "grading.d_max=\"8 mm\"",
+                  "grading.sieves=[\"4 mm\",\"8 mm\"]", "grading.cutoff=\"5 mm\"",
+                  "shapes.ratio=[1,0,0,0,0]", "deposition.settle_speed=\"0.02 m/s\"",
+                  "compression.rate=\"0.2 m/s\"", "compression.target_stress=\"0.5 MPa\"",
+                  "compression.platen_diameter=\"15 mm\"", "analysis.stresses=[]",
+                  "output.plots=false", "output.vtk=false"});
+  const CompressionRun run = run_compression(spec, 7);
+  ASSERT_TRUE(run.target_reached) << run.stop_reason;
+  EXPECT_DOUBLE_EQ(run.platen_radius, 0.0075);
+  EXPECT_NEAR(run.platen_area, run.area / 4, 1e-15);
+  const CurvePoint& last = run.curve.back();
+  const double f_platen = last.stress * run.platen_area;
+  const double f_floor = last.stress_bottom * run.area;
+  const double weight = run.particles.mass * 9.81;
+  EXPECT_LE(f_floor, 1.05 * (f_platen + weight)) << "the floor cannot carry more than is put on";
+  EXPECT_GT(f_floor, 0.3 * f_platen) << "most of the indenter's force reaches the floor";
+  EXPECT_LT(last.stress_bottom, 0.5 * last.stress) << "the floor stress is spread over 4x the area";
 }
 
 // Quasi-static check: halving the platen rate on the same deposited bed changes the strain at

@@ -58,6 +58,7 @@ inline CompressionRun synthetic_run() {
     p.strain = 0.0025 * k;
     p.stress = 1e6 * (k / 20.0) * (k / 20.0);
     p.platen_z = 0.02 * (1 - p.strain);
+    p.height = p.platen_z;
     run.curve.push_back(p);
   }
   return run;
