@@ -25,6 +25,9 @@ struct BodyArrays {
   std::vector<int32_t> first_sphere;    ///< index of the body's first sphere
   std::vector<int32_t> n_spheres;       ///< its sphere count (contiguous from first_sphere)
   std::vector<int32_t> template_index;  ///< template, or -1 for a plain sphere
+  /// 1: a fixed body. It never moves (the integrator skips it) but its spheres have contacts;
+  /// against it the contact's effective mass is the other body's mass, as against a wall.
+  std::vector<uint8_t> fixed;
 
   int size() const { return static_cast<int>(position.size()); }
   /// omega = R I^-1 R^T L for body b [rad/s].

@@ -35,7 +35,21 @@ struct PairKernelData {
   const Vec3* __restrict omega;
   const double* __restrict mass;
   const uint8_t* __restrict single;
+  const uint8_t* __restrict fixed;
 };
+
+/// Effective mass of a pair [kg]: m_i m_j / (m_i + m_j), or the moving body's mass against
+/// a fixed body (an infinite mass).
+inline double pair_effective_mass(double mi, double mj, bool fixed_i, bool fixed_j) {
+  if (fixed_i) return mj;
+  if (fixed_j) return mi;
+  return mi * mj / (mi + mj);
+}
+
+/// Effective mass of a body of mass m against a wall of mass M (0 = infinite) [kg].
+inline double wall_effective_mass(double m, double wall_mass) {
+  return wall_mass > 0.0 ? m * wall_mass / (m + wall_mass) : m;
+}
 
 template <class Model>
 void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
@@ -58,6 +72,7 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
   const Vec3* __restrict omega = d.omega;
   const double* __restrict mass = d.mass;
   const uint8_t* __restrict single = d.single;
+  const uint8_t* __restrict fixed = d.fixed;
   // Rows of the half list: each row's pairs are written only by the thread that owns i.
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
@@ -105,7 +120,8 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
         lever_j = c - com[bj];
         v_rel = (vel[bi] + cross(wi, lever_i)) - (vel[bj] + cross(wj, lever_j));
       }
-      const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum, mi * mj / (mi + mj)};
+      const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum,
+                                  pair_effective_mass(mi, mj, fixed[bi], fixed[bj])};
       const ContactForce f = Model::force(kin, p, dt, spring[k]);
       Vec3 ti, tj;
       if (spheres) {
@@ -196,7 +212,8 @@ void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays&
           const Vec3 c = x - (r - 0.5 * gap.overlap) * gap.normal;
           const Vec3 lever = c - com;
           const Vec3 v_rel = v + cross(w, lever) - wall.velocity;
-          const ContactKinematics kin{gap.normal, gap.overlap, v_rel, r, m};
+          const ContactKinematics kin{gap.normal, gap.overlap, v_rel, r,
+                                      wall_effective_mass(m, wall.mass)};
           const PairParams& p = materials.pair(spheres.material[s], wall.material);
           const ContactForce cf = Model::force(kin, p, dt, d.wall_spring[slot]);
           d.wall_contact_force[slot] = cf.force;
@@ -246,13 +263,16 @@ void ContactForces::layout(const NeighbourList& nl, const SphereArrays& spheres,
 
 void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
                                 const BodyArrays& bodies, const MaterialTable& materials) {
-  const PairKernelData d{
-      nl.pair_start().data(),         nl.pair_j().data(),     nl.pair_active().data(),
-      nl.pair_spring().data(),        pair_slot_.data(),      jside_force_.data(),
-      jside_torque_.data(),           row_force_.data(),      row_torque_.data(),
-      spheres.position.data(),        spheres.radius.data(),  spheres.body.data(),
-      spheres.material.data(),        bodies.position.data(), bodies.velocity.data(),
-      bodies.angular_velocity.data(), bodies.mass.data(),     spheres.single.data()};
+  const PairKernelData d{nl.pair_start().data(),  nl.pair_j().data(),
+                         nl.pair_active().data(), nl.pair_spring().data(),
+                         pair_slot_.data(),       jside_force_.data(),
+                         jside_torque_.data(),    row_force_.data(),
+                         row_torque_.data(),      spheres.position.data(),
+                         spheres.radius.data(),   spheres.body.data(),
+                         spheres.material.data(), bodies.position.data(),
+                         bodies.velocity.data(),  bodies.angular_velocity.data(),
+                         bodies.mass.data(),      spheres.single.data(),
+                         bodies.fixed.data()};
   const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
   with_contact_model(setup_.law, [&](auto model) {
     pair_kernel<decltype(model)>(d, spheres.size(), materials, setup_.dt, liggghts);
@@ -357,6 +377,81 @@ double ContactForces::elastic_energy(const NeighbourList& nl, const SphereArrays
         e += ce.tangential;
       }
     return e;
+  });
+}
+
+double StiffestContact::critical_dt() const {
+  return found ? 2.0 * std::sqrt(effective_mass / normal_stiffness) : 0.0;
+}
+
+StiffestContact ContactForces::stiffest_contact(const NeighbourList& nl,
+                                                const SphereArrays& spheres,
+                                                const BodyArrays& bodies,
+                                                const std::vector<Wall>& walls,
+                                                const MaterialTable& materials) const {
+  return with_contact_model(setup_.law, [&](auto model) {
+    using Model = decltype(model);
+    StiffestContact best;
+    double best_ratio = 0.0;  // k_n / m*
+    auto offer = [&](double k, double m, double overlap, int i, int j, int w) {
+      if (!(k > 0.0) || k / m <= best_ratio) return;
+      best_ratio = k / m;
+      best = {true, k, m, overlap, i, j, w};
+    };
+    const int n = spheres.size();
+    const std::vector<int32_t>& start = nl.pair_start();
+    for (int i = 0; i < n; ++i)
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const int j = nl.pair_j()[k];
+        const double sum = spheres.radius[i] + spheres.radius[j];
+        const double dist = norm(spheres.position[i] - spheres.position[j]);
+        if (dist >= sum) continue;
+        const int bi = spheres.body[i], bj = spheres.body[j];
+        if (bodies.fixed[bi] && bodies.fixed[bj]) continue;  // nothing moves
+        const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
+        const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
+        offer(Model::normal_stiffness(sum - dist, r_star, p),
+              pair_effective_mass(bodies.mass[bi], bodies.mass[bj], bodies.fixed[bi],
+                                  bodies.fixed[bj]),
+              sum - dist, i, j, -1);
+      }
+    const std::vector<int32_t>& wall_start = nl.wall_start();
+    for (int s = 0; s < n; ++s) {
+      const int b = spheres.body[s];
+      if (bodies.fixed[b]) continue;
+      for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
+        const int w = nl.wall_id()[slot];
+        const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
+        if (gap.overlap <= 0.0) continue;
+        const PairParams& p = materials.pair(spheres.material[s], walls[w].material);
+        offer(Model::normal_stiffness(gap.overlap, spheres.radius[s], p),
+              wall_effective_mass(bodies.mass[b], walls[w].mass), gap.overlap, s, -1, w);
+      }
+    }
+    return best;
+  });
+}
+
+ContactForces::WallResponse ContactForces::wall_response(int w, const NeighbourList& nl,
+                                                         const SphereArrays& spheres,
+                                                         const BodyArrays& bodies,
+                                                         const std::vector<Wall>& walls,
+                                                         const MaterialTable& materials) const {
+  return with_contact_model(setup_.law, [&](auto model) {
+    using Model = decltype(model);
+    WallResponse r;
+    const std::vector<int32_t>& wall_start = nl.wall_start();
+    for (int s = 0; s < spheres.size(); ++s)
+      for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
+        if (nl.wall_id()[slot] != w) continue;
+        const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
+        if (gap.overlap <= 0.0) continue;
+        const PairParams& p = materials.pair(spheres.material[s], walls[w].material);
+        const double m = wall_effective_mass(bodies.mass[spheres.body[s]], walls[w].mass);
+        r.stiffness += Model::normal_stiffness(gap.overlap, spheres.radius[s], p);
+        r.damping += Model::normal_damping(gap.overlap, spheres.radius[s], m, p);
+      }
+    return r;
   });
 }
 

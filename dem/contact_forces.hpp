@@ -38,6 +38,19 @@ struct ContactRecord {
   double tangential_force = 0;  ///< |F - (F . n) n| [N]
 };
 
+/// The contact of largest k_n / m* (smallest critical time step), for the time-step check.
+struct StiffestContact {
+  bool found = false;
+  double normal_stiffness = 0.0;     ///< k_n = dF_n/d delta [N/m] (Hertz: 2 E* sqrt(R* delta))
+  double effective_mass = 0.0;       ///< m* [kg]
+  double overlap = 0.0;              ///< [m]
+  int sphere_i = -1, sphere_j = -1;  ///< sphere_j = -1 for a wall contact
+  int wall = -1;
+  /// Critical step of central differences for the linearised undamped contact,
+  /// 2 sqrt(m* / k_n) [s].
+  double critical_dt() const;
+};
+
 /// What the kernels read besides the state: fixed for a run.
 struct ContactSetup {
   ContactLaw law = ContactLaw::kHertzMindlin;
@@ -71,6 +84,18 @@ class ContactForces {
   /// Elastic energy stored in all touching contacts [J] (pairs first, then walls).
   double elastic_energy(const NeighbourList& nl, const SphereArrays& spheres,
                         const std::vector<Wall>& walls, const MaterialTable& materials) const;
+  /// The touching contact with the largest k_n / m*, pairs and walls (found = false if none).
+  StiffestContact stiffest_contact(const NeighbourList& nl, const SphereArrays& spheres,
+                                   const BodyArrays& bodies, const std::vector<Wall>& walls,
+                                   const MaterialTable& materials) const;
+  /// How the normal load on wall w responds to its motion now: the sums over its contacts
+  /// of the normal stiffness [N/m] and of the normal damping coefficient [N s/m].
+  struct WallResponse {
+    double stiffness = 0.0, damping = 0.0;
+  };
+  WallResponse wall_response(int w, const NeighbourList& nl, const SphereArrays& spheres,
+                             const BodyArrays& bodies, const std::vector<Wall>& walls,
+                             const MaterialTable& materials) const;
   /// Bytes of the per-sphere and per-pair arrays (the per-block wall sums not included).
   std::size_t memory_bytes() const;
 

@@ -8,7 +8,8 @@
 ///   - `force(kin, pair, dt, history)` -> ContactForce, updating the per-contact history
 ///     (one Vec3 per contact, carried by the neighbour list across rebuilds);
 ///   - `energy(overlap, r_star, pair, history)` -> ContactEnergy stored in the contact;
-///   - `normal_stiffness(overlap, r_star, pair)` -> dF_n/d delta [N/m], for time-step checks.
+///   - `normal_stiffness(overlap, r_star, pair)` -> dF_n/d delta [N/m], for time-step checks;
+///   - `normal_damping(overlap, r_star, m_star, pair)` -> dF_n/d v_n [N s/m] (servo walls).
 /// Adding a law: its kernel header, a model type here, its entry in ContactLaw,
 /// contact_law_name() and with_contact_model(), and its test (see dem/README.md).
 
@@ -51,6 +52,10 @@ struct HertzMindlinModel {
   /// S_n = 2 E* sqrt(R* delta) [N/m].
   static double normal_stiffness(double overlap, double r_star, const PairParams& p) {
     return 2.0 * p.e_star * std::sqrt(r_star * overlap);
+  }
+  /// -2 sqrt(5/6) beta sqrt(S_n m*) [N s/m] (>= 0).
+  static double normal_damping(double overlap, double r_star, double m_star, const PairParams& p) {
+    return -kTwoSqrtFiveSixths * p.beta * std::sqrt(normal_stiffness(overlap, r_star, p) * m_star);
   }
 };
 

@@ -36,6 +36,7 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
+    if (bodies.fixed[b]) continue;  // never moves: its spheres stay where they were built
     bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
     bodies.position[b] += dt * bodies.velocity[b];
     if (bodies.template_index[b] < 0) {
@@ -71,6 +72,7 @@ void half_kick(BodyArrays& bodies, double dt) {
   const int nb = bodies.size();
 #pragma omp parallel for schedule(dynamic, 256) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
+    if (bodies.fixed[b]) continue;
     bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
     if (bodies.template_index[b] < 0) {
       bodies.angular_velocity[b] += (h * bodies.inv_inertia[b].x) * bodies.torque[b];

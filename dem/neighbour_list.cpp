@@ -141,6 +141,11 @@ void NeighbourList::restore_history(const ContactHistory& h) {
       if (b < saved_start[i + 1] && h.pair_j[b] == pair_j_[k]) pair_spring_[k] = h.pair_spring[b];
     }
   }
+  // A restored spring belongs to a contact that was touching: flag it as the build does for
+  // carried springs, so that if it ends at the next step its spring is cleared exactly as in
+  // the uninterrupted run.
+  for (std::size_t k = 0; k < pair_spring_.size(); ++k)
+    pair_active_[k] = norm2(pair_spring_[k]) > 0.0;
 }
 
 ContactHistory NeighbourList::history() const {

@@ -49,7 +49,8 @@ class NeighbourList {
   const std::vector<Vec3>& positions_at_build() const { return pos_at_build_; }
   /// Drops the lists and their history: the next build starts from zero springs.
   void forget();
-  /// Puts saved springs back onto the entries of the current lists that have the same key.
+  /// Puts saved springs back onto the entries of the current lists that have the same key;
+  /// an entry with a non-zero spring is flagged as touching (as a carried one is).
   void restore_history(const ContactHistory& h);
   /// The current lists' springs by key.
   ContactHistory history() const;

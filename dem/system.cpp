@@ -91,6 +91,7 @@ int System::add_sphere(double radius, int material, const BodyState& s) {
   bodies_.first_sphere.push_back(n_spheres());
   bodies_.n_spheres.push_back(1);
   bodies_.template_index.push_back(-1);
+  bodies_.fixed.push_back(0);
   spheres_.position.push_back(s.position);
   spheres_.offset.push_back({});
   spheres_.radius.push_back(radius);
@@ -138,6 +139,7 @@ int System::add_clump(int tmpl, int material, const BodyState& s) {
   bodies_.first_sphere.push_back(n_spheres());
   bodies_.n_spheres.push_back(static_cast<int32_t>(t.centers.size()));
   bodies_.template_index.push_back(tmpl);
+  bodies_.fixed.push_back(0);
   for (std::size_t k = 0; k < t.centers.size(); ++k) {
     const Vec3 offset = rotate_inverse(e.rotation, t.centers[k] - t.mass.center_of_mass);
     spheres_.offset.push_back(offset);
@@ -166,6 +168,56 @@ void System::set_body_velocity(int b, const Vec3& v, const Vec3& w) {
   const Vec3 w_body = rotate_inverse(bodies_.orientation[b], w);
   bodies_.angular_momentum[b] =
       rotate(bodies_.orientation[b], hadamard(bodies_.inertia[b], w_body));
+}
+
+void System::fix_body(int b) {
+  bodies_.fixed.at(b) = 1;
+  bodies_.velocity[b] = {};
+  bodies_.angular_velocity[b] = {};
+  bodies_.angular_momentum[b] = {};
+}
+
+StiffestContact System::stiffest_contact() const {
+  if (!initialized_) throw std::logic_error("stiffest_contact() before initialize()");
+  return forces_.stiffest_contact(neighbours_, spheres_, bodies_, walls_, materials_);
+}
+
+void System::check_contact_time_step() {
+  if (contact_dt_warned_ || !(settings_.contact_dt_fraction > 0.0)) return;
+  const StiffestContact c = stiffest_contact();
+  if (!c.found || dt_ <= settings_.contact_dt_fraction * c.critical_dt()) return;
+  contact_dt_warned_ = true;
+  std::ostringstream s;
+  s << "dt = " << dt_ << " s is " << dt_ / c.critical_dt()
+    << " of the critical step 2 sqrt(m*/k_n) = " << c.critical_dt()
+    << " s of the stiffest contact at step " << step_ << " (t = " << time_ << " s: ";
+  if (c.wall >= 0)
+    s << "sphere " << c.sphere_i << " on wall '" << walls_[c.wall].name << "'";
+  else
+    s << "spheres " << c.sphere_i << " and " << c.sphere_j;
+  s << ", overlap " << c.overlap << " m, k_n = " << c.normal_stiffness
+    << " N/m, m* = " << c.effective_mass << " kg); above the limit "
+    << settings_.contact_dt_fraction << " the loaded bed may not settle: lower dt_fraction";
+  warnings_.push_back(s.str());
+}
+
+void System::update_servo_walls() {
+  for (int w = 0; w < n_walls(); ++w) {
+    Wall& wall = walls_[w];
+    if (!wall.servo.enabled) continue;
+    // The compressive force of the particles on the wall (they push it against its normal).
+    const double load = -dot(forces_.wall_force()[w], wall.normal);
+    const double error = wall.servo.target_force - load;
+    const ContactForces::WallResponse r =
+        forces_.wall_response(w, neighbours_, spheres_, bodies_, walls_, materials_);
+    // A step at speed v changes the load by about (k dt + c) v: elastic and damping parts.
+    const double response = r.stiffness * dt_ + r.damping;
+    const double v_max = wall.servo.max_speed;
+    double v = response > 0.0 ? wall.servo.relaxation * error / response
+                              : (error > 0.0 ? v_max : (error < 0.0 ? -v_max : 0.0));
+    v = std::clamp(v, -v_max, v_max);
+    wall.velocity = v * wall.normal;
+  }
 }
 
 void System::initialize() {
@@ -223,6 +275,8 @@ void System::initialize() {
   rebuild();
   forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);
   forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_);
+  update_servo_walls();
+  check_contact_time_step();
 }
 
 void System::rebuild() {
@@ -260,10 +314,13 @@ void System::step(int n) {
     forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);
     forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_);
     half_kick(bodies_, dt_);
+    update_servo_walls();
     ++step_;
     time_ += dt_;
-    if (settings_.finite_check_interval > 0 && step_ % settings_.finite_check_interval == 0)
+    if (settings_.finite_check_interval > 0 && step_ % settings_.finite_check_interval == 0) {
       check_finite();
+      check_contact_time_step();
+    }
   }
 }
 
@@ -293,7 +350,7 @@ std::size_t System::memory_bytes() const {
   total += bytes(b.position) + bytes(b.velocity) + bytes(b.angular_velocity) +
            bytes(b.angular_momentum) + bytes(b.force) + bytes(b.torque) + bytes(b.orientation) +
            bytes(b.mass) + bytes(b.inv_mass) + bytes(b.inertia) + bytes(b.inv_inertia) +
-           bytes(b.first_sphere) + bytes(b.n_spheres) + bytes(b.template_index);
+           bytes(b.first_sphere) + bytes(b.n_spheres) + bytes(b.template_index) + bytes(b.fixed);
   total += bytes(s.position) + bytes(s.offset) + bytes(s.radius) + bytes(s.body) +
            bytes(s.material) + bytes(s.single);
   return total + neighbours_.memory_bytes() + forces_.memory_bytes();
@@ -311,6 +368,7 @@ System::RawState System::raw_state() const {
   s.torque = bodies_.torque;
   s.quat = bodies_.orientation;
   for (const Wall& w : walls_) s.wall_points.push_back(w.point);
+  for (const Wall& w : walls_) s.wall_velocities.push_back(w.velocity);
   ContactHistory h = neighbours_.history();
   s.pair_i = std::move(h.pair_i);
   s.pair_j = std::move(h.pair_j);
@@ -339,6 +397,8 @@ void System::restore(const RawState& s) {
   bodies_.torque = s.torque;
   bodies_.orientation = s.quat;
   for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].point = s.wall_points[w];
+  if (s.wall_velocities.size() == walls_.size())
+    for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].velocity = s.wall_velocities[w];
   // Rebuild the lists at the restored positions, then put the saved springs back by key.
   neighbours_.forget();
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());

@@ -39,7 +39,11 @@ struct Settings {
   double skin = 0.0;              ///< Verlet skin [m]; 0 = a quarter of the mean sphere radius
   RollingModel rolling = RollingModel::kEdemCdt;
   ContactLaw contact_law = ContactLaw::kHertzMindlin;  ///< chosen once (contact_model.hpp)
-  int finite_check_interval = 100;                     ///< steps between non-finite checks
+  int finite_check_interval = 100;  ///< steps between non-finite and contact time-step checks
+  /// Load-aware step: every finite_check_interval steps, warn once when dt exceeds this
+  /// fraction of the critical step 2 sqrt(m*/k_n) of the stiffest current contact
+  /// (k_n = 2 E* sqrt(R* delta) for Hertz). 0 = no check. docs/physics.md gives the margin.
+  double contact_dt_fraction = 0.2;
 };
 
 /// A rigid template: spheres in the body frame plus mass properties.
@@ -131,6 +135,12 @@ class System {
   void set_wall_velocity(int w, const Vec3& v) { walls_.at(w).velocity = v; }
   /// Sets the state of body b (velocities and pose), e.g. to freeze a bed.
   void set_body_velocity(int b, const Vec3& v, const Vec3& w);
+  /// Makes body b a fixed particle: it stays where it is, at rest, and acts on others
+  /// through its contacts (a rough floor of glued spheres, a fixed obstacle).
+  void fix_body(int b);
+  bool body_fixed(int b) const { return bodies_.fixed.at(b) != 0; }
+  /// The touching contact with the smallest critical step now (the load-aware step check).
+  StiffestContact stiffest_contact() const;
 
   /// Every sphere-sphere and sphere-wall contact of the current state.
   std::vector<ContactRecord> contacts() const;
@@ -147,6 +157,8 @@ class System {
     std::vector<Vec3> pos, vel, omega, angmom, force, torque;
     std::vector<Quat> quat;
     std::vector<Vec3> wall_points;
+    /// Wall velocities [m/s] (servo walls set theirs each step); empty = keep the current.
+    std::vector<Vec3> wall_velocities;
     std::vector<int32_t> pair_i, pair_j;
     std::vector<Vec3> pair_spring;
     std::vector<int32_t> wall_sphere, wall_index;  ///< keys of wall_spring
@@ -159,6 +171,8 @@ class System {
  private:
   void rebuild();
   void check_finite() const;
+  void check_contact_time_step();
+  void update_servo_walls();
 
   Settings settings_;
   MaterialTable materials_;
@@ -168,6 +182,7 @@ class System {
   bool initialized_ = false;
   double dt_ = 0.0, rayleigh_min_ = 0.0, time_ = 0.0, max_radius_ = 0.0;
   long step_ = 0;
+  bool contact_dt_warned_ = false;
 
   BodyArrays bodies_;
   SphereArrays spheres_;  // offsets in the body's principal frame

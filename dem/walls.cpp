@@ -22,6 +22,17 @@ void validate(const Wall& w) {
   } else if (!(w.radius >= 0.0)) {
     fail("radius", w.radius, ">= 0 m (0 = infinite plane)");
   }
+  if (!(w.mass >= 0.0) || !std::isfinite(w.mass)) fail("mass", w.mass, ">= 0 kg (0 = infinite)");
+  if (w.servo.enabled) {
+    if (w.kind != WallKind::kPlane)
+      fail("servo", 1, "a plane wall (cylinders are not servo-controlled)");
+    if (!(w.servo.target_force >= 0.0) || !std::isfinite(w.servo.target_force))
+      fail("servo.target_force", w.servo.target_force, ">= 0 N");
+    if (!(w.servo.max_speed > 0.0) || !std::isfinite(w.servo.max_speed))
+      fail("servo.max_speed", w.servo.max_speed, "> 0 m/s");
+    if (!(w.servo.relaxation > 0.0 && w.servo.relaxation <= 1.0))
+      fail("servo.relaxation", w.servo.relaxation, "a value in (0, 1]");
+  }
 }
 
 }  // namespace dem

@@ -1,6 +1,7 @@
 #pragma once
-/// \file Analytic walls: planes (fixed, or moving platens with a prescribed velocity) and the
-/// inner surface of a finite cylinder (the drum). Pure geometry: overlap and normal of a sphere.
+/// \file Analytic walls: planes (fixed, moving platens with a prescribed velocity, or servo
+/// platens under force control) and finite cylinders acting on their inner side (a drum) or
+/// their outer side (a post). Pure geometry: overlap and normal of a sphere.
 
 #include <string>
 
@@ -10,17 +11,43 @@ namespace dem {
 
 enum class WallKind { kPlane, kCylinder };
 
-/// One wall. Spheres contact it from the side its normal points to (plane) or from inside
-/// (cylinder). A plane with disk_radius > 0 is a finite disk (a platen) centred on `point`.
+/// The face of a cylinder wall that acts: spheres inside it (a drum) or outside it (a post).
+enum class CylinderSide { kInner, kOuter };
+
+/// Force control of a plane wall (a servo platen), the gain form of PFC's and LIGGGHTS'
+/// servo walls: each step the wall's speed along its normal is set to
+///   v = relaxation (F_target - F) / (k_sum dt + c_sum),  clamped to [-max_speed, max_speed],
+/// with F = -F_w . n the compressive force the particles exert on it, k_sum and c_sum the
+/// sums of the normal stiffnesses and damping coefficients of its current contacts
+/// (contact_model.hpp): a step at speed v changes F by about (k_sum dt + c_sum) v, so a
+/// quasi-static bed closes the fraction `relaxation` of the force error per step. (PFC's
+/// gain has k_sum dt alone; with contact damping the load also answers the wall's own speed,
+/// and without c_sum the wall chatters.) With no contact the wall advances at max_speed. A
+/// positive v moves the wall along its normal, into the domain.
+struct ServoControl {
+  bool enabled = false;
+  double target_force = 0.0;  ///< F_target [N], >= 0
+  double max_speed = 0.0;     ///< [m/s], > 0
+  double relaxation = 0.5;    ///< alpha [-], in (0, 1]
+};
+
+/// One wall. Spheres contact it from the side its normal points to (plane) or from the
+/// chosen side (cylinder). A plane with disk_radius > 0 is a finite disk (a platen) centred
+/// on `point`. A wall moves by translation only, with its `velocity`.
 struct Wall {
   std::string name;
   WallKind kind = WallKind::kPlane;
-  int material = 0;     ///< index into the MaterialTable
-  Vec3 point;           ///< plane: a point on it / disk centre; cylinder: axis point at z0 [m]
-  Vec3 normal{0, 0, 1}; ///< plane: unit normal into the domain; cylinder: unit axis [-]
-  double radius = 0.0;  ///< cylinder inner radius [m]; plane: disk radius (0 = infinite) [m]
-  double length = 0.0;  ///< cylinder length along the axis from `point` (0 = infinite) [m]
-  Vec3 velocity;        ///< prescribed translation velocity [m/s] (platens)
+  int material = 0;      ///< index into the MaterialTable
+  Vec3 point;            ///< plane: a point on it / disk centre; cylinder: axis point at z0 [m]
+  Vec3 normal{0, 0, 1};  ///< plane: unit normal into the domain; cylinder: unit axis [-]
+  double radius = 0.0;   ///< cylinder radius [m]; plane: disk radius (0 = infinite) [m]
+  double length = 0.0;   ///< cylinder length along the axis from `point` (0 = infinite) [m]
+  CylinderSide side = CylinderSide::kInner;  ///< cylinder: the face that acts
+  Vec3 velocity;  ///< prescribed translation velocity [m/s] (platens, lifted cylinders)
+  /// Mass of the wall [kg]; 0 = infinite. Contact damping uses the effective mass
+  /// m M / (m + M) of the body m and the wall M (with 0: the body mass alone).
+  double mass = 0.0;
+  ServoControl servo;  ///< plane walls only: velocity set each step from the force error
 };
 
 /// \throws std::invalid_argument naming the wall, the field and its value.
@@ -51,6 +78,13 @@ inline WallGap wall_gap(const Wall& w, const Vec3& c, double r) {
   const Vec3 radial = d - along * w.normal;
   const double rho = norm(radial);
   if (rho <= 0.0) return {-1.0, w.normal};
+  // As for planes, only the acting face counts: a sphere whose centre is on the other side
+  // of the surface (behind it) is never pulled through.
+  if (w.side == CylinderSide::kOuter) {
+    if (rho < w.radius) return {-1.0, w.normal};
+    return {r - (rho - w.radius), (1.0 / rho) * radial};  // from the axis outwards
+  }
+  if (rho > w.radius) return {-1.0, w.normal};
   const Vec3 inward = (-1.0 / rho) * radial;  // from the wall towards the axis
   return {r - (w.radius - rho), inward};
 }

@@ -11,6 +11,10 @@ add_executable(test_dem
   contact_forces_test.cpp
   integrate_test.cpp
   step_allocation_test.cpp
+  walls_test.cpp
+  time_step_test.cpp
+  motion_test.cpp
+  servo_test.cpp
 )
 target_link_libraries(test_dem PRIVATE gangue::dem gangue_warnings GTest::gtest_main)
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60)

@@ -2,7 +2,9 @@
 // freshly built system, and N more steps, bit for bit.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <utility>
 
 #include "dem/system.hpp"
 #include "test_util.hpp"
@@ -42,7 +44,8 @@ System make_pile(unsigned seed) {
     if (k % 2)
       sys.add_sphere(1.5e-3 + 0.5e-3 * u(rng), 0, {p, {}, {0, 0, -0.5}, {}});
     else
-      sys.add_clump(t, 0, {p, quat_from_rotation_vector({u(rng), u(rng), u(rng)}), {0, 0, -0.5}, {}});
+      sys.add_clump(t, 0,
+                    {p, quat_from_rotation_vector({u(rng), u(rng), u(rng)}), {0, 0, -0.5}, {}});
   }
   sys.initialize();
   return sys;
@@ -89,6 +92,49 @@ TEST(Checkpoint, RestoreRefusesAStateOfAnotherSystem) {
   System::RawState s = a.raw_state();
   s.pos.pop_back();
   EXPECT_THROW(a.restore(s), std::invalid_argument);
+}
+
+// Contact history by key, for comparing two runs' springs.
+std::map<std::pair<int, int>, Vec3> springs_by_key(const System::RawState& s) {
+  std::map<std::pair<int, int>, Vec3> m;
+  for (std::size_t k = 0; k < s.pair_i.size(); ++k)
+    if (norm2(s.pair_spring[k]) > 0) m[{s.pair_i[k], s.pair_j[k]}] = s.pair_spring[k];
+  for (std::size_t k = 0; k < s.wall_sphere.size(); ++k)
+    if (norm2(s.wall_spring[k]) > 0) m[{s.wall_sphere[k], -1 - s.wall_index[k]}] = s.wall_spring[k];
+  return m;
+}
+
+TEST(Checkpoint, RestartWithTangentialSpringsReproducesTheContinuousRunBitwise) {
+  // Restarts at many points of a pile in full motion (contacts forming and ending, sliding
+  // and sticking): bodies, walls and every tangential spring equal the continuous run's
+  // bit for bit, also a few steps after the restart, when contacts that were touching at
+  // the save have just ended.
+  System straight = make_pile(8);
+  System probe = make_pile(8);
+  int compared = 0;
+  for (int save = 1500; save <= 6000; save += 1500) {
+    probe.step(save - static_cast<int>(probe.step_count()));
+    const System::RawState saved = probe.raw_state();
+    System resumed = make_pile(8);
+    resumed.restore(saved);
+    for (int extra : {1, 7, 300}) {
+      resumed.step(extra - static_cast<int>(resumed.step_count() - save));
+      straight.step(static_cast<int>(resumed.step_count() - straight.step_count()));
+      expect_same(straight, resumed);
+      const auto a = springs_by_key(straight.raw_state()), b = springs_by_key(resumed.raw_state());
+      ASSERT_EQ(a.size(), b.size()) << "save " << save << " +" << extra;
+      for (const auto& [key, v] : a) {
+        ASSERT_TRUE(b.count(key));
+        EXPECT_EQ(v.x, b.at(key).x);
+        EXPECT_EQ(v.y, b.at(key).y);
+        EXPECT_EQ(v.z, b.at(key).z);
+      }
+      compared += static_cast<int>(a.size());
+    }
+    // straight is now ahead of probe; rebuild it to stay at the next save point's start.
+    straight = make_pile(8);
+  }
+  EXPECT_GT(compared, 100);
 }
 
 }  // namespace

@@ -43,6 +43,7 @@ struct Bed {
     bodies.first_sphere.push_back(spheres.size());
     bodies.n_spheres.push_back(1);
     bodies.template_index.push_back(-1);
+    bodies.fixed.push_back(0);
     spheres.position.push_back(x);
     spheres.offset.push_back({});
     spheres.radius.push_back(r);

@@ -23,6 +23,7 @@ BodyArrays one_body(double m, const Vec3& inertia, int tmpl) {
   b.first_sphere = {0};
   b.n_spheres = {tmpl < 0 ? 1 : 2};
   b.template_index = {tmpl};
+  b.fixed = {0};
   return b;
 }
 
