@@ -137,5 +137,62 @@ TEST(Checkpoint, RestartWithTangentialSpringsReproducesTheContinuousRunBitwise) 
   EXPECT_GT(compared, 100);
 }
 
+// Ten pairs of spheres in oblique, frictional impacts, their contacts starting 4 steps
+// apart: a save at step 60 catches several mid-contact, with sliding or sticking springs.
+System oblique_pairs() {
+  Settings s;
+  s.gravity = {0, 0, 0};
+  s.dt = 4e-7;
+  // Elastic (e = 1): no attractive tail, so a contact ends with a non-zero spring (with
+  // damping the Coulomb cap has already zeroed it when F_n turned negative).
+  System sys(s, study_materials(1.0, 0.44, 0.0));
+  const double r = 2e-3;
+  for (int k = 0; k < 10; ++k) {
+    const Vec3 c{0.02 * k, 0, 0};
+    const double gap = 1e-6 * (1 + 1.6 * k);  // closes at 1 m/s in (1 + 1.6 k) us
+    sys.add_sphere(r, 0, {c + Vec3{-r - gap / 2, 0, 0}, {}, {0.5, 0.15, 0}, {}});
+    sys.add_sphere(r, 0, {c + Vec3{r + gap / 2, 0, 0}, {}, {-0.5, -0.15, 0}, {}});
+  }
+  sys.initialize();
+  return sys;
+}
+
+TEST(Checkpoint, ContactsEndingJustAfterARestartLeaveTheSameSpringsAsTheContinuousRun) {
+  // Saves at every step through the impacts, so that for each contact there is a save one
+  // step before it ends: the restarted run must clear that spring exactly when the
+  // continuous run does.
+  System straight = oblique_pairs();
+  std::vector<System::RawState> states;
+  int touching = 0;
+  for (int k = 0; k < 80; ++k) {
+    states.push_back(straight.raw_state());
+    for (const Vec3& v : states.back().pair_spring) touching += norm2(v) > 0;
+    straight.step();
+  }
+  ASSERT_GE(touching, 50);  // the saves catch contacts with history
+  straight.step(40);
+  for (int save = 1; save < 80; ++save) {
+    System resumed = oblique_pairs();
+    resumed.restore(states[save]);
+    System reference = oblique_pairs();
+    reference.step(save);
+    for (int extra = 0; extra < 3; ++extra) {
+      reference.step();
+      resumed.step();
+      const auto a = springs_by_key(reference.raw_state());
+      const auto b = springs_by_key(resumed.raw_state());
+      ASSERT_EQ(a.size(), b.size()) << "save " << save << " + " << extra + 1;
+      for (const auto& [key, v] : a) {
+        ASSERT_TRUE(b.count(key));
+        EXPECT_EQ(v.x, b.at(key).x);
+        EXPECT_EQ(v.y, b.at(key).y);
+      }
+    }
+    resumed.step(static_cast<int>(straight.step_count() - resumed.step_count()));
+    expect_same(straight, resumed);
+  }
+  EXPECT_TRUE(springs_by_key(straight.raw_state()).empty());  // every impact is over
+}
+
 }  // namespace
 }  // namespace dem
