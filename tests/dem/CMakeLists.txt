@@ -15,6 +15,10 @@ add_executable(test_dem
   time_step_test.cpp
   motion_test.cpp
   servo_test.cpp
+  lifted_cylinder_test.cpp
 )
 target_link_libraries(test_dem PRIVATE gangue::dem gangue_warnings GTest::gtest_main)
-gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60)
+# Whole-run tests (names ending in Slow) get the `slow` label, as in tests/pipelines.
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow")
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow"
+                     PROPERTIES LABELS slow TIMEOUT 900)
