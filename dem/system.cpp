@@ -220,6 +220,19 @@ void System::update_servo_walls() {
   }
 }
 
+void System::apply_wall_programs() {
+  for (Wall& w : walls_) {
+    if (w.program.empty()) continue;
+    Vec3 v{};
+    for (const VelocitySegment& seg : w.program)
+      if (time_ < seg.until) {
+        v = seg.velocity;
+        break;
+      }
+    w.velocity = v;
+  }
+}
+
 void System::initialize() {
   if (initialized_) throw std::logic_error("initialize() called twice");
   if (n_bodies() == 0) throw std::invalid_argument("the scenario has no particles");
@@ -271,6 +284,7 @@ void System::initialize() {
   forces_.configure({settings_.contact_law, settings_.rolling, dt_, settings_.gravity}, n_bodies(),
                     n_walls());
   initialized_ = true;
+  apply_wall_programs();
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());
   rebuild();
   forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);
@@ -307,6 +321,7 @@ void System::step(int n) {
   if (!initialized_) throw std::logic_error("step() before initialize()");
   for (int s = 0; s < n; ++s) {
     // (1) half kick, drift, rotation, sphere placement; rebuild the lists past skin/2.
+    apply_wall_programs();
     const double max_d2 = kick_drift(bodies_, spheres_, dt_, neighbours_.positions_at_build());
     drift_walls(walls_, dt_);
     if (neighbours_.needs_rebuild(max_d2, walls_)) rebuild();

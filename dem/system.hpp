@@ -173,6 +173,7 @@ class System {
   void check_finite() const;
   void check_contact_time_step();
   void update_servo_walls();
+  void apply_wall_programs();
 
   Settings settings_;
   MaterialTable materials_;

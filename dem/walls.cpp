@@ -23,6 +23,15 @@ void validate(const Wall& w) {
     fail("radius", w.radius, ">= 0 m (0 = infinite plane)");
   }
   if (!(w.mass >= 0.0) || !std::isfinite(w.mass)) fail("mass", w.mass, ">= 0 kg (0 = infinite)");
+  for (std::size_t k = 0; k < w.program.size(); ++k) {
+    if (!std::isfinite(w.program[k].until) ||
+        (k > 0 && !(w.program[k].until > w.program[k - 1].until)))
+      fail("program.until", w.program[k].until, "finite times in increasing order [s]");
+    if (!is_finite(w.program[k].velocity))
+      fail("program.velocity", w.program[k].velocity.x, "finite components");
+  }
+  if (w.servo.enabled && !w.program.empty())
+    fail("program", 1, "either a servo or a velocity program, not both");
   if (w.servo.enabled) {
     if (w.kind != WallKind::kPlane)
       fail("servo", 1, "a plane wall (cylinders are not servo-controlled)");

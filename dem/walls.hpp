@@ -4,6 +4,7 @@
 /// their outer side (a post). Pure geometry: overlap and normal of a sphere.
 
 #include <string>
+#include <vector>
 
 #include "dem/vec3.hpp"
 
@@ -31,6 +32,12 @@ struct ServoControl {
   double relaxation = 0.5;    ///< alpha [-], in (0, 1]
 };
 
+/// One segment of a wall's velocity program: the velocity held while time < until.
+struct VelocitySegment {
+  double until = 0.0;  ///< end of the segment [s] (run time)
+  Vec3 velocity;       ///< [m/s]
+};
+
 /// One wall. Spheres contact it from the side its normal points to (plane) or from the
 /// chosen side (cylinder). A plane with disk_radius > 0 is a finite disk (a platen) centred
 /// on `point`. A wall moves by translation only, with its `velocity`.
@@ -48,6 +55,10 @@ struct Wall {
   /// m M / (m + M) of the body m and the wall M (with 0: the body mass alone).
   double mass = 0.0;
   ServoControl servo;  ///< plane walls only: velocity set each step from the force error
+  /// Velocity program (e.g. a cylinder lifted, held, lowered): when not empty, each step
+  /// takes the velocity of the first segment whose `until` is later than the step's start
+  /// time, and zero after the last one (the wall stops). Replaces `velocity`.
+  std::vector<VelocitySegment> program;
 };
 
 /// \throws std::invalid_argument naming the wall, the field and its value.

@@ -82,6 +82,36 @@ TEST(MovingCylinder, LiftedPastASphereLeavesItUntouched) {
   EXPECT_EQ(norm(sys.wall_force(1)), 0.0);
 }
 
+TEST(MovingCylinder, FollowsItsVelocityProgramAndStopsAfterIt) {
+  // Lifted at 0.1 m/s for 10 ms, held for 5 ms, lowered at 0.05 m/s for 10 ms, then still.
+  Settings s;
+  System sys(s, testing::study_materials());
+  sys.add_wall(testing::floor_plane());
+  Wall drum;
+  drum.name = "drum";
+  drum.kind = WallKind::kCylinder;
+  drum.material = 1;
+  drum.radius = 0.01;
+  drum.length = 0.05;
+  drum.program = {{0.010, {0, 0, 0.1}}, {0.015, {}}, {0.025, {0, 0, -0.05}}};
+  const int w = sys.add_wall(drum);
+  sys.add_sphere(kR, 0, {{0, 0, kR}, {}, {}, {}});
+  sys.initialize();
+  const double dt = sys.dt();
+  auto run_to = [&](double t) { sys.step(static_cast<int>(std::ceil((t - sys.time()) / dt))); };
+  run_to(0.005);
+  EXPECT_EQ(sys.walls()[w].velocity.z, 0.1);
+  run_to(0.012);
+  EXPECT_EQ(sys.walls()[w].velocity.z, 0.0);
+  run_to(0.03);
+  EXPECT_EQ(sys.walls()[w].velocity.z, 0.0);
+  // Net travel 0.1 x 0.010 - 0.05 x 0.010 = 0.5 mm, to one step of each segment's speed.
+  EXPECT_NEAR(sys.walls()[w].point.z, 0.0005, 0.15 * dt + 1e-12);
+  Wall bad = drum;
+  bad.program = {{0.02, {}}, {0.01, {}}};
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
 TEST(WallMass, ContactDampingUsesTheWallsEffectiveMass) {
   // A sphere bouncing on a plane: with an infinite wall mass the input restitution comes
   // back; with M = m the damping uses m* = m / 2, about 0.7 of the coefficient, and the
