@@ -10,6 +10,8 @@ packages=(
   libgmp-dev libmpfr-dev libboost-dev
   python3 python3-vtk9
   clang libclang-rt-14-dev
+  slurmctld slurmd slurm-client munge   # scripts/slurm/start.sh: the local cluster of the Slurm tests
+  libdlib-dev                           # gangue calibrate's optimizer (docs/calibration.md)
 )
 
 # --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).
