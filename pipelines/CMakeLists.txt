@@ -23,11 +23,16 @@ add_library(gangue_pipelines
   compress_main.cpp
   sweep.cpp
   sweep_main.cpp
+  exec/executor.cpp
+  calibrate/calibration.cpp
+  calibrate_main.cpp
 )
+# dlib: the derivative-free global optimizer of gangue calibrate (docs/calibration.md).
+find_package(dlib REQUIRED)
 target_include_directories(gangue_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_pipelines
   PUBLIC gangue::shape gangue::clump gangue::dem CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus dlib::dlib opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(gangue main.cpp)
 target_link_libraries(gangue PRIVATE gangue_pipelines gangue_warnings)

@@ -42,5 +42,7 @@ void register_clump_command(CLI::App& app);
 void register_grade_command(CLI::App& app);
 void register_compress_command(CLI::App& app);
 void register_sweep_command(CLI::App& app);
+/// `gangue calibrate`: parameters by inversion (pipelines/calibrate_main.cpp).
+void register_calibrate_command(CLI::App& app);
 
 }  // namespace pipelines

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   pipelines::register_grade_command(app);
   pipelines::register_compress_command(app);
   pipelines::register_sweep_command(app);
+  pipelines::register_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

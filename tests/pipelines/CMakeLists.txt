@@ -12,6 +12,8 @@ add_executable(test_pipelines
   run_test.cpp
   shape_cli_test.cpp
   bad_input_test.cpp
+  executor_test.cpp
+  calibration_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_pipelines gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,68 @@
+// gangue calibrate CALIBRATION.toml: contact parameters by inversion of target curves.
+#include <iostream>
+#include <memory>
+
+#include "pipelines/calibrate/calibration.hpp"
+#include "pipelines/commands.hpp"
+#include "pipelines/config.hpp"
+
+namespace pipelines {
+namespace {
+
+struct CalibrateArgs {
+  std::string file;
+  std::filesystem::path out = "out/calibrate";
+  bool force = false, quiet = false;
+  std::vector<std::string> set;
+  std::string executor, partition, account, time_limit;
+  int jobs = -1, budget = 0, batch = 0;
+};
+
+void run_calibrate(const CalibrateArgs& a) {
+  const Config cfg = Config::load(a.file, a.set);
+  CalibrationSpec spec = read_calibration_spec(cfg);
+  if (!a.executor.empty()) spec.executor.kind = parse_executor_kind(a.executor, "--executor");
+  if (a.jobs >= 0) spec.executor.jobs = a.jobs;
+  if (!a.partition.empty()) spec.executor.partition = a.partition;
+  if (!a.account.empty()) spec.executor.account = a.account;
+  if (!a.time_limit.empty()) spec.executor.time_limit = a.time_limit;
+  if (a.budget > 0) spec.budget = a.budget;
+  if (a.batch > 0) spec.batch = a.batch;
+  const CalibrationResult r = calibrate(spec, a.out, self_executable(), a.force, a.quiet);
+  const Evaluation& best = r.evaluations[static_cast<std::size_t>(r.best)];
+  std::cout << "calibration: " << r.evaluations.size() << " evaluations (" << r.new_runs
+            << " run now), best " << best.run_dir << ", objective " << best.objective << "\n";
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k)
+    std::cout << "  " << spec.parameters[k].key << " = " << best.values[k] << "\n";
+  for (std::size_t t = 0; t < spec.targets.size(); ++t)
+    std::cout << "  target '" << spec.targets[t].name << "': relative strain error "
+              << best.errors[t] << "\n";
+  std::cout << "best configuration: " << (a.out / "best.toml").string() << "\nresults in "
+            << a.out.string() << "\n";
+}
+
+}  // namespace
+
+void register_calibrate_command(CLI::App& app) {
+  auto args = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "contact parameters by inversion of target curves (docs/calibration.md)");
+  cmd->add_option("calibration", args->file, "calibration file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", args->out, "results folder (an existing one is resumed)")
+      ->capture_default_str();
+  cmd->add_flag("--force", args->force, "start anew in a folder that holds another calibration");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cmd->add_option("--set", args->set, "override a key of the calibration file")->take_all();
+  cmd->add_option("--budget", args->budget, "evaluations in all (overrides calibration.budget)");
+  cmd->add_option("--batch", args->batch, "evaluations at a time (overrides calibration.batch)");
+  cmd->add_option("--executor", args->executor, "local or slurm (overrides executor.kind)");
+  cmd->add_option("--jobs", args->jobs, "local: runs at a time; slurm: array throttle (0 = all)");
+  cmd->add_option("--partition", args->partition, "slurm: sbatch --partition");
+  cmd->add_option("--account", args->account, "slurm: sbatch --account");
+  cmd->add_option("--time", args->time_limit, "slurm: sbatch --time per evaluation (HH:MM:SS)");
+  cmd->callback([args] { run_calibrate(*args); });
+}
+
+}  // namespace pipelines

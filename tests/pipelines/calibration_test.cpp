@@ -1,0 +1,168 @@
+// gangue calibrate: the target error and objective, the calibration file's checks, the
+// evaluations table, and whole calibrations on the tiny sample (resume; identifiability).
+#include "pipelines/calibrate/calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "pipelines/config.hpp"
+#include "subprocess_util.hpp"
+
+namespace pipelines {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kTiny = std::string(GANGUE_SOURCE_DIR) + "/samples/calibrate/tiny.toml";
+
+CalibrationSpec spec_of(const std::string& extra) {
+  const std::string text = "[calibration]\nconfig = '" + kTiny +
+                           "'\nbudget = 3\n"
+                           "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\n"
+                           "min = '20 MPa'\nmax = '200 MPa'\nscale = 'log'\n"
+                           "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.3 MPa']\n"
+                           "strain = [0.1, 0.2]\n" +
+                           extra;
+  return read_calibration_spec(Config::parse(text, "cal.toml"));
+}
+
+TEST(Calibration, CurveErrorIsTheRelativeRmsStrainErrorAtTheTargetStresses) {
+  // A straight curve sigma = 2 MPa x strain, up to 0.5 MPa.
+  std::vector<std::pair<double, double>> sim;
+  for (int i = 0; i <= 25; ++i) sim.push_back({2e6 * 0.01 * i, 0.01 * i});
+  CurveTarget t{"t", {{0.1e6, 0.05}, {0.4e6, 0.25}}, 1.0};
+  // At 0.1 MPa the run has strain 0.05 (exact), at 0.4 MPa 0.2 (target 0.25: -20 %).
+  EXPECT_NEAR(curve_error(sim, t), std::sqrt((0.0 + 0.04) / 2), 1e-12);
+  // Past the last row (0.5 MPa at 0.25): secant extrapolation, 1 MPa -> 0.5.
+  EXPECT_NEAR(strain_at_stress_or_secant(sim, 1e6), 0.5, 1e-12);
+  CurveTarget far{"far", {{1e6, 0.25}}, 1.0};
+  EXPECT_NEAR(curve_error(sim, far), 1.0, 1e-12);
+  EXPECT_THROW(curve_error({}, t), std::invalid_argument);
+}
+
+TEST(Calibration, ObjectiveIsTheWeightedMeanOfSquaredErrors) {
+  const std::vector<CurveTarget> targets{{"a", {{1, 1}}, 1.0}, {"b", {{1, 1}}, 3.0}};
+  EXPECT_NEAR(calibration_objective({0.1, 0.2}, targets), (0.01 + 3 * 0.04) / 4, 1e-15);
+}
+
+TEST(Calibration, FileIsReadWithUnitsAndScales) {
+  const CalibrationSpec s = spec_of("");
+  ASSERT_EQ(s.parameters.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.parameters[0].min, 20e6);
+  EXPECT_DOUBLE_EQ(s.parameters[0].max, 200e6);
+  EXPECT_EQ(s.parameters[0].scale, ParameterScale::kLog);
+  ASSERT_EQ(s.targets.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.targets[0].points[1].first, 0.3e6);
+  EXPECT_EQ(s.executor.kind, ExecutorKind::kLocal);
+}
+
+TEST(Calibration, BadFilesAreRefusedNamingTheKey) {
+  auto message = [](const std::string& extra) {
+    try {
+      spec_of(extra);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("[executor]\nkind = 'pbs'\n").find("executor.kind"), std::string::npos);
+  EXPECT_NE(message("[[targets]]\ntype = 'repose'\n").find("gangue repose"), std::string::npos);
+  EXPECT_NE(message("[[targets]]\nstress = ['1 MPa']\nstrain = [0.1]\n").find("0.4 MPa"),
+            std::string::npos);
+  EXPECT_NE(message("[[parameters]]\nkey = 'materials.gangue.frcition'\nmin = 0.1\nmax = 0.5\n")
+                .find("frcition"),
+            std::string::npos);
+  EXPECT_NE(message("[[parameters]]\nkey = 'materials.gangue.poisson_ratio'\nmin = 0.3\nmax = 0.2\n")
+                .find("parameters.1.max"),
+            std::string::npos);
+  EXPECT_NE(message("[calibration.typo]\nx = 1\n").find("typo"), std::string::npos);
+}
+
+TEST(Calibration, EvaluationsTableReadsBackWhatWasWritten) {
+  const CalibrationSpec s = spec_of("");
+  std::vector<Evaluation> ev(2);
+  ev[0] = {1, {5.0e7}, 0.01, {0.1}, "ok", 6.5, "eval_0001"};
+  ev[1] = {2, {1.2345678901234567e8}, 2.0, {std::nan("")}, "failed", 0, "eval_0002"};
+  const fs::path f = fs::temp_directory_path() / ("gangue_evals_" + std::to_string(getpid()));
+  { std::ofstream(f) << evaluations_csv(ev, s); }
+  const std::vector<Evaluation> back = read_evaluations_csv(f, s);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].values[0], 1.2345678901234567e8);  // full precision: resumes exactly
+  EXPECT_EQ(back[1].status, "failed");
+  EXPECT_TRUE(std::isnan(back[1].errors[0]));
+  EXPECT_EQ(back[0].run_dir, "eval_0001");
+  // Another calibration's table is refused.
+  CalibrationSpec other = s;
+  other.parameters[0].key = "interactions.0.static_friction";
+  EXPECT_THROW(read_evaluations_csv(f, other), std::invalid_argument);
+  fs::remove(f);
+}
+
+/// Runs `gangue calibrate` and returns its exit status; output appended to `log`.
+int run_calibrate(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv{GANGUE_BIN, "calibrate"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return test_subprocess::wait_for(test_subprocess::spawn(argv, log));
+}
+
+TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
+  const fs::path d = fs::temp_directory_path() / ("gangue_calib_resume_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "cal.toml");
+    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\n"
+      << "set = ['sample.mass=\"0.03 kg\"']\n"
+      << "[executor]\njobs = 2\n"
+      << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
+      << "max = '200 MPa'\nscale = 'log'\n"
+      << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n";
+  }
+  const fs::path out = d / "out", log = d / "log.txt";
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
+      << test_subprocess::slurp(log);
+  const auto mtime = fs::last_write_time(out / "eval_0001" / "summary.json");
+  const std::string first = test_subprocess::slurp(out / "evaluations.csv");
+  // The same budget again: nothing runs. A larger one: only the new evaluation runs.
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0);
+  EXPECT_NE(test_subprocess::slurp(log).find("(0 run now)"), std::string::npos);
+  EXPECT_EQ(test_subprocess::slurp(out / "evaluations.csv"), first);
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string(), "--budget", "3"}, log),
+            0);
+  EXPECT_NE(test_subprocess::slurp(log).find("3 evaluations (1 run now)"), std::string::npos)
+      << test_subprocess::slurp(log);
+  EXPECT_EQ(fs::last_write_time(out / "eval_0001" / "summary.json"), mtime);
+  EXPECT_EQ(test_subprocess::slurp(out / "evaluations.csv").rfind(first, 0), 0u)
+      << "the first rows changed";
+  EXPECT_TRUE(fs::exists(out / "eval_0003" / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "eval_0004"));
+  // calibration.json has what the checks read.
+  std::ifstream in(out / "calibration.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["evaluations"].get<int>(), 3);
+  EXPECT_TRUE(j["best"].contains("materials.gangue.youngs_modulus"));
+  EXPECT_TRUE(j["objective"].is_number());
+  ASSERT_EQ(j["targets"].size(), 1u);
+  EXPECT_TRUE(j["targets"][0]["error"].is_number());
+  for (const char* f : {"best.toml", "convergence.png", "best_curve.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  // best.toml is a ready configuration: it loads and holds the best modulus.
+  const Config best = Config::load(out / "best.toml", {});
+  EXPECT_DOUBLE_EQ(best.number("materials.gangue.youngs_modulus", Unit::kPressure),
+                   j["best"]["materials.gangue.youngs_modulus"].get<double>());
+  // Another calibration in the same folder is refused.
+  {
+    std::ofstream f(d / "cal.toml", std::ios::app);
+    f << "[[targets]]\nname = 'other'\nstress = ['0.3 MPa']\nstrain = [0.25]\n";
+  }
+  EXPECT_NE(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0);
+  EXPECT_NE(test_subprocess::slurp(log).find("another calibration"), std::string::npos);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace pipelines
