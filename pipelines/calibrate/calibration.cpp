@@ -46,9 +46,8 @@ double bound(const Config& cfg, const std::string& key) {
   } catch (const ConfigError&) {
   }
   const std::string text = cfg.string(key);
-  for (Unit u : {Unit::kPressure, Unit::kLength, Unit::kTime, Unit::kVelocity,
-                 Unit::kAcceleration, Unit::kDensity, Unit::kMass, Unit::kForce,
-                 Unit::kAngularVelocity, Unit::kAngle}) {
+  for (Unit u : {Unit::kPressure, Unit::kLength, Unit::kTime, Unit::kVelocity, Unit::kAcceleration,
+                 Unit::kDensity, Unit::kMass, Unit::kForce, Unit::kAngularVelocity, Unit::kAngle}) {
     try {
       return parse_quantity(text, u, key);
     } catch (const ConfigError&) {
@@ -116,8 +115,8 @@ std::string identity_text(const CalibrationSpec& spec) {
     for (const auto& [sig, eps] : t.points) s << " (" << full(sig) << " Pa, " << full(eps) << ")";
     s << "\n";
   }
-  s << "[resolved test configuration]\n" << Config::load(spec.config, spec.set).resolved_toml()
-    << "\n";
+  s << "[resolved test configuration]\n"
+    << Config::load(spec.config, spec.set).resolved_toml() << "\n";
   return s.str();
 }
 
@@ -127,8 +126,8 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
   const Evaluation& best = r.evaluations[static_cast<std::size_t>(r.best)];
   write_file_atomic(out / "best.toml",
                     "# gangue calibrate: " + spec.config.string() + " with the best parameters (" +
-                        eval_dir_name(best.index) + ", objective " + full(best.objective) +
-                        ")\n" + Config::load(spec.config, overrides(spec, best.values)).resolved_toml() +
+                        eval_dir_name(best.index) + ", objective " + full(best.objective) + ")\n" +
+                        Config::load(spec.config, overrides(spec, best.values)).resolved_toml() +
                         "\n");
   nlohmann::json j;
   j["config"] = spec.config.string();
@@ -162,8 +161,8 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
     for (const auto& [sig, eps] : sim) c.x.push_back(eps), c.y.push_back(sig * 1e-6);
     curves.push_back(c);
   }
-  const std::array<std::array<int, 3>, 4> colours{{{200, 0, 0}, {0, 150, 0}, {200, 120, 0},
-                                                  {120, 0, 160}}};
+  const std::array<std::array<int, 3>, 4> colours{
+      {{200, 0, 0}, {0, 150, 0}, {200, 120, 0}, {120, 0, 160}}};
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
     const CurveTarget& tg = spec.targets[t];
     nlohmann::json jt{{"name", tg.name}, {"weight", tg.weight}, {"error", best.errors[t]}};
@@ -180,7 +179,8 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
   write_file_atomic(out / "calibration.json", j.dump(2) + "\n");
   write_line_plot(out / "best_curve.png", "calibration: best run against the targets", "strain [-]",
                   "stress [MPa]", curves);
-  PlotSeries all{"evaluation", {}, {}, {120, 120, 120}, true}, so_far{"best so far", {}, {}, {200, 0, 0}, false};
+  PlotSeries all{"evaluation", {}, {}, {120, 120, 120}, true},
+      so_far{"best so far", {}, {}, {200, 0, 0}, false};
   double b = std::numeric_limits<double>::infinity();
   for (const Evaluation& e : r.evaluations) {
     if (e.status != "ok") continue;
@@ -230,8 +230,9 @@ double calibration_objective(const std::vector<double>& errors,
 CalibrationSpec read_calibration_spec(const Config& cfg) {
   CalibrationSpec s;
   if (!cfg.has("calibration.config"))
-    throw ConfigError(cfg.origin() + ": missing key 'calibration.config' (the compression test "
-                                     "configuration to calibrate)");
+    throw ConfigError(cfg.origin() +
+                      ": missing key 'calibration.config' (the compression test "
+                      "configuration to calibrate)");
   s.config = cfg.string("calibration.config");
   if (s.config.is_relative()) s.config = fs::path(cfg.origin()).parent_path() / s.config;
   if (!fs::exists(s.config)) cfg.fail("calibration.config", "file not found: " + s.config.string());
@@ -293,8 +294,9 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
     const std::string k = "targets." + std::to_string(i);
     const std::string type = cfg.string_or(k + ".type", "curve");
     if (type == "repose")
-      cfg.fail(k + ".type", "an angle-of-repose target needs `gangue repose`, which is not built "
-                            "yet (issue 15, item 1); use a 'curve' target");
+      cfg.fail(k + ".type",
+               "an angle-of-repose target needs `gangue repose`, which is not built "
+               "yet (issue 15, item 1); use a 'curve' target");
     if (type != "curve") cfg.fail(k + ".type", "'" + type + "' is not 'curve'");
     CurveTarget t;
     t.name = cfg.string_or(k + ".name", "target " + std::to_string(i + 1));
@@ -317,8 +319,9 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
     if (t.points.empty()) cfg.fail(k, "has no points");
     for (const auto& [sig, eps] : t.points)
       if (!(sig > 0 && eps > 0))
-        cfg.fail(k, "point (" + full(sig) + " Pa, " + full(eps) + ") must have stress > 0 and "
-                    "strain > 0");
+        cfg.fail(k, "point (" + full(sig) + " Pa, " + full(eps) +
+                        ") must have stress > 0 and "
+                        "strain > 0");
     s.targets.push_back(t);
   }
   cfg.check_unused();
@@ -329,9 +332,9 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   for (const CurveTarget& t : s.targets)
     for (const auto& pt : t.points) top = std::max(top, pt.first);
   if (top > base.loading.target_stress)
-    throw ConfigError(cfg.origin() + ": the targets go up to " + full(top * 1e-6) + " MPa but " +
+    throw ConfigError(cfg.origin() + ": the targets go up to " + brief(top * 1e-6) + " MPa but " +
                       s.config.string() + " stops at compression.target_stress = " +
-                      full(base.loading.target_stress * 1e-6) + " MPa");
+                      brief(base.loading.target_stress * 1e-6) + " MPa");
   for (std::size_t k = 0; k < s.parameters.size(); ++k)
     for (double v : {s.parameters[k].min, s.parameters[k].max}) {
       std::vector<double> vals;
@@ -419,7 +422,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
     std::stringstream old;
     old << in.rdbuf();
     if (old.str() != identity && !force)
-      throw std::runtime_error(out.string() + " holds another calibration (identity.txt "
+      throw std::runtime_error(out.string() +
+                               " holds another calibration (identity.txt "
                                "differs: test configuration, parameters, targets or seeds); "
                                "use another --out, or --force to start anew there");
     if (old.str() == identity && fs::exists(csv)) r.evaluations = read_evaluations_csv(csv, spec);
@@ -443,7 +447,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
     Evaluation e;
     e.index = index;
     e.run_dir = eval_dir_name(index);
-    for (const CalibrationParameter& q : spec.parameters) e.values.push_back(p.at(q.key).get<double>());
+    for (const CalibrationParameter& q : spec.parameters)
+      e.values.push_back(p.at(q.key).get<double>());
     score_run(dir, spec, e);
     r.evaluations.push_back(e);
     known.insert(index);
@@ -493,10 +498,19 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
       fs::create_directories(dir);
       write_file_atomic(dir / "parameters.json", pj.dump(2) + "\n");
       Task t;
-      t.argv = {gangue.string(), "compress", fs::absolute(spec.config).string(),
-                "--out", fs::absolute(dir).string(), "--force", "--quiet",
-                "--seed", std::to_string(spec.run_seed), "--threads", std::to_string(spec.threads)};
-      for (const std::string& s : overrides(spec, e.values)) t.argv.insert(t.argv.end(), {"--set", s});
+      t.argv = {gangue.string(),
+                "compress",
+                fs::absolute(spec.config).string(),
+                "--out",
+                fs::absolute(dir).string(),
+                "--force",
+                "--quiet",
+                "--seed",
+                std::to_string(spec.run_seed),
+                "--threads",
+                std::to_string(spec.threads)};
+      for (const std::string& s : overrides(spec, e.values))
+        t.argv.insert(t.argv.end(), {"--set", s});
       tasks.push_back(t);
       batch.push_back(e);
     }
@@ -538,7 +552,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
         (r.best < 0 || r.evaluations[i].objective < r.evaluations[r.best].objective))
       r.best = static_cast<int>(i);
   if (r.best < 0)
-    throw std::runtime_error("gangue calibrate: none of the " + std::to_string(r.evaluations.size()) +
+    throw std::runtime_error("gangue calibrate: none of the " +
+                             std::to_string(r.evaluations.size()) +
                              " evaluations succeeded; see the logs in " + (out / "exec").string());
   write_outputs(spec, r, out);
   return r;

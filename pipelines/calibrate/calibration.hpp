@@ -22,7 +22,7 @@ enum class ParameterScale { kLinear, kLog };
 
 /// One searched configuration key, in SI.
 struct CalibrationParameter {
-  std::string key;  ///< dotted config key, e.g. "materials.gangue.youngs_modulus"
+  std::string key;          ///< dotted config key, e.g. "materials.gangue.youngs_modulus"
   double min = 0, max = 0;  ///< bounds [SI unit of the key], min < max (> 0 for log)
   ParameterScale scale = ParameterScale::kLinear;
 };
@@ -36,17 +36,17 @@ struct CurveTarget {
 
 /// The calibration file, resolved (paths absolute or relative to the working directory).
 struct CalibrationSpec {
-  std::filesystem::path config;      ///< the compression test configuration being calibrated
-  std::vector<std::string> set;      ///< fixed `--set` overrides of that configuration
+  std::filesystem::path config;  ///< the compression test configuration being calibrated
+  std::vector<std::string> set;  ///< fixed `--set` overrides of that configuration
   std::vector<CalibrationParameter> parameters;
   std::vector<CurveTarget> targets;
-  int budget = 20;                   ///< evaluations in all (including resumed ones), >= 1
-  int batch = 1;                     ///< evaluations asked of the optimizer at a time, >= 1
+  int budget = 20;                    ///< evaluations in all (including resumed ones), >= 1
+  int batch = 1;                      ///< evaluations asked of the optimizer at a time, >= 1
   std::uint64_t run_seed = 20240611;  ///< seed of every run (common random numbers)
-  std::uint64_t optimizer_seed = 1;  ///< seed of the optimizer's random choices
-  double relative_noise = 0.001;     ///< dlib's relative_noise_magnitude of the objective
-  int threads = 1;                   ///< OpenMP threads per evaluation
-  ExecutorOptions executor;          ///< [executor] table
+  std::uint64_t optimizer_seed = 1;   ///< seed of the optimizer's random choices
+  double relative_noise = 0.001;      ///< dlib's relative_noise_magnitude of the objective
+  int threads = 1;                    ///< OpenMP threads per evaluation
+  ExecutorOptions executor;           ///< [executor] table
 };
 
 /// Reads a calibration file. \throws ConfigError naming the file, key and value (unknown key,
@@ -72,13 +72,13 @@ double calibration_objective(const std::vector<double>& errors,
 
 /// One evaluation (a row of evaluations.csv).
 struct Evaluation {
-  int index = 0;                ///< 1, 2, ... (run folder eval_<index>)
-  std::vector<double> values;   ///< one per parameter [SI]
-  double objective = 0;         ///< as told to the optimizer (failed runs: a penalty)
-  std::vector<double> errors;   ///< one per target (NaN for a failed run)
-  std::string status;           ///< "ok" or "failed"
-  double wall_s = 0;            ///< the run's own wall time (deposition + loading) [s]
-  std::string run_dir;          ///< relative to the calibration's folder
+  int index = 0;               ///< 1, 2, ... (run folder eval_<index>)
+  std::vector<double> values;  ///< one per parameter [SI]
+  double objective = 0;        ///< as told to the optimizer (failed runs: a penalty)
+  std::vector<double> errors;  ///< one per target (NaN for a failed run)
+  std::string status;          ///< "ok" or "failed"
+  double wall_s = 0;           ///< the run's own wall time (deposition + loading) [s]
+  std::string run_dir;         ///< relative to the calibration's folder
 };
 
 /// Reads evaluations.csv back; its header must name the same parameters and targets.

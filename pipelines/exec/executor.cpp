@@ -139,9 +139,8 @@ void run_local(const std::vector<Task>& tasks, const std::vector<std::size_t>& i
     results[i].attempts = attempt;
     results[i].state = rc == 0 ? "COMPLETED" : "FAILED";
     if (!o.quiet)
-      std::cerr << "executor: task " << i << (rc == 0 ? " done" : " FAILED (exit " +
-                                                                        std::to_string(rc) + ")")
-                << "\n";
+      std::cerr << "executor: task " << i
+                << (rc == 0 ? " done" : " FAILED (exit " + std::to_string(rc) + ")") << "\n";
   }
 }
 
@@ -197,8 +196,9 @@ void run_slurm(const std::vector<std::size_t>& indices, const ExecutorOptions& o
   const Captured sub = capture({"sbatch", "--parsable", script.string()});
   if (sub.rc != 0)
     throw std::runtime_error("sbatch refused " + script.string() + ": " + sub.out +
-                             (sub.rc == -1 ? "" : " (is SLURM_CONF set? a local cluster: "
-                                                  "bash scripts/slurm/start.sh)"));
+                             (sub.rc == -1 ? ""
+                                           : " (is SLURM_CONF set? a local cluster: "
+                                             "bash scripts/slurm/start.sh)"));
   std::string job = sub.out.substr(0, sub.out.find_first_of(";\n"));
   if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
     throw std::runtime_error("sbatch printed no job id: '" + sub.out + "'");
@@ -306,8 +306,9 @@ std::vector<TaskResult> run_tasks(const std::vector<Task>& tasks, const Executor
   if (o.jobs < 0)
     throw std::invalid_argument("executor: jobs = " + std::to_string(o.jobs) + " must be >= 0");
   for (std::size_t i = 0; i < tasks.size(); ++i)
-    if (tasks[i].argv.empty()) throw std::invalid_argument("executor: task " + std::to_string(i) +
-                                                           " has an empty command line");
+    if (tasks[i].argv.empty())
+      throw std::invalid_argument("executor: task " + std::to_string(i) +
+                                  " has an empty command line");
   std::vector<TaskResult> results(tasks.size());
   if (tasks.empty()) return results;
   fs::create_directories(work / "log");

@@ -76,9 +76,10 @@ TEST(Calibration, BadFilesAreRefusedNamingTheKey) {
   EXPECT_NE(message("[[parameters]]\nkey = 'materials.gangue.frcition'\nmin = 0.1\nmax = 0.5\n")
                 .find("frcition"),
             std::string::npos);
-  EXPECT_NE(message("[[parameters]]\nkey = 'materials.gangue.poisson_ratio'\nmin = 0.3\nmax = 0.2\n")
-                .find("parameters.1.max"),
-            std::string::npos);
+  EXPECT_NE(
+      message("[[parameters]]\nkey = 'materials.gangue.poisson_ratio'\nmin = 0.3\nmax = 0.2\n")
+          .find("parameters.1.max"),
+      std::string::npos);
   EXPECT_NE(message("[calibration.typo]\nx = 1\n").find("typo"), std::string::npos);
 }
 
@@ -110,7 +111,8 @@ int run_calibrate(const std::vector<std::string>& args, const fs::path& log) {
 }
 
 TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
-  const fs::path d = fs::temp_directory_path() / ("gangue_calib_resume_" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("gangue_calib_resume_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   {

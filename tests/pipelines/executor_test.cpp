@@ -29,8 +29,8 @@ int count(const std::string& text, const std::string& word) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gangue_executor_" + name + "_" +
-                                                  std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("gangue_executor_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -54,7 +54,8 @@ TEST(Executor, LocalRunsEveryTaskAndRerunsOnlyTheFailedOne) {
   const fs::path d = fresh_dir("local");
   std::vector<Task> tasks;
   for (int i = 0; i < 3; ++i)
-    tasks.push_back({{"/bin/sh", "-c", "echo ran >> '" + (d / ("ran_" + std::to_string(i))).string() + "'"}});
+    tasks.push_back(
+        {{"/bin/sh", "-c", "echo ran >> '" + (d / ("ran_" + std::to_string(i))).string() + "'"}});
   tasks.push_back(fails_once(d / "marker", "echo ran >> '" + (d / "ran_3").string() + "'"));
   tasks.push_back({{"/bin/sh", "-c", "exit 7"}});
   ExecutorOptions o;
@@ -116,9 +117,19 @@ TEST(SlurmExecutor, ThreeGangueRunsAsAJobArrayAndOnlyTheFailedTaskIsResubmitted)
   std::vector<Task> tasks;
   for (int i = 0; i < 3; ++i) {
     const std::string out = (d / ("run_" + std::to_string(i))).string();
-    std::vector<std::string> argv{GANGUE_BIN, "compress", config, "--out", out, "--force", "-q",
-                                  "--threads", "1", "--set", "sample.mass=\"0.03 kg\"",
-                                  "--set", "grading.n=" + std::to_string(0.3 + 0.1 * i)};
+    std::vector<std::string> argv{GANGUE_BIN,
+                                  "compress",
+                                  config,
+                                  "--out",
+                                  out,
+                                  "--force",
+                                  "-q",
+                                  "--threads",
+                                  "1",
+                                  "--set",
+                                  "sample.mass=\"0.03 kg\"",
+                                  "--set",
+                                  "grading.n=" + std::to_string(0.3 + 0.1 * i)};
     if (i == 1) {
       std::string cmd;
       for (const std::string& a : argv) cmd += shell_quote(a) + " ";
