@@ -14,11 +14,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "pipelines/analysis.hpp"
-#include "pipelines/compress_spec.hpp"
-#include "pipelines/config.hpp"
-#include "pipelines/output.hpp"
-#include "pipelines/plots.hpp"
+#include "pipelines/common/config.hpp"
+#include "pipelines/common/output.hpp"
+#include "pipelines/compress/analysis.hpp"
+#include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/compress/plots.hpp"
 
 namespace pipelines {
 namespace fs = std::filesystem;
@@ -77,17 +77,40 @@ std::string eval_dir_name(int index) {
   return buf;
 }
 
-/// Target errors and wall time of a finished run folder.
+/// The run folders of one evaluation: the folder itself for one seed, seed_<s>/ for several.
+std::vector<fs::path> replicate_dirs(const CalibrationSpec& spec, const fs::path& eval_dir) {
+  if (spec.seeds.size() == 1) return {eval_dir};
+  std::vector<fs::path> dirs;
+  for (std::uint64_t s : spec.seeds) dirs.push_back(eval_dir / ("seed_" + std::to_string(s)));
+  return dirs;
+}
+
+bool finished(const CalibrationSpec& spec, const fs::path& eval_dir) {
+  for (const fs::path& d : replicate_dirs(spec, eval_dir))
+    if (!fs::exists(d / "summary.json")) return false;
+  return true;
+}
+
+std::vector<std::vector<std::pair<double, double>>> read_curves(const CalibrationSpec& spec,
+                                                                const fs::path& eval_dir) {
+  std::vector<std::vector<std::pair<double, double>>> sims;
+  for (const fs::path& d : replicate_dirs(spec, eval_dir))
+    sims.push_back(read_experimental_csv(d / "stress_strain.csv"));
+  return sims;
+}
+
+/// Target errors and wall time of a finished evaluation folder.
 void score_run(const fs::path& dir, const CalibrationSpec& spec, Evaluation& e) {
-  const auto sim = read_experimental_csv(dir / "stress_strain.csv");
+  const auto sims = read_curves(spec, dir);
   e.errors.clear();
-  for (const CurveTarget& t : spec.targets) e.errors.push_back(curve_error(sim, t));
+  for (const CurveTarget& t : spec.targets) e.errors.push_back(curve_error(sims, t));
   e.objective = calibration_objective(e.errors, spec.targets);
   e.status = "ok";
-  std::ifstream in(dir / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
   e.wall_s = 0;
-  if (!s.is_discarded()) {
+  for (const fs::path& d : replicate_dirs(spec, dir)) {
+    std::ifstream in(d / "summary.json");
+    const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+    if (s.is_discarded()) continue;
     if (s.contains("bed")) e.wall_s += s["bed"].value("deposition_wall_s", 0.0);
     if (s.contains("loading")) e.wall_s += s["loading"].value("wall_s", 0.0);
   }
@@ -106,7 +129,9 @@ std::string identity_text(const CalibrationSpec& spec) {
   std::ostringstream s;
   s << "# what makes two calibrations the same (gangue calibrate compares it on resume)\n";
   s << "config = " << fs::absolute(spec.config).lexically_normal().string() << "\n";
-  s << "run_seed = " << spec.run_seed << "\noptimizer_seed = " << spec.optimizer_seed << "\n";
+  s << "seeds =";
+  for (std::uint64_t seed : spec.seeds) s << " " << seed;
+  s << "\noptimizer_seed = " << spec.optimizer_seed << "\n";
   for (const CalibrationParameter& p : spec.parameters)
     s << "parameter " << p.key << " [" << full(p.min) << ", " << full(p.max) << "] "
       << (p.scale == ParameterScale::kLog ? "log" : "linear") << "\n";
@@ -154,11 +179,16 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
                                {"scale", p.scale == ParameterScale::kLog ? "log" : "linear"},
                                {"best", best.values[k]}});
   }
-  const auto sim = read_experimental_csv(out / best.run_dir / "stress_strain.csv");
+  const auto sims = read_curves(spec, out / best.run_dir);
   std::vector<PlotSeries> curves;
-  {
-    PlotSeries c{"best run (" + eval_dir_name(best.index) + ")", {}, {}, {0, 0, 200}, false};
-    for (const auto& [sig, eps] : sim) c.x.push_back(eps), c.y.push_back(sig * 1e-6);
+  for (std::size_t k = 0; k < sims.size(); ++k) {
+    PlotSeries c{
+        "best (" + eval_dir_name(best.index) + ", seed " + std::to_string(spec.seeds[k]) + ")",
+        {},
+        {},
+        {0, static_cast<int>(60 * (k % 4)), 200},
+        false};
+    for (const auto& [sig, eps] : sims[k]) c.x.push_back(eps), c.y.push_back(sig * 1e-6);
     curves.push_back(c);
   }
   const std::array<std::array<int, 3>, 4> colours{
@@ -170,7 +200,7 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
     for (const auto& [sig, eps] : tg.points) {
       jt["points"].push_back({{"stress_MPa", sig * 1e-6},
                               {"strain", eps},
-                              {"strain_best", strain_at_stress_or_secant(sim, sig)}});
+                              {"strain_best", mean_strain_at(sims, sig)}});
       m.x.push_back(eps), m.y.push_back(sig * 1e-6);
     }
     j["targets"].push_back(jt);
@@ -209,12 +239,25 @@ double strain_at_stress_or_secant(const std::vector<std::pair<double, double>>& 
 }
 
 double curve_error(const std::vector<std::pair<double, double>>& sim, const CurveTarget& t) {
+  return curve_error(std::vector<std::vector<std::pair<double, double>>>{sim}, t);
+}
+
+double curve_error(const std::vector<std::vector<std::pair<double, double>>>& sims,
+                   const CurveTarget& t) {
+  if (sims.empty()) throw std::invalid_argument("curve_error: no simulated curve");
   double sum = 0;
   for (const auto& [sig, eps] : t.points) {
-    const double r = (strain_at_stress_or_secant(sim, sig) - eps) / eps;
+    const double r = (mean_strain_at(sims, sig) - eps) / eps;
     sum += r * r;
   }
   return std::sqrt(sum / static_cast<double>(t.points.size()));
+}
+
+double mean_strain_at(const std::vector<std::vector<std::pair<double, double>>>& sims,
+                      double stress) {
+  double sum = 0;
+  for (const auto& sim : sims) sum += strain_at_stress_or_secant(sim, stress);
+  return sum / static_cast<double>(sims.size());
 }
 
 double calibration_objective(const std::vector<double>& errors,
@@ -241,11 +284,21 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   if (s.budget < 1) cfg.fail("calibration.budget", "must be >= 1");
   s.batch = static_cast<int>(cfg.integer_or("calibration.batch", s.batch));
   if (s.batch < 1) cfg.fail("calibration.batch", "must be >= 1");
-  const long rs = cfg.integer_or("calibration.run_seed", static_cast<long>(s.run_seed));
+  if (cfg.has("calibration.seeds")) {
+    const std::size_t n = cfg.array_size("calibration.seeds");
+    if (n == 0) cfg.fail("calibration.seeds", "needs at least one seed");
+    s.seeds.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string k = "calibration.seeds." + std::to_string(i);
+      const long v = cfg.integer(k);
+      if (v < 0) cfg.fail(k, "must be >= 0");
+      if (std::find(s.seeds.begin(), s.seeds.end(), static_cast<std::uint64_t>(v)) != s.seeds.end())
+        cfg.fail(k, "is listed twice");
+      s.seeds.push_back(static_cast<std::uint64_t>(v));
+    }
+  }
   const long os = cfg.integer_or("calibration.optimizer_seed", static_cast<long>(s.optimizer_seed));
-  if (rs < 0) cfg.fail("calibration.run_seed", "must be >= 0");
   if (os < 0) cfg.fail("calibration.optimizer_seed", "must be >= 0");
-  s.run_seed = static_cast<std::uint64_t>(rs);
   s.optimizer_seed = static_cast<std::uint64_t>(os);
   s.relative_noise = cfg.number_or("calibration.relative_noise", Unit::kNone, s.relative_noise);
   if (!(s.relative_noise >= 0)) cfg.fail("calibration.relative_noise", "must be >= 0");
@@ -443,7 +496,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
     if (known.count(index)) continue;
     std::ifstream in(dir / "parameters.json");
     const nlohmann::json p = nlohmann::json::parse(in, nullptr, false);
-    if (p.is_discarded() || !fs::exists(dir / "summary.json")) break;
+    if (p.is_discarded() || !finished(spec, dir)) break;
     Evaluation e;
     e.index = index;
     e.run_dir = eval_dir_name(index);
@@ -497,21 +550,24 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
       fs::remove_all(dir);
       fs::create_directories(dir);
       write_file_atomic(dir / "parameters.json", pj.dump(2) + "\n");
-      Task t;
-      t.argv = {gangue.string(),
-                "compress",
-                fs::absolute(spec.config).string(),
-                "--out",
-                fs::absolute(dir).string(),
-                "--force",
-                "--quiet",
-                "--seed",
-                std::to_string(spec.run_seed),
-                "--threads",
-                std::to_string(spec.threads)};
-      for (const std::string& s : overrides(spec, e.values))
-        t.argv.insert(t.argv.end(), {"--set", s});
-      tasks.push_back(t);
+      const std::vector<fs::path> runs = replicate_dirs(spec, dir);
+      for (std::size_t k = 0; k < runs.size(); ++k) {
+        Task t;
+        t.argv = {gangue.string(),
+                  "compress",
+                  fs::absolute(spec.config).string(),
+                  "--out",
+                  fs::absolute(runs[k]).string(),
+                  "--force",
+                  "--quiet",
+                  "--seed",
+                  std::to_string(spec.seeds[k]),
+                  "--threads",
+                  std::to_string(spec.threads)};
+        for (const std::string& s : overrides(spec, e.values))
+          t.argv.insert(t.argv.end(), {"--set", s});
+        tasks.push_back(t);
+      }
       batch.push_back(e);
     }
     ExecutorOptions xo = spec.executor;
@@ -520,7 +576,9 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
         run_tasks(tasks, xo, out / "exec" / ("from_" + eval_dir_name(batch.front().index)));
     for (std::size_t b = 0; b < batch.size(); ++b) {
       Evaluation& e = batch[b];
-      bool ok = res[b].ok();
+      bool ok = true;
+      for (std::size_t k = 0; k < spec.seeds.size(); ++k)
+        ok = ok && res[b * spec.seeds.size() + k].ok();
       if (ok) {
         try {
           score_run(out / e.run_dir, spec, e);

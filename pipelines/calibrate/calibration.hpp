@@ -40,13 +40,16 @@ struct CalibrationSpec {
   std::vector<std::string> set;  ///< fixed `--set` overrides of that configuration
   std::vector<CalibrationParameter> parameters;
   std::vector<CurveTarget> targets;
-  int budget = 20;                    ///< evaluations in all (including resumed ones), >= 1
-  int batch = 1;                      ///< evaluations asked of the optimizer at a time, >= 1
-  std::uint64_t run_seed = 20240611;  ///< seed of every run (common random numbers)
-  std::uint64_t optimizer_seed = 1;   ///< seed of the optimizer's random choices
-  double relative_noise = 0.001;      ///< dlib's relative_noise_magnitude of the objective
-  int threads = 1;                    ///< OpenMP threads per evaluation
-  ExecutorOptions executor;           ///< [executor] table
+  int budget = 20;  ///< evaluations in all (including resumed ones), >= 1
+  int batch = 1;    ///< evaluations asked of the optimizer at a time, >= 1
+  /// Seeds of the runs of every evaluation (common random numbers: the same placements for
+  /// every parameter set). Several seeds make each evaluation that many replicate runs, whose
+  /// strains are averaged at each target stress, so the packing's noise is averaged out.
+  std::vector<std::uint64_t> seeds{20240611};
+  std::uint64_t optimizer_seed = 1;  ///< seed of the optimizer's random choices
+  double relative_noise = 0.001;     ///< dlib's relative_noise_magnitude of the objective
+  int threads = 1;                   ///< OpenMP threads per evaluation
+  ExecutorOptions executor;          ///< [executor] table
 };
 
 /// Reads a calibration file. \throws ConfigError naming the file, key and value (unknown key,
@@ -61,10 +64,17 @@ CalibrationSpec read_calibration_spec(const Config& cfg);
 /// so a too-stiff and a too-soft run are both penalised and the objective stays continuous.
 /// `sim`: (stress [Pa], strain) rows in loading order. \throws std::invalid_argument if empty.
 double curve_error(const std::vector<std::pair<double, double>>& sim, const CurveTarget& target);
+/// The same for replicate runs: their strains are averaged at each target stress first.
+double curve_error(const std::vector<std::vector<std::pair<double, double>>>& sims,
+                   const CurveTarget& target);
 
 /// Strain of a simulated curve at `stress` [Pa] as curve_error uses it (first crossing, or
 /// the secant extrapolation past the last row).
 double strain_at_stress_or_secant(const std::vector<std::pair<double, double>>& sim, double stress);
+
+/// Mean over replicate curves of strain_at_stress_or_secant.
+double mean_strain_at(const std::vector<std::vector<std::pair<double, double>>>& sims,
+                      double stress);
 
 /// Weighted mean of the squared target errors: sum w_t e_t^2 / sum w_t.
 double calibration_objective(const std::vector<double>& errors,
@@ -77,8 +87,9 @@ struct Evaluation {
   double objective = 0;        ///< as told to the optimizer (failed runs: a penalty)
   std::vector<double> errors;  ///< one per target (NaN for a failed run)
   std::string status;          ///< "ok" or "failed"
-  double wall_s = 0;           ///< the run's own wall time (deposition + loading) [s]
-  std::string run_dir;         ///< relative to the calibration's folder
+  double wall_s = 0;  ///< wall time of its runs (deposition + loading, summed over seeds) [s]
+  std::string
+      run_dir;  ///< relative to the calibration's folder (seed_<s>/ inside for several seeds)
 };
 
 /// Reads evaluations.csv back; its header must name the same parameters and targets.
