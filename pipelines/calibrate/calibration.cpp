@@ -286,6 +286,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   if (s.batch < 1) cfg.fail("calibration.batch", "must be >= 1");
   if (cfg.has("calibration.seeds")) {
     const std::size_t n = cfg.array_size("calibration.seeds");
+    cfg.mark_used("calibration.seeds");
     if (n == 0) cfg.fail("calibration.seeds", "needs at least one seed");
     s.seeds.clear();
     for (std::size_t i = 0; i < n; ++i) {

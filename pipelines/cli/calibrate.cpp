@@ -12,7 +12,7 @@ namespace {
 struct CalibrateArgs {
   std::string file;
   std::filesystem::path out = "out/calibrate";
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, check = false;
   std::vector<std::string> set;
   std::string executor, partition, account, time_limit;
   int jobs = -1, budget = 0, batch = 0;
@@ -28,6 +28,12 @@ void run_calibrate(const CalibrateArgs& a) {
   if (!a.time_limit.empty()) spec.executor.time_limit = a.time_limit;
   if (a.budget > 0) spec.budget = a.budget;
   if (a.batch > 0) spec.batch = a.batch;
+  if (a.check) {
+    std::cout << a.file << ": " << spec.parameters.size() << " parameter(s), "
+              << spec.targets.size() << " target(s), budget " << spec.budget << " x "
+              << spec.seeds.size() << " run(s) of " << spec.config.string() << ": valid\n";
+    return;
+  }
   const CalibrationResult r = calibrate(spec, a.out, self_executable(), a.force, a.quiet);
   const Evaluation& best = r.evaluations[static_cast<std::size_t>(r.best)];
   std::cout << "calibration: " << r.evaluations.size() << " evaluations (" << r.new_runs
@@ -54,6 +60,7 @@ void register_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--force", args->force, "start anew in a folder that holds another calibration");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cmd->add_flag("--check", args->check, "check the calibration file and its bounds, run nothing");
   cmd->add_option("--set", args->set, "override a key of the calibration file")->take_all();
   cmd->add_option("--budget", args->budget, "evaluations in all (overrides calibration.budget)");
   cmd->add_option("--batch", args->batch, "evaluations at a time (overrides calibration.batch)");
