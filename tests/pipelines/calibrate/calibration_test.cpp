@@ -7,10 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "pipelines/common/config.hpp"
+#include "pipelines/compress/analysis.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
 
 namespace pipelines {
@@ -168,6 +171,100 @@ TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
   }
   EXPECT_NE(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0);
   EXPECT_NE(test_subprocess::slurp(log).find("another calibration"), std::string::npos);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace pipelines
+
+namespace pipelines {
+namespace {
+
+/// Mean strain of several runs at each stress.
+std::vector<double> mean_strains(const std::vector<fs::path>& runs,
+                                 const std::vector<double>& sig) {
+  std::vector<std::vector<std::pair<double, double>>> sims;
+  for (const fs::path& r : runs) sims.push_back(read_experimental_csv(r / "stress_strain.csv"));
+  std::vector<double> out;
+  for (double s : sig) out.push_back(mean_strain_at(sims, s));
+  return out;
+}
+
+// Issue 15 item 4: a target made by gangue itself at known (E, mu) = (50 MPa, 0.44) (the
+// tiny sample's values; mean of three packings, seeds 4-6), calibrated from bounds not centred
+// on them (E in [20, 200] MPa log: centre 63 MPa; mu in [0.2, 0.9]: centre 0.55) with
+// three other packings per evaluation (seeds 1-3). The packing noise sets a floor: the true
+// parameters themselves miss the target by the objective f_true. The optimizer must get below
+// it, E must come out within 30 %, and mu is NOT identifiable from one curve: parameter sets
+// that fit as well as the truth span a wide range of mu (E and mu trade off). The measured
+// figures are in docs/calibration.md.
+TEST(CalibrateCli, IdentifiabilityOfStiffnessAndFrictionOnTheTinySampleSlow) {
+  const fs::path d = fs::temp_directory_path() / ("gangue_calib_ident_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const fs::path log = d / "log.txt";
+  const std::vector<double> sig{0.05e6, 0.1e6, 0.15e6, 0.2e6, 0.25e6, 0.3e6, 0.35e6, 0.4e6};
+  auto runs_at = [&](const std::string& name, std::vector<int> seeds) {
+    std::vector<pid_t> pids;
+    std::vector<fs::path> dirs;
+    for (int s : seeds) {
+      dirs.push_back(d / (name + std::to_string(s)));
+      pids.push_back(
+          test_subprocess::spawn({GANGUE_BIN, "compress", kTiny, "--out", dirs.back().string(),
+                                  "--seed", std::to_string(s), "--threads", "1", "-q"},
+                                 log));
+    }
+    for (pid_t p : pids) EXPECT_EQ(test_subprocess::wait_for(p), 0) << test_subprocess::slurp(log);
+    return dirs;
+  };
+  const std::vector<double> target = mean_strains(runs_at("target_seed", {4, 5, 6}), sig);
+  // Rounded to 1e-4, as a lab would report it (and as docs/calibration.md's run used).
+  std::vector<double> rounded;
+  for (double e : target) rounded.push_back(std::round(e * 1e4) * 1e-4);
+  const std::vector<fs::path> truth_runs = runs_at("truth_seed", {1, 2, 3});
+
+  {
+    std::ofstream f(d / "cal.toml");
+    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 10\nbatch = 2\nseeds = [1, 2, 3]\n"
+      << "[executor]\njobs = 2\n"
+      << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
+      << "max = '200 MPa'\nscale = 'log'\n"
+      << "[[parameters]]\nkey = 'interactions.0.static_friction'\nmin = 0.2\nmax = 0.9\n"
+      << "[[targets]]\nname = 'truth'\nstress = [";
+    for (std::size_t i = 0; i < sig.size(); ++i)
+      f << (i ? ", " : "") << "'" << sig[i] * 1e-6 << " MPa'";
+    f << "]\nstrain = [";
+    for (std::size_t i = 0; i < sig.size(); ++i)
+      f << (i ? ", " : "") << std::fixed << std::setprecision(4) << rounded[i];
+    f << "]\n";
+  }
+  const CalibrationSpec spec = read_calibration_spec(Config::load(d / "cal.toml", {}));
+  std::vector<std::vector<std::pair<double, double>>> truth;
+  for (const fs::path& r : truth_runs)
+    truth.push_back(read_experimental_csv(r / "stress_strain.csv"));
+  const double f_true = std::pow(curve_error(truth, spec.targets[0]), 2);
+  const fs::path out = d / "out";
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string(), "-q"}, log), 0)
+      << test_subprocess::slurp(log);
+  std::ifstream in(out / "calibration.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const double e_best = j["best"]["materials.gangue.youngs_modulus"].get<double>();
+  const double mu_best = j["best"]["interactions.0.static_friction"].get<double>();
+  const double f_best = j["objective"].get<double>();
+  EXPECT_LE(f_best, f_true) << "the optimizer did not reach the packing-noise floor";
+  EXPECT_NEAR(e_best / 50e6, 1.0, 0.3) << "E = " << e_best;
+  // Flatness in mu: the evaluations that fit at least as well as the truth.
+  double mu_lo = 1, mu_hi = 0;
+  for (const Evaluation& e : read_evaluations_csv(out / "evaluations.csv", spec))
+    if (e.status == "ok" && e.objective <= f_true) {
+      mu_lo = std::min(mu_lo, e.values[1]);
+      mu_hi = std::max(mu_hi, e.values[1]);
+    }
+  EXPECT_GE(mu_hi - mu_lo, 0.15) << "mu in [" << mu_lo << ", " << mu_hi << "] fits as well as the "
+                                 << "truth (f_true = " << f_true << ")";
+  std::cout << "identifiability: E = " << e_best * 1e-6 << " MPa (true 50), mu = " << mu_best
+            << " (true 0.44), objective " << f_best << " vs " << f_true << " at the truth; mu in ["
+            << mu_lo << ", " << mu_hi << "] fits as well as the truth\n";
   fs::remove_all(d);
 }
 
