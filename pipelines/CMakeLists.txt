@@ -22,12 +22,16 @@ add_library(gangue_compress
   compress/compress_summary.cpp
   compress/compress_report.cpp
   compress/sweep.cpp
+  exec/executor.cpp
+  calibrate/calibration.cpp
 )
 add_library(gangue::compress ALIAS gangue_compress)
+# dlib: the derivative-free global optimizer of gangue calibrate (docs/calibration.md).
+find_package(dlib REQUIRED)
 target_include_directories(gangue_compress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_compress
   PUBLIC gangue::core gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
-  PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus dlib::dlib opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_library(gangue_cli
   cli/common_options.cpp
@@ -39,6 +43,7 @@ add_library(gangue_cli
   cli/grade.cpp
   cli/compress.cpp
   cli/sweep.cpp
+  cli/calibrate.cpp
 )
 add_library(gangue::cli ALIAS gangue_cli)
 target_link_libraries(gangue_cli

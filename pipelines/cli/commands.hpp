@@ -22,5 +22,7 @@ void register_grade_command(CLI::App& app);
 void register_compress_command(CLI::App& app);
 /// `gangue sweep`: compression tests over grading exponents (pipelines/cli/sweep.cpp).
 void register_sweep_command(CLI::App& app);
+/// `gangue calibrate`: parameters by inversion of target curves (pipelines/cli/calibrate.cpp).
+void register_calibrate_command(CLI::App& app);
 
 }  // namespace pipelines

@@ -13,6 +13,8 @@ add_executable(test_pipelines
   cli/run_test.cpp
   cli/shape_cli_test.cpp
   cli/bad_input_test.cpp
+  exec/executor_test.cpp
+  calibrate/calibration_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
