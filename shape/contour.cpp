@@ -167,12 +167,21 @@ Feret feret_diameters(const Outline& p) {
     Eigen::Vector2d e = (h.row((i + 1) % n) - h.row(i)).transpose();
     if (e.norm() <= 0) continue;
     e.normalize();
-    double w = 0;
+    double w = 0, a0 = 0, a1 = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       const Eigen::Vector2d d = (h.row(j) - h.row(i)).transpose();
       w = std::max(w, std::abs(d.x() * e.y() - d.y() * e.x()));
+      a0 = std::min(a0, d.dot(e));
+      a1 = std::max(a1, d.dot(e));
     }
-    f.min = std::min(f.min, w);
+    if (w < f.min) {
+      f.min = w;
+      f.orthogonal = a1 - a0;
+      double ang = std::atan2(e.y(), e.x());
+      if (ang <= -std::numbers::pi / 2) ang += std::numbers::pi;
+      if (ang > std::numbers::pi / 2) ang -= std::numbers::pi;
+      f.min_angle_rad = ang;
+    }
   }
   if (!std::isfinite(f.min)) f.min = 0;
   return f;

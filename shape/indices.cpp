@@ -171,10 +171,11 @@ ShapeIndices shape_indices(const Outline& outline, std::optional<double> thickne
   if (!(s.area > 0)) throw std::invalid_argument("shape_indices: outline has zero area");
   s.perimeter = perimeter(outline);
   s.equivalent_diameter = std::sqrt(4 * s.area / std::numbers::pi);
-  const BoundingRect br = min_area_rect(outline);
-  s.length = br.length;
-  s.width = br.width;
+  // I and L from the calipers (shape/README.md, "Size measure"): I = minimum Feret width,
+  // L = the extent orthogonal to it, both stable under rotation.
   const Feret f = feret_diameters(outline);
+  s.width = f.min;
+  s.length = std::max(f.orthogonal, f.min);
   s.feret_max = f.max;
   s.feret_min = f.min;
   s.inscribed_radius = inscribed >= 0 ? inscribed : inscribed_radius(outline);

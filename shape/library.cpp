@@ -160,7 +160,7 @@ std::string library_to_json(const Library& lib) {
   j["units"] = {{"length", "mm"}, {"ratios", "number fraction"}};
   j["sieve_edges_mm"] = json::array();
   for (double e : lib.sieve_edges_m) j["sieve_edges_mm"].push_back(e * 1e3);
-  j["size_measure"] = "intermediate dimension I (short side of the minimum-area rectangle)";
+  j["size_measure"] = "intermediate dimension I (minimum Feret width)";
   j["n_particles"] = lib.n_particles;
   j["thickness_known"] = lib.thickness_known;
   j["shape_ratio_order"] = {"ellipsoid", "cone", "sheet", "prism", "cylinder"};

@@ -23,8 +23,8 @@ SideView measure_side_view(const Outline& o) {
   SideView s;
   s.height_px = o.col(1).maxCoeff() - o.col(1).minCoeff();
   s.length_px = o.col(0).maxCoeff() - o.col(0).minCoeff();
-  const BoundingRect r = min_area_rect(o);
-  s.rectangularity = area(o) / (r.length * r.width);
+  const Feret f = feret_diameters(o);  // the minimum-width box, as for the plan view
+  s.rectangularity = area(o) / (std::max(f.orthogonal, f.min) * f.min);
   s.centroid_x_px = centroid(o).x();
   return s;
 }

@@ -317,9 +317,9 @@ LabelImage rasterise_labels(int w, int h, const std::vector<SyntheticParticle>& 
 }
 
 void set_truth(SyntheticParticle& p) {
-  const BoundingRect r = min_area_rect(p.plan_px);
-  p.length_px = r.length;
-  p.width_px = r.width;
+  const Feret f = feret_diameters(p.plan_px);
+  p.length_px = std::max(f.orthogonal, f.min);
+  p.width_px = f.min;
   p.area_px = area(p.plan_px);
 }
 

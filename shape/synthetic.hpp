@@ -49,8 +49,8 @@ struct SyntheticParticle {
   ShapeClass shape = ShapeClass::kEllipsoid;
   Outline plan_px;          ///< exact plan outline in the plan image [px]
   Outline side_px;          ///< exact side outline in the side image [px] (row scenes only)
-  double length_px = 0;     ///< L of plan_px (minimum-area rectangle) [px]
-  double width_px = 0;      ///< I [px]
+  double length_px = 0;     ///< L of plan_px (as ShapeIndices::length) [px]
+  double width_px = 0;      ///< I of plan_px: minimum Feret width [px]
   double thickness_px = 0;  ///< S [px]
   double area_px = 0;       ///< exact plan area [px^2]
   int touching = 0;         ///< label of the particle it touches, 0 if none

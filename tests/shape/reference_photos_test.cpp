@@ -226,6 +226,65 @@ TEST(ReferencePhotos, PebbleScansOneParticleEach) {
   EXPECT_LT(median(err), 0.03);
 }
 
+// `img` turned by `deg` about its centre on a canvas 1.45 times larger, filled with the colour
+// of the photo's corner (bilinear interpolation).
+Image rotated(const Image& img, double deg) {
+  const int w = static_cast<int>(img.width * 1.45), h = static_cast<int>(img.height * 1.45);
+  Image out{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
+  const double c = std::cos(deg * std::numbers::pi / 180), s = std::sin(deg * std::numbers::pi / 180);
+  const double cx = (img.width - 1) / 2.0, cy = (img.height - 1) / 2.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double dx = x - (w - 1) / 2.0, dy = y - (h - 1) / 2.0;
+      const double sx = cx + c * dx + s * dy, sy = cy - s * dx + c * dy;
+      const int x0 = static_cast<int>(std::floor(sx)), y0 = static_cast<int>(std::floor(sy));
+      const double fx = sx - x0, fy = sy - y0;
+      for (int ch = 0; ch < 3; ++ch) {
+        auto at = [&](int xx, int yy) -> double {
+          if (xx < 0 || yy < 0 || xx >= img.width || yy >= img.height) return img.data[ch];
+          return img.data[(static_cast<std::size_t>(yy) * img.width + xx) * 3 + ch];
+        };
+        const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+                         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+        out.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)));
+      }
+    }
+  return out;
+}
+
+// Issue 18 item 6 on real photos: every 10th of the 40 scanned pebbles (bench/shape_eval does
+// all 40) turned by 0, 15, ..., 345 deg; the spread of I (minimum Feret width) over the
+// turns, max / min - 1, stays under 2 % for each. The minimum-area rectangle's short side,
+// for contrast, is printed.
+TEST(ReferencePhotos, PebbleScansIntermediateDimensionStableUnderRotation) {
+  const fs::path dir = kPhotos / "pebble_dataset_scans";
+  REQUIRE_SHARED(dir);
+  std::vector<double> spread_i, spread_rect;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".png" || e.path().stem().string().substr(3) != "000") continue;
+    const Image img = read_image(e.path());
+    std::vector<double> wi, wr;
+    for (int k = 0; k < 24; ++k) {
+      const Segmentation s = segment(rotated(img, 15.0 * k));
+      ASSERT_EQ(s.particles.size(), 1u) << e.path() << " at " << 15 * k << " deg";
+      wi.push_back(shape_indices(s.particles[0].outline_px).width);
+      wr.push_back(min_area_rect(s.particles[0].outline_px).width);
+    }
+    auto spread = [](const std::vector<double>& v) {
+      return *std::max_element(v.begin(), v.end()) / *std::min_element(v.begin(), v.end()) - 1;
+    };
+    spread_i.push_back(spread(wi));
+    spread_rect.push_back(spread(wr));
+    EXPECT_LT(spread_i.back(), 0.02) << e.path();
+  }
+  auto mx = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  std::cout << "pebble scans turned in 15 deg steps: I (min Feret) spread median "
+            << median(spread_i) << " worst " << mx(spread_i)
+            << "; min-area-rectangle short side median " << median(spread_rect) << " worst "
+            << mx(spread_rect) << "\n";
+}
+
 // Packed gravel tiles (not a plain background): detection precision / recall against the
 // hand-made instance masks at IoU >= 0.5, for the plain-background segment() (reported) and
 // segment_packed() (floors at what it reaches: far from the red board's quality).
