@@ -164,4 +164,26 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
   return png;
 }
 
+std::vector<std::uint8_t> encode_label_png(const LabelImage& labels) {
+  if (labels.width <= 0 || labels.height <= 0 ||
+      labels.labels.size() != static_cast<std::size_t>(labels.width) * labels.height)
+    throw std::invalid_argument("encode_label_png: empty or inconsistent label image (" +
+                                std::to_string(labels.width) + " x " +
+                                std::to_string(labels.height) + ", " +
+                                std::to_string(labels.labels.size()) + " labels)");
+  cv::Mat m(labels.height, labels.width, CV_16U);
+  for (int y = 0; y < labels.height; ++y)
+    for (int x = 0; x < labels.width; ++x) {
+      const std::int32_t l = labels.labels[static_cast<std::size_t>(y) * labels.width + x];
+      if (l < 0 || l > 65535)
+        throw std::invalid_argument("encode_label_png: label " + std::to_string(l) + " at (" +
+                                    std::to_string(x) + ", " + std::to_string(y) +
+                                    ") does not fit 16 bits (0..65535)");
+      m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(l);
+    }
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", m, png)) throw std::runtime_error("PNG encoding failed");
+  return png;
+}
+
 }  // namespace shape

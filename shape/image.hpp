@@ -47,4 +47,10 @@ LabelImage read_label_image(const std::filesystem::path& file);
 /// Encodes an image as PNG bytes. \throws std::runtime_error if encoding fails.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
+/// Encodes a label image as a 16-bit single-channel PNG (0 = background, k = particle k), the
+/// form ImageGrains and segmenteverygrain exchange; read_label_image() reads it back.
+/// \throws std::invalid_argument for a label outside [0, 65535] (naming it and its pixel);
+/// std::runtime_error if encoding fails.
+std::vector<std::uint8_t> encode_label_png(const LabelImage& labels);
+
 }  // namespace shape

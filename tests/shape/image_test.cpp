@@ -103,5 +103,24 @@ TEST(Image, HugeDeclaredSizeIsRefusedNamingTheFile) {
   std::filesystem::remove(f);
 }
 
+// Label images go out as 16-bit PNG and come back unchanged (ids above 255 included).
+TEST(Image, LabelPngRoundTripsSixteenBitIds) {
+  LabelImage l{5, 3, {0, 1, 1, 0, 300, 0, 65535, 2, 2, 0, 0, 0, 0, 7, 7}};
+  const std::vector<std::uint8_t> png = encode_label_png(l);
+  EXPECT_EQ(declared_image_size(png), std::make_pair(5LL, 3LL));
+  const std::filesystem::path f = std::filesystem::temp_directory_path() /
+                                  ("gangue_labels_" + std::to_string(::getpid()) + ".png");
+  std::ofstream(f, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                           static_cast<std::streamsize>(png.size()));
+  const LabelImage back = read_label_image(f);
+  std::filesystem::remove(f);
+  EXPECT_EQ(back.width, 5);
+  EXPECT_EQ(back.height, 3);
+  EXPECT_EQ(back.labels, l.labels);
+  l.labels[3] = 70000;
+  EXPECT_THROW(encode_label_png(l), std::invalid_argument);
+  EXPECT_THROW(encode_label_png(LabelImage{}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace shape
