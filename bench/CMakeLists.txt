@@ -5,3 +5,7 @@ target_link_libraries(gangue_dem_bench PRIVATE gangue::dem gangue_warnings)
 add_executable(bench_clump_compare clump_compare.cpp)
 target_link_libraries(bench_clump_compare PRIVATE gangue::clump gangue_warnings)
 target_compile_definitions(bench_clump_compare PRIVATE GANGUE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+add_executable(shape_eval shape_eval.cpp)
+target_link_libraries(shape_eval PRIVATE gangue::shape gangue_warnings)
+target_compile_definitions(shape_eval PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

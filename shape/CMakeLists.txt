@@ -11,6 +11,8 @@ add_library(shape
   library.cpp
   overlay.cpp
   synthetic.cpp
+  bed.cpp
+  photo_pipeline.cpp
 )
 add_library(gangue::shape ALIAS shape)
 target_include_directories(shape PUBLIC ${PROJECT_SOURCE_DIR})

@@ -574,6 +574,44 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
             cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
   fill_holes(fg);
 
+  // Statistics for the bed test (shape/bed.hpp), over the support.
+  {
+    const double n_support = std::max(1, cv::countNonZero(support));
+    cv::Mat away;  // distance to the nearest foreground pixel [px]
+    cv::distanceTransform(~fg, away, cv::DIST_L2, 3);
+    const double reach = kOpenBackgroundReach * std::min(fg.cols, fg.rows);
+    out.foreground_fraction = cv::countNonZero(fg & support) / n_support;
+    const cv::Mat open_bg = (away > reach) & support;
+    out.open_background_fraction = cv::countNonZero(open_bg) / n_support;
+    // Median colour distance of the background (below the threshold, in the support) over
+    // the threshold, from a 64-bin histogram.
+    std::vector<double> hist(64, 0);
+    double n_bg = 0;
+    for (int y = 0; y < d.rows; ++y)
+      for (int x = 0; x < d.cols; ++x)
+        if (support.at<std::uint8_t>(y, x) && !fg.at<std::uint8_t>(y, x)) {
+          const double r = std::clamp(d.at<float>(y, x) / std::max(1e-9, t), 0.0, 0.999);
+          hist[static_cast<std::size_t>(r * 64)] += 1;
+          n_bg += 1;
+        }
+    double acc = 0;
+    for (std::size_t k = 0; k < hist.size(); ++k)
+      if ((acc += hist[k]) >= 0.5 * n_bg) {
+        out.background_spread = (k + 0.5) / 64;
+        break;
+      }
+    // Texture: mean grey gradient over the open background / over the whole support.
+    cv::Mat grey, gx, gy, mag;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(grey, CV_32F);
+    cv::GaussianBlur(grey, grey, cv::Size(), 1.0);
+    cv::Sobel(grey, gx, CV_32F, 1, 0);
+    cv::Sobel(grey, gy, CV_32F, 0, 1);
+    cv::magnitude(gx, gy, mag);
+    const double g_all = cv::mean(mag, support)[0];
+    out.background_texture =
+        cv::countNonZero(open_bg) > 0 && g_all > 0 ? cv::mean(mag, open_bg)[0] / g_all : 1.0;
+  }
   pieces_to_particles(fg, support, d, t, s, out);
   return out;
 }

@@ -97,7 +97,21 @@ struct Segmentation {
   int n_removed_border = 0;                       ///< pieces dropped for touching the border or rim
   int n_removed_small = 0;                        ///< pieces dropped below min_area_px
   int n_split = 0;                                ///< extra particles created by splitting
+  /// segment() only: share of the support above the threshold (after opening) [-]
+  double foreground_fraction = 0;
+  /// segment() only: share of the support that is open background, farther than
+  /// kOpenBackgroundReach x the photo's short side from the foreground [-]
+  double open_background_fraction = 0;
+  /// segment() only: median colour distance of the background over the threshold [-]
+  double background_spread = 0;
+  /// segment() only: mean grey-level gradient of the open background over that of the whole
+  /// support [-] (1 when there is no open background)
+  double background_texture = 1;
 };
+
+/// Reach of "open" background for Segmentation::open_background_fraction, as a fraction of the
+/// photo's short side [-].
+inline constexpr double kOpenBackgroundReach = 0.02;
 
 /// Segments a photograph. \throws std::invalid_argument for an empty image or bad settings.
 Segmentation segment(const Image& image, const SegmentSettings& settings = {});

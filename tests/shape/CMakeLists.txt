@@ -11,6 +11,7 @@ add_executable(test_shape
   overlay_test.cpp
   synthetic_test.cpp
   reference_photos_test.cpp
+  bed_test.cpp
 )
 target_link_libraries(test_shape PRIVATE gangue::shape gangue_warnings GTest::gtest_main)
 # Real photographs live in ../shared beside the clone (CI), or two levels up for a git

@@ -1,0 +1,83 @@
+#pragma once
+/// \file The per-photo pipeline of `gangue shape`: read the photo, find its scale, choose and
+/// run the segmenter (separate particles or packed bed), measure and classify every particle,
+/// draw the overlay and the label image. Returns plain data; writing files and reporting is
+/// the caller's (pipelines/).
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shape/bed.hpp"
+#include "shape/classify.hpp"
+#include "shape/image.hpp"
+#include "shape/measure.hpp"
+#include "shape/scale.hpp"
+#include "shape/segment.hpp"
+
+namespace shape {
+
+/// Everything that steers process_photo(); validate() checks it.
+struct PhotoSettings {
+  SegmentSettings segment;            ///< separate particles on a background (segment())
+  PackedBedSettings packed;           ///< packed beds (segment_packed())
+  BedKind bed = BedKind::kAuto;       ///< kAuto: detect_bed() chooses per photo
+  double mm_per_px = 0;               ///< scale for every photo [mm/px]; 0 = not given
+  std::optional<ScaleMarker> marker;  ///< a known-size object in every photo
+};
+
+/// \throws std::invalid_argument naming the setting and its value.
+void validate(const PhotoSettings& s);
+
+/// One photo to process and what goes with it.
+struct PhotoInput {
+  std::filesystem::path photo;
+  std::optional<std::filesystem::path> side_view;  ///< NAME_side.EXT, particles in a row
+  std::map<int, double> thickness_mm;              ///< particle id -> S [mm] (--thickness)
+};
+
+/// One measured particle.
+struct PhotoParticle {
+  int id = 0;  ///< as in the label image and particles.csv
+  ParticleMeasurement m;
+  Classification cls;
+  std::string thickness_source;    ///< "", "side view", "thickness csv"
+  double side_rectangularity = 0;  ///< NaN without a side view
+  bool was_split = false;
+  Eigen::Vector2d centroid_px{0, 0};
+  Outline outline_px;
+};
+
+/// Where the photo's scale came from.
+enum class ScaleSource { kNone, kGiven, kMarker, kSidecar };
+/// "none", "given", "marker", "sidecar".
+std::string to_string(ScaleSource s);
+
+/// What process_photo() found.
+struct PhotoResult {
+  std::vector<PhotoParticle> particles;
+  double mm_per_px = 0;  ///< [mm/px]; 0 = unscaled
+  ScaleSource scale_source = ScaleSource::kNone;
+  std::optional<MarkerMatch> marker;  ///< index = the marker's particle id
+  BedDecision bed;                    ///< which segmenter ran and why
+  int n_removed_border = 0;
+  int n_removed_small = 0;
+  int n_split = 0;
+  bool board_found = false;
+  double threshold = 0;  ///< segment()'s colour-distance threshold
+  bool side_view_used = false;
+  std::vector<std::string> problems;  ///< each naming the photo; the photo still counts
+  Image overlay;                      ///< the photo with outlines, ids and classes
+  LabelImage labels;                  ///< 0 background, particle id elsewhere (marker: 0)
+};
+
+/// Processes one photo. Problems that leave the photo usable (no scale, marker not found,
+/// side view not usable, thickness without scale, no particles) go into `problems`.
+/// \throws std::invalid_argument / std::runtime_error (naming the file) when the photo cannot
+/// be read, its sidecar is malformed, or the settings are bad.
+PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& settings);
+
+}  // namespace shape
