@@ -1,6 +1,9 @@
 #include "shape/photo_pipeline.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -38,6 +41,114 @@ std::string to_string(ScaleSource s) {
 
 namespace {
 
+std::string fmt_mm(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+double parse_number(std::string_view key, std::string_view text) {
+  const std::string t(text);
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(t, &used);
+    if (used == t.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(std::string(key) + " = '" + t + "': not a number");
+}
+
+int parse_int(std::string_view key, std::string_view text) {
+  const double v = parse_number(key, text);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    throw std::invalid_argument(std::string(key) + " = '" + std::string(text) +
+                                "': expected a whole number");
+  return static_cast<int>(v);
+}
+
+bool parse_bool(std::string_view key, std::string_view text) {
+  if (text == "true" || text == "1") return true;
+  if (text == "false" || text == "0") return false;
+  throw std::invalid_argument(std::string(key) + " = '" + std::string(text) +
+                              "': expected true or false");
+}
+
+using Setter = std::function<void(PhotoSettings&, std::string_view key, std::string_view)>;
+
+template <class T>
+Setter number(T PhotoSettings::*part, double T::*field) {
+  return [=](PhotoSettings& s, std::string_view k, std::string_view v) {
+    (s.*part).*field = parse_number(k, v);
+  };
+}
+template <class T>
+Setter integer(T PhotoSettings::*part, int T::*field) {
+  return [=](PhotoSettings& s, std::string_view k, std::string_view v) {
+    (s.*part).*field = parse_int(k, v);
+  };
+}
+template <class T>
+Setter boolean(T PhotoSettings::*part, bool T::*field) {
+  return [=](PhotoSettings& s, std::string_view k, std::string_view v) {
+    (s.*part).*field = parse_bool(k, v);
+  };
+}
+
+const std::map<std::string, Setter, std::less<>>& setters() {
+  using P = PackedBedSettings;
+  using S = SegmentSettings;
+  constexpr auto seg = &PhotoSettings::segment;
+  constexpr auto pk = &PhotoSettings::packed;
+  static const std::map<std::string, Setter, std::less<>> table = {
+      {"bed", [](PhotoSettings& s, std::string_view,
+                 std::string_view v) { s.bed = bed_kind_from_string(v); }},
+      {"segment.threshold",
+       [](PhotoSettings& s, std::string_view k, std::string_view v) {
+         if (v == "otsu")
+           s.segment.threshold = ThresholdMethod::kOtsu;
+         else if (v == "adaptive")
+           s.segment.threshold = ThresholdMethod::kAdaptive;
+         else
+           throw std::invalid_argument(std::string(k) + " = '" + std::string(v) +
+                                       "': expected otsu or adaptive");
+       }},
+      {"segment.colour_space",
+       [](PhotoSettings& s, std::string_view k, std::string_view v) {
+         if (v == "auto")
+           s.segment.colour_space = ColourSpace::kAuto;
+         else if (v == "lab")
+           s.segment.colour_space = ColourSpace::kLab;
+         else if (v == "rgb")
+           s.segment.colour_space = ColourSpace::kRgb;
+         else if (v == "background_hue")
+           s.segment.colour_space = ColourSpace::kBackgroundHue;
+         else
+           throw std::invalid_argument(std::string(k) + " = '" + std::string(v) +
+                                       "': expected auto, lab, rgb or background_hue");
+       }},
+      {"segment.adaptive_block_px", integer(seg, &S::adaptive_block_px)},
+      {"segment.adaptive_offset", number(seg, &S::adaptive_offset)},
+      {"segment.lightness_weight", number(seg, &S::lightness_weight)},
+      {"segment.flatten_lighting", boolean(seg, &S::flatten_lighting)},
+      {"segment.background_margin_px", integer(seg, &S::background_margin_px)},
+      {"segment.opening_radius_px", integer(seg, &S::opening_radius_px)},
+      {"segment.min_area_px", number(seg, &S::min_area_px)},
+      {"segment.remove_border", boolean(seg, &S::remove_border)},
+      {"segment.support_rim_px", integer(seg, &S::support_rim_px)},
+      {"segment.split_touching", boolean(seg, &S::split_touching)},
+      {"segment.split_neck_ratio", number(seg, &S::split_neck_ratio)},
+      {"segment.smoothing_sigma_px", number(seg, &S::smoothing_sigma_px)},
+      {"segment.packed.blur_sigma_px", number(pk, &P::blur_sigma_px)},
+      {"segment.packed.flat_gradient", number(pk, &P::flat_gradient)},
+      {"segment.packed.min_edge_contrast", number(pk, &P::min_edge_contrast)},
+      {"segment.packed.opening_radius_px", integer(pk, &P::opening_radius_px)},
+      {"segment.packed.min_area_px", number(pk, &P::min_area_px)},
+      {"segment.packed.remove_border", boolean(pk, &P::remove_border)},
+      {"segment.packed.smoothing_sigma_px", number(pk, &P::smoothing_sigma_px)},
+  };
+  return table;
+}
+
 // Segments with the chosen (or detected) segmenter.
 Segmentation segment_bed(const Image& img, const PhotoSettings& st, BedDecision& bed) {
   if (st.bed == BedKind::kPacked) {
@@ -58,6 +169,39 @@ Segmentation segment_bed(const Image& img, const PhotoSettings& st, BedDecision&
 }
 
 }  // namespace
+
+void set_photo_setting(PhotoSettings& s, std::string_view key, std::string_view value) {
+  const auto it = setters().find(key);
+  if (it == setters().end()) {
+    std::string known;
+    for (const std::string& k : photo_setting_keys()) known += " " + k;
+    throw std::invalid_argument("unknown setting '" + std::string(key) + "'; known:" + known);
+  }
+  it->second(s, key, value);
+}
+
+std::vector<std::string> photo_setting_keys() {
+  std::vector<std::string> keys;
+  for (const auto& [k, f] : setters()) keys.push_back(k);
+  return keys;
+}
+
+void check_settings_used(const PhotoSettings& s, const std::vector<std::string>& keys,
+                         bool has_side_views) {
+  for (const std::string& k : keys) {
+    const bool packed_key = k.rfind("segment.packed.", 0) == 0;
+    const bool separate_key = !packed_key && k.rfind("segment.", 0) == 0;
+    if (packed_key && s.bed == BedKind::kSeparate)
+      throw std::invalid_argument("setting " + k +
+                                  " is not used: the bed is 'separate', so the packed-bed "
+                                  "segmenter never runs (use bed auto or packed)");
+    if (separate_key && s.bed == BedKind::kPacked && !has_side_views)
+      throw std::invalid_argument("setting " + k +
+                                  " is not used: the bed is 'packed' and there is no side view, "
+                                  "so segment() never runs (packed-bed settings are "
+                                  "segment.packed.*)");
+  }
+}
 
 PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
   validate(st);
@@ -87,7 +231,9 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       r.marker = m;
       s.particles.erase(at);
     } catch (const std::invalid_argument& e) {
-      problem(std::string("scale marker: ") + e.what() +
+      problem(std::string("marker ") +
+              (st.marker->kind == ScaleMarker::Kind::kDisc ? "disc:" : "square:") +
+              fmt_mm(st.marker->size_mm) + ": " + e.what() +
               "; the photo's scale falls back to its .scale file, if any");
     }
   }

@@ -32,6 +32,23 @@ struct PhotoSettings {
 /// \throws std::invalid_argument naming the setting and its value.
 void validate(const PhotoSettings& s);
 
+/// Sets one setting by its key: `segment.FIELD` (SegmentSettings: segment()),
+/// `segment.packed.FIELD` (PackedBedSettings: segment_packed()), or `bed`. Numbers as text,
+/// booleans true/false/1/0, enums by name (segment.threshold otsu|adaptive,
+/// segment.colour_space auto|lab|rgb|background_hue; bed auto|separate|packed).
+/// \throws std::invalid_argument for an unknown key (listing the known ones) or a value that
+/// is not of the key's kind; the range is checked by validate().
+void set_photo_setting(PhotoSettings& s, std::string_view key, std::string_view value);
+
+/// Every key set_photo_setting() knows, sorted.
+std::vector<std::string> photo_setting_keys();
+
+/// \throws std::invalid_argument naming the key when one of `keys` (given with
+/// set_photo_setting) would not be used with s.bed: `segment.packed.*` with a separate bed,
+/// `segment.*` with a packed bed unless side views are processed (they use segment()).
+void check_settings_used(const PhotoSettings& s, const std::vector<std::string>& keys,
+                         bool has_side_views);
+
 /// One photo to process and what goes with it.
 struct PhotoInput {
   std::filesystem::path photo;

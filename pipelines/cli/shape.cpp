@@ -1,5 +1,6 @@
 // gangue shape PHOTOS_OR_DIRS...: particle photographs -> outlines, descriptors, indices,
-// shape classes -> particles.csv, library.json, overlays/ (shape/README.md).
+// shape classes -> particles.csv, library.json, overlays/, labels/ (shape/README.md). The
+// per-photo work is shape::process_photo(); this file parses, writes and reports.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -15,13 +16,9 @@
 
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/output.hpp"
-#include "shape/classify.hpp"
 #include "shape/image.hpp"
 #include "shape/library.hpp"
-#include "shape/measure.hpp"
-#include "shape/overlay.hpp"
-#include "shape/scale.hpp"
-#include "shape/segment.hpp"
+#include "shape/photo_pipeline.hpp"
 
 namespace pipelines {
 namespace {
@@ -34,7 +31,7 @@ struct ShapeArgs {
   std::string sieve_mm = "0,10,20,30,40";
   std::string thickness_csv;
   std::string threshold = "otsu";
-  std::string bed = "plain";
+  std::string bed = "auto";
   std::string marker;  ///< "disc:D_MM" / "square:S_MM": a known-size object in every photo
   CommonOptions common;
   bool quiet = false;
@@ -64,49 +61,53 @@ std::string pair_key(const fs::path& p) {
   return p.parent_path().string() + "/" + stem;
 }
 
-// Applies --set segment.<field>=value overrides. Unknown keys are errors (STYLE.md 5).
-void apply_overrides(const std::vector<std::string>& sets, shape::SegmentSettings& s) {
-  const std::map<std::string, std::function<void(double)>> num = {
-      {"segment.adaptive_block_px", [&](double v) { s.adaptive_block_px = static_cast<int>(v); }},
-      {"segment.adaptive_offset", [&](double v) { s.adaptive_offset = v; }},
-      {"segment.lightness_weight", [&](double v) { s.lightness_weight = v; }},
-      {"segment.opening_radius_px", [&](double v) { s.opening_radius_px = static_cast<int>(v); }},
-      {"segment.min_area_px", [&](double v) { s.min_area_px = v; }},
-      {"segment.support_rim_px", [&](double v) { s.support_rim_px = static_cast<int>(v); }},
-      {"segment.split_neck_ratio", [&](double v) { s.split_neck_ratio = v; }},
-      {"segment.smoothing_sigma_px", [&](double v) { s.smoothing_sigma_px = v; }},
-      {"segment.flatten_lighting", [&](double v) { s.flatten_lighting = v != 0; }},
-      {"segment.remove_border", [&](double v) { s.remove_border = v != 0; }},
-      {"segment.split_touching", [&](double v) { s.split_touching = v != 0; }},
-  };
-  for (const std::string& kv : sets) {
+// --threshold, --bed, --mm-per-px, --marker, then every --set key=value (shape::
+// set_photo_setting: segment.*, segment.packed.*, bed); unknown and unused keys are errors
+// (STYLE.md 5).
+shape::PhotoSettings photo_settings(const ShapeArgs& a, bool has_side_views) {
+  shape::PhotoSettings st;
+  if (a.threshold == "adaptive")
+    st.segment.threshold = shape::ThresholdMethod::kAdaptive;
+  else if (a.threshold != "otsu")
+    throw std::invalid_argument("--threshold '" + a.threshold + "': expected otsu or adaptive");
+  try {
+    st.bed = shape::bed_kind_from_string(a.bed);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--bed: ") + e.what());
+  }
+  if (a.mm_per_px < 0 || !std::isfinite(a.mm_per_px))
+    throw std::invalid_argument("--mm-per-px " + std::to_string(a.mm_per_px) + ": must be > 0");
+  st.mm_per_px = a.mm_per_px;
+  if (!a.marker.empty()) {
+    if (a.mm_per_px > 0)
+      throw std::invalid_argument("--marker " + a.marker + " and --mm-per-px " +
+                                  std::to_string(a.mm_per_px) +
+                                  ": give one of them (the marker sets each photo's scale)");
+    try {
+      st.marker = shape::parse_scale_marker(a.marker);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--marker: ") + e.what());
+    }
+  }
+  std::vector<std::string> keys;
+  for (const std::string& kv : a.common.set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos)
       throw std::invalid_argument("--set '" + kv + "': expected key=value");
-    const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
-    const auto it = num.find(key);
-    if (it == num.end()) {
-      std::string known;
-      for (const auto& [k, f] : num) known += " " + k;
-      throw std::invalid_argument("--set: unknown key '" + key + "'; known keys:" + known);
+    try {
+      shape::set_photo_setting(st, kv.substr(0, eq), kv.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--set: ") + e.what());
     }
-    double v = 0;
-    if (val == "true")
-      v = 1;
-    else if (val == "false")
-      v = 0;
-    else {
-      try {
-        std::size_t used = 0;
-        v = std::stod(val, &used);
-        if (used != val.size()) throw std::invalid_argument("");
-      } catch (const std::exception&) {
-        throw std::invalid_argument("--set " + key + ": '" + val + "' is not a number");
-      }
-    }
-    it->second(v);
+    keys.push_back(kv.substr(0, eq));
   }
-  shape::validate(s);
+  try {
+    shape::check_settings_used(st, keys, has_side_views);
+    shape::validate(st);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--set: ") + e.what());
+  }
+  return st;
 }
 
 // thickness CSV: photo,id,thickness_mm (photo = file name or stem). Key "stem#id" -> mm.
@@ -139,16 +140,9 @@ std::map<std::string, double> read_thickness_csv(const fs::path& file) {
 
 struct Row {
   std::string photo;
-  int id = 0;
   double mm_per_px = 0;  // 0 = unscaled
-  shape::ParticleMeasurement m;
-  shape::Classification cls;
-  std::string thickness_source;  // "", "side view", "thickness csv"
-  double side_rectangularity = NAN;
-  bool was_split = false;
-  Eigen::Vector2d centroid_px{0, 0};
   int size_class = -2;
-  shape::Outline outline_px;
+  shape::PhotoParticle p;
 };
 
 std::string fmt(double v, int prec = 4) {
@@ -173,18 +167,19 @@ void write_particles_csv(std::ostream& o, const std::vector<Row>& rows,
        "cfd_m1,cfd_m2,cfd_m3,cfd_p2,rfd_D2,rfd_D3,rfd_D4,rfd_D8plus,efd_d1_minor_major,"
        "class,confidence,cannot_tell_apart,thickness_source,was_split,centroid_x_px,centroid_y_"
        "px\n";
-  for (const Row& r : rows) {
+  for (const Row& row : rows) {
+    const shape::PhotoParticle& r = row.p;
     const shape::ShapeIndices& px = r.m.indices_px;
-    const bool sc = r.mm_per_px > 0;
-    const shape::ShapeIndices mm = shape::to_metres(px, sc ? r.mm_per_px * 1e-3 : NAN);
+    const bool sc = row.mm_per_px > 0;
+    const shape::ShapeIndices mm = shape::to_metres(px, sc ? row.mm_per_px * 1e-3 : NAN);
     auto L = [&](double m) { return sc ? fmt(m * 1e3, 5) : std::string(); };
     std::string ctap;
     for (shape::ShapeClass c : r.cls.cannot_tell_apart) {
       if (!ctap.empty()) ctap += '|';
       ctap += shape::to_string(c);  // appended, not "a" + b: GCC 12 -Wrestrict false alarm
     }
-    o << csv_quote(r.photo) << ',' << r.id << ',' << csv_quote(sieve.name(r.size_class)) << ','
-      << (sc ? fmt(r.mm_per_px, 6) : "") << ',' << (sc ? fmt(mm.area * 1e6, 6) : "") << ','
+    o << csv_quote(row.photo) << ',' << r.id << ',' << csv_quote(sieve.name(row.size_class)) << ','
+      << (sc ? fmt(row.mm_per_px, 6) : "") << ',' << (sc ? fmt(mm.area * 1e6, 6) : "") << ','
       << L(mm.equivalent_diameter) << ',' << L(mm.length) << ',' << L(mm.width) << ','
       << L(mm.thickness) << ',' << L(mm.feret_max) << ',' << L(mm.feret_min) << ','
       << L(mm.perimeter) << ',' << fmt(px.area, 7) << ',' << fmt(px.equivalent_diameter, 6) << ','
@@ -203,41 +198,13 @@ void write_particles_csv(std::ostream& o, const std::vector<Row>& rows,
   }
 }
 
-void run_shape(const ShapeArgs& a) {
-  // Check everything that can be checked before writing anything.
-  shape::SegmentSettings seg;
-  if (a.threshold == "adaptive")
-    seg.threshold = shape::ThresholdMethod::kAdaptive;
-  else if (a.threshold != "otsu")
-    throw std::invalid_argument("--threshold '" + a.threshold + "': expected otsu or adaptive");
-  apply_overrides(a.common.set, seg);
-  if (a.bed != "plain" && a.bed != "packed")
-    throw std::invalid_argument("--bed '" + a.bed + "': expected plain or packed");
-  const shape::SieveClasses sieve = shape::parse_sieve_mm(a.sieve_mm);
-  if (a.mm_per_px < 0 || !std::isfinite(a.mm_per_px))
-    throw std::invalid_argument("--mm-per-px " + std::to_string(a.mm_per_px) + ": must be > 0");
-  std::optional<shape::ScaleMarker> marker;
-  if (!a.marker.empty()) {
-    if (a.mm_per_px > 0)
-      throw std::invalid_argument("--marker " + a.marker + " and --mm-per-px " +
-                                  std::to_string(a.mm_per_px) +
-                                  ": give one of them (the marker sets each photo's scale)");
-    try {
-      marker = shape::parse_scale_marker(a.marker);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--marker: ") + e.what());
-    }
-  }
-  std::map<std::string, double> thickness;
-  if (!a.thickness_csv.empty()) thickness = read_thickness_csv(a.thickness_csv);
-
+// The photos named on the command line (folders expanded, masks skipped): plan views in
+// order; side views (NAME_side.EXT) by pairing key into side_of.
+std::vector<fs::path> list_photos(const std::vector<std::string>& inputs,
+                                  std::map<std::string, fs::path>& side_of,
+                                  const std::function<void(const std::string&)>& problem) {
   std::vector<fs::path> photos;
-  std::vector<std::string> problems;
-  auto problem = [&](const std::string& msg) {
-    std::cerr << "gangue shape: " << msg << "\n";
-    problems.push_back(msg);
-  };
-  for (const std::string& in : a.inputs) {
+  for (const std::string& in : inputs) {
     std::error_code ec;
     if (fs::is_directory(in, ec)) {
       std::vector<fs::path> found;
@@ -254,15 +221,87 @@ void run_shape(const ShapeArgs& a) {
       problem(in + ": no such file or folder; skipped");
     }
   }
-  // Side views pair with the plan photo of the same key.
-  std::map<std::string, fs::path> side_of;
   std::vector<fs::path> plans;
   for (const fs::path& p : photos)
     if (ends_with(lower(p.stem().string()), "_side"))
       side_of[pair_key(p)] = p;
     else
       plans.push_back(p);
+  return plans;
+}
 
+// report.json's entry for one processed photo.
+void report_photo(nlohmann::json& pr, const shape::PhotoInput& in, const shape::PhotoResult& res,
+                  const std::string& stem) {
+  if (res.marker)
+    pr["marker"] = {{"id", res.marker->index},
+                    {"likeness", res.marker->score},
+                    {"next_best_likeness", res.marker->runner_up},
+                    {"mm_per_px", res.marker->mm_per_px}};
+  if (res.side_view_used) pr["side_view"] = in.side_view->string();
+  pr["status"] = "ok";
+  pr["particles"] = res.particles.size();
+  pr["mm_per_px"] = res.mm_per_px > 0 ? nlohmann::json(res.mm_per_px) : nlohmann::json(nullptr);
+  pr["scale_source"] = shape::to_string(res.scale_source);
+  pr["bed"] = {{"kind", shape::to_string(res.bed.kind)},
+               {"automatic", res.bed.automatic},
+               {"reason", res.bed.reason}};
+  if (res.bed.automatic) {
+    pr["bed"]["score"] = res.bed.score;
+    pr["bed"]["background_spread"] = res.bed.background_spread;
+    pr["bed"]["background_texture"] = res.bed.background_texture;
+  }
+  pr["labels"] = "labels/" + stem + ".png";
+  pr["removed_touching_border"] = res.n_removed_border;
+  pr["removed_specks"] = res.n_removed_small;
+  pr["split_touching"] = res.n_split;
+  pr["board_found"] = res.board_found;
+  pr["threshold"] = res.threshold;
+}
+
+// The library's per-particle records (SI lengths; NaN without a scale).
+std::vector<shape::LibraryParticle> library_particles(const std::vector<Row>& rows) {
+  std::vector<shape::LibraryParticle> lps;
+  for (const Row& row : rows) {
+    const shape::PhotoParticle& r = row.p;
+    shape::LibraryParticle lp;
+    lp.size_class = row.size_class;
+    lp.shape = r.cls.shape;
+    const double k = row.mm_per_px > 0 ? row.mm_per_px * 1e-3 : NAN;
+    const shape::ShapeIndices& px = r.m.indices_px;
+    lp.length_m = px.length * k;
+    lp.width_m = px.width * k;
+    lp.thickness_m = px.thickness * k;
+    lp.elongation = px.elongation;
+    lp.flatness = px.flatness;
+    lp.circularity = px.circularity;
+    lp.solidity = px.solidity;
+    lp.roundness = px.roundness;
+    lp.angularity = px.angularity;
+    lp.rectangularity = px.rectangularity;
+    if (row.mm_per_px > 0) lp.outline_m = r.outline_px * k;
+    lps.push_back(std::move(lp));
+  }
+  return lps;
+}
+
+void write_png(const fs::path& file, const std::vector<std::uint8_t>& png) {
+  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+void run_shape(const ShapeArgs& a) {
+  // Check everything that can be checked before writing anything.
+  const shape::SieveClasses sieve = shape::parse_sieve_mm(a.sieve_mm);
+  std::map<std::string, double> thickness;
+  if (!a.thickness_csv.empty()) thickness = read_thickness_csv(a.thickness_csv);
+  std::vector<std::string> problems;
+  auto problem = [&](const std::string& msg) {
+    std::cerr << "gangue shape: " << msg << "\n";
+    problems.push_back(msg);
+  };
+  std::map<std::string, fs::path> side_of;
+  const std::vector<fs::path> plans = list_photos(a.inputs, side_of, problem);
+  const shape::PhotoSettings settings = photo_settings(a, !side_of.empty());
   if (plans.empty()) {
     std::string why;
     for (const std::string& p : problems) why += "; " + p;
@@ -277,6 +316,7 @@ void run_shape(const ShapeArgs& a) {
     if (out_ready) return;
     prepare_output_dir(a.common.out, a.common.force);
     fs::create_directories(a.common.out / "overlays");
+    fs::create_directories(a.common.out / "labels");
     out_ready = true;
   };
 
@@ -287,110 +327,28 @@ void run_shape(const ShapeArgs& a) {
     nlohmann::json pr;
     pr["photo"] = photo.string();
     try {
-      const shape::Image img = shape::read_image(photo);
-      shape::Segmentation s =
-          a.bed == "packed" ? shape::segment_packed(img) : shape::segment(img, seg);
-      double mmpx = a.mm_per_px;
-      std::vector<shape::OverlayItem> items;
-      if (marker) {
-        // The marker is not a particle: it sets the scale and leaves the particle list.
-        std::vector<shape::Outline> outlines;
-        for (const auto& p : s.particles) outlines.push_back(p.outline_px);
-        try {
-          const shape::MarkerMatch m = shape::find_scale_marker(outlines, *marker);
-          const shape::DetectedParticle& mp = s.particles[static_cast<std::size_t>(m.index)];
-          mmpx = m.mm_per_px;
-          pr["marker"] = {{"id", mp.id},
-                          {"likeness", m.score},
-                          {"next_best_likeness", m.runner_up},
-                          {"mm_per_px", m.mm_per_px}};
-          items.push_back({mp.outline_px, mp.id, "scale marker", 5});
-          s.particles.erase(s.particles.begin() + m.index);
-        } catch (const std::invalid_argument& e) {
-          problem(photo.string() + ": --marker " + a.marker + ": " + e.what() +
-                  "; the photo's scale falls back to its .scale file, if any");
-        }
-      }
-      if (!(mmpx > 0)) mmpx = shape::read_scale_sidecar(photo).value_or(0.0);
-      if (!(mmpx > 0))
-        problem(photo.string() + ": no scale (give --mm-per-px or a " + photo.stem().string() +
-                ".scale file with 'mm_per_px = X'); sizes in px only, size class 'unscaled'");
-      if (s.particles.empty()) problem(photo.string() + ": no particles found");
-      // Side view, if any.
-      std::vector<shape::SideView> side;
-      std::vector<int> pairing;
-      if (auto it = side_of.find(pair_key(photo)); it != side_of.end()) {
-        try {
-          const shape::Segmentation ss =
-              shape::segment(shape::read_image(it->second), shape::side_view_settings(seg));
-          std::vector<double> px, sx;
-          for (const auto& p : s.particles) px.push_back(p.centroid_px.x());
-          for (const auto& p : ss.particles) {
-            side.push_back(shape::measure_side_view(p.outline_px));
-            sx.push_back(side.back().centroid_x_px);
-          }
-          pairing = shape::pair_by_x_order(px, sx);
-          pr["side_view"] = it->second.string();
-        } catch (const std::exception& e) {
-          problem(it->second.string() + ": side view not used: " + e.what());
-          side.clear();
-          pairing.clear();
-        }
-      }
-      for (std::size_t k = 0; k < s.particles.size(); ++k) {
-        const shape::DetectedParticle& p = s.particles[k];
+      shape::PhotoInput in;
+      in.photo = photo;
+      if (auto it = side_of.find(pair_key(photo)); it != side_of.end()) in.side_view = it->second;
+      const std::string stem = photo.stem().string();
+      for (const auto& [key, mm] : thickness)
+        if (key.rfind(stem + "#", 0) == 0)
+          in.thickness_mm[std::stoi(key.substr(stem.size() + 1))] = mm;
+      shape::PhotoResult res = shape::process_photo(in, settings);
+      for (const std::string& msg : res.problems) problem(msg);
+      make_out();
+      write_png(a.common.out / "overlays" / (stem + ".png"), shape::encode_png(res.overlay));
+      write_png(a.common.out / "labels" / (stem + ".png"), shape::encode_label_png(res.labels));
+      report_photo(pr, in, res, stem);
+      for (shape::PhotoParticle& p : res.particles) {
         Row r;
         r.photo = photo.filename().string();
-        r.id = p.id;
-        r.mm_per_px = mmpx;
-        r.was_split = p.was_split;
-        r.centroid_px = p.centroid_px;
-        r.outline_px = p.outline_px;
-        double t_px = 0;
-        if (!pairing.empty()) {
-          t_px = side[pairing[k]].height_px;
-          r.side_rectangularity = side[pairing[k]].rectangularity;
-          r.thickness_source = "side view";
-        } else if (auto t = thickness.find(photo.stem().string() + "#" + std::to_string(p.id));
-                   t != thickness.end()) {
-          if (mmpx > 0) {
-            t_px = t->second / mmpx;
-            r.thickness_source = "thickness csv";
-          } else {
-            problem(photo.string() + ": thickness of particle " + std::to_string(p.id) +
-                    " ignored: the photo has no scale");
-          }
-        }
-        r.m = shape::measure_particle(p, t_px);
-        shape::ClassifierInput ci;
-        ci.elongation = r.m.indices_px.elongation;
-        ci.rectangularity = r.m.indices_px.rectangularity;
-        ci.flatness = r.m.indices_px.flatness;
-        ci.side_rectangularity = r.side_rectangularity;
-        r.cls = shape::classify(ci);
-        r.size_class = mmpx > 0 ? sieve.index_of(r.m.indices_px.width * mmpx * 1e-3) : -2;
-        items.push_back(
-            {p.outline_px, p.id,
-             shape::to_string(r.cls.shape) + (r.cls.cannot_tell_apart.empty() ? "" : "?"),
-             static_cast<int>(r.cls.shape)});
+        r.mm_per_px = res.mm_per_px;
+        r.size_class =
+            res.mm_per_px > 0 ? sieve.index_of(p.m.indices_px.width * res.mm_per_px * 1e-3) : -2;
+        r.p = std::move(p);
         rows.push_back(std::move(r));
       }
-      std::ostringstream title;
-      title << photo.filename().string() << ": " << s.particles.size() << " particles";
-      if (mmpx > 0) title << ", " << mmpx << " mm/px";
-      const shape::Image ov = shape::draw_overlay(img, items, title.str());
-      const std::vector<std::uint8_t> png = shape::encode_png(ov);
-      make_out();
-      write_file_atomic(a.common.out / "overlays" / (photo.stem().string() + ".png"),
-                        std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-      pr["status"] = "ok";
-      pr["particles"] = s.particles.size();
-      pr["mm_per_px"] = mmpx > 0 ? nlohmann::json(mmpx) : nlohmann::json(nullptr);
-      pr["removed_touching_border"] = s.n_removed_border;
-      pr["removed_specks"] = s.n_removed_small;
-      pr["split_touching"] = s.n_split;
-      pr["board_found"] = s.board_found;
-      pr["threshold"] = s.threshold;
       ++n_ok;
     } catch (const std::exception& e) {
       problem(photo.string() + ": skipped: " + e.what());
@@ -410,27 +368,7 @@ void run_shape(const ShapeArgs& a) {
   write_particles_csv(csv.stream(), rows, sieve);
   csv.commit();
 
-  std::vector<shape::LibraryParticle> lps;
-  for (const Row& r : rows) {
-    shape::LibraryParticle lp;
-    lp.size_class = r.size_class;
-    lp.shape = r.cls.shape;
-    const double k = r.mm_per_px > 0 ? r.mm_per_px * 1e-3 : NAN;
-    const shape::ShapeIndices& px = r.m.indices_px;
-    lp.length_m = px.length * k;
-    lp.width_m = px.width * k;
-    lp.thickness_m = px.thickness * k;
-    lp.elongation = px.elongation;
-    lp.flatness = px.flatness;
-    lp.circularity = px.circularity;
-    lp.solidity = px.solidity;
-    lp.roundness = px.roundness;
-    lp.angularity = px.angularity;
-    lp.rectangularity = px.rectangularity;
-    if (r.mm_per_px > 0) lp.outline_m = r.outline_px * k;
-    lps.push_back(std::move(lp));
-  }
-  shape::Library lib = shape::build_library(lps, sieve);
+  shape::Library lib = shape::build_library(library_particles(rows), sieve);
   for (const auto& p : problems) lib.notes.push_back(p);
   write_file_atomic(a.common.out / "library.json", shape::library_to_json(lib));
 
@@ -464,16 +402,17 @@ void register_shape_command(CLI::App& app) {
       ->required();
   cmd->add_option("--mm-per-px", args->mm_per_px,
                   "scale for every photo [mm/px] (else a NAME.scale sidecar: mm_per_px = X)");
-  cmd->add_option("--marker", args->marker,
-                  "a known-size object in every photo sets its scale: disc:DIAMETER_MM or "
-                  "square:SIDE_MM (e.g. a 2-euro coin: disc:25.75); it is not counted as a particle");
+  cmd->add_option(
+      "--marker", args->marker,
+      "a known-size object in every photo sets its scale: disc:DIAMETER_MM or "
+      "square:SIDE_MM (e.g. a 2-euro coin: disc:25.75); it is not counted as a particle");
   cmd->add_option("--sieve-mm", args->sieve_mm, "sieve class edges [mm]")->capture_default_str();
   cmd->add_option("--thickness", args->thickness_csv,
                   "CSV photo,id,thickness_mm (third dimension S)");
   cmd->add_option("--threshold", args->threshold, "otsu or adaptive")->capture_default_str();
   cmd->add_option("--bed", args->bed,
-                  "plain (particles apart on a background) or packed (touching grains in a "
-                  "matrix, no background)")
+                  "auto (detected per photo, shape/bed.hpp), separate (particles apart on a "
+                  "background; also 'plain') or packed (touching grains in a matrix)")
       ->capture_default_str();
   add_common_options(*cmd, args->common, "out/shape");
   cmd->add_flag("-q,--quiet", args->quiet, "no summary output");

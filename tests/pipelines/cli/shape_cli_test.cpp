@@ -2,13 +2,18 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "shape/image.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
 
 namespace {
@@ -49,12 +54,15 @@ void write_pgm(const fs::path& file, int w, int h, const std::vector<Blob>& blob
 }
 
 TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
-  const fs::path dir = fs::temp_directory_path() / ("gangue_shape_cli_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("gangue_shape_cli_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // A 25 mm disc of 100 px diameter (0.25 mm/px) and three elongated grains.
   write_pgm(dir / "grains.pgm", 640, 400,
-            {{110, 110, 50, 50, 0}, {330, 120, 70, 38, 0.4}, {500, 260, 60, 30, -0.7},
+            {{110, 110, 50, 50, 0},
+             {330, 120, 70, 38, 0.4},
+             {500, 260, 60, 30, -0.7},
              {220, 300, 55, 35, 1.2}});
   const fs::path log = dir / "log.txt";
   const fs::path out = dir / "out";
@@ -80,6 +88,29 @@ TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
   for (int k = 0; k < 3; ++k) p = row.find(',', p) + 1;
   EXPECT_NEAR(std::stod(row.substr(p)), 0.25, 0.0025) << row;
   EXPECT_TRUE(fs::exists(out / "overlays" / "grains.png"));
+  // labels/NAME.png: 16-bit, 0 background, each particle's pixels = its id in particles.csv;
+  // the marker is not a particle, so its pixels are 0.
+  std::set<int> csv_ids;
+  for (std::ifstream rin(out / "particles.csv"); std::getline(rin, row);)
+    if (row.rfind("grains.pgm,", 0) == 0) csv_ids.insert(std::stoi(row.substr(11)));
+  const shape::LabelImage labels = shape::read_label_image(out / "labels" / "grains.png");
+  ASSERT_EQ(labels.width, 640);
+  ASSERT_EQ(labels.height, 400);
+  std::map<int, int> n_px;
+  for (int l : labels.labels)
+    if (l) ++n_px[l];
+  std::set<int> label_ids;
+  for (const auto& [l, n] : n_px) label_ids.insert(l);
+  EXPECT_EQ(label_ids, csv_ids);
+  EXPECT_EQ(labels.labels[110 * 640 + 110], 0) << "the marker's centre";
+  const int grain = labels.labels[120 * 640 + 330];
+  EXPECT_GT(grain, 0);
+  EXPECT_NEAR(n_px[grain], std::numbers::pi * 70 * 38, 0.03 * std::numbers::pi * 70 * 38);
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto& bed = rep.at("photos").at(0).at("bed");
+  EXPECT_EQ(bed.at("kind"), "separate");
+  EXPECT_TRUE(bed.at("automatic").get<bool>());
+  EXPECT_NE(bed.at("reason").get<std::string>().find("background spread"), std::string::npos);
 
   // A marker that is not there: a message naming the photo, the photo stays unscaled.
   std::ofstream(log, std::ios::trunc).close();
@@ -88,7 +119,7 @@ TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
                             "disc:25", "--out", (dir / "out2").string(), "-q"},
                            log)),
             0);
-  EXPECT_NE(slurp(log).find("nodisc.pgm: --marker disc:25: no outline looks like the disc"),
+  EXPECT_NE(slurp(log).find("nodisc.pgm: marker disc:25: no outline looks like the disc"),
             std::string::npos)
       << slurp(log);
   // Bad marker text and the marker with --mm-per-px are refused before anything is written.
@@ -104,6 +135,56 @@ TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
             1);
   EXPECT_FALSE(fs::exists(dir / "out3"));
   EXPECT_FALSE(fs::exists(dir / "out4"));
+  fs::remove_all(dir);
+}
+
+// --set reaches both segmenters; an unknown key, a key the chosen bed never uses and a bad
+// value are refused before anything is written, naming the key.
+TEST(GangueShape, EverySegmenterSettingIsSettableAndChecked) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gangue_shape_set_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_pgm(dir / "grains.pgm", 640, 400,
+            {{110, 110, 50, 50, 0},
+             {330, 120, 70, 38, 0.4},
+             {500, 260, 60, 30, -0.7},
+             {220, 300, 55, 35, 1.2}});
+  const fs::path log = dir / "log.txt";
+  auto run = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> args = {
+        GANGUE_BIN, "shape", (dir / "grains.pgm").string(), "--out", (dir / out).string(), "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::ofstream(log, std::ios::trunc).close();
+    return wait_for(spawn(args, log));
+  };
+  auto rows = [&](const std::string& out) {
+    const std::string csv = slurp(dir / out / "particles.csv");
+    return static_cast<int>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+  };
+  ASSERT_EQ(run({}, "a"), 0) << slurp(log);
+  EXPECT_EQ(rows("a"), 4);
+  // Areas 7854, 8357, 5655 and 6047 px^2: min_area_px = 7000 keeps two.
+  ASSERT_EQ(run({"--set", "segment.min_area_px=7000"}, "b"), 0) << slurp(log);
+  EXPECT_EQ(rows("b"), 2);
+  // The packed-bed segmenter's keys are accepted when it may run.
+  ASSERT_EQ(run({"--bed", "packed", "--set", "segment.packed.min_area_px=7000"}, "c"), 0)
+      << slurp(log);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "c" / "report.json"))["photos"][0]["bed"]["kind"],
+            "packed");
+  for (const auto& [extra, expect] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--set", "segment.min_aera_px=10"}, "unknown setting 'segment.min_aera_px'"},
+           {{"--bed", "separate", "--set", "segment.packed.min_area_px=10"},
+            "segment.packed.min_area_px is not used"},
+           {{"--bed", "packed", "--set", "segment.min_area_px=10"},
+            "segment.min_area_px is not used"},
+           {{"--set", "segment.packed.min_area_px=-1"}, "min_area_px"},
+           {{"--set", "segment.split_touching=maybe"}, "segment.split_touching = 'maybe'"},
+           {{"--bed", "gravel"}, "gravel"}}) {
+    EXPECT_EQ(run(extra, "bad"), 1) << expect;
+    EXPECT_NE(slurp(log).find(expect), std::string::npos) << slurp(log);
+    EXPECT_FALSE(fs::exists(dir / "bad")) << expect;
+  }
   fs::remove_all(dir);
 }
 
