@@ -9,3 +9,6 @@ target_compile_definitions(bench_clump_compare PRIVATE GANGUE_SHARED_DIR="${PROJ
 add_executable(shape_eval shape_eval.cpp)
 target_link_libraries(shape_eval PRIVATE gangue::shape gangue_warnings)
 target_compile_definitions(shape_eval PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(shape_train_packed shape_train_packed.cpp)
+target_link_libraries(shape_train_packed PRIVATE gangue::shape gangue_warnings)

@@ -5,12 +5,18 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "shape/bed.hpp"
 #include "shape/image.hpp"
+#include "shape/overlay.hpp"
+#include "shape/photo_pipeline.hpp"
 #include "shape/segment.hpp"
 #include "shape/synthetic.hpp"
 
@@ -58,12 +64,116 @@ void bed_section(const fs::path& photos) {
         "separate");
 }
 
+// Packed-bed figures of one tile against its hand mask, on grains of >= 20 px equivalent
+// diameter: truth/detections counted at that size, matched one-to-one at IoU >= 0.5.
+struct TileScore {
+  int truth = 0, det = 0, match = 0;
+  std::vector<double> deq_err;  // (d_det - d_truth) / d_truth of matched grains
+};
+
+TileScore score_tile(const LabelImage& truth, const LabelImage& det) {
+  std::map<int, long> nt, nd;
+  std::map<std::pair<int, int>, long> both;
+  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
+    const int t = truth.labels[i], d = det.labels[i];
+    if (t > 0) ++nt[t];
+    if (d > 0) ++nd[d];
+    if (t > 0 && d > 0) ++both[{t, d}];
+  }
+  auto deq = [](long n) { return std::sqrt(4.0 * n / std::numbers::pi); };
+  TileScore s;
+  for (const auto& [t, n] : nt) s.truth += deq(n) >= 20;
+  for (const auto& [d, n] : nd) s.det += deq(n) >= 20;
+  // IoU >= 0.5 pairs are unique by construction (each side can have only one).
+  for (const auto& [key, n] : both) {
+    const double iou = double(n) / (nt[key.first] + nd[key.second] - n);
+    if (iou < 0.5) continue;
+    const double dt = deq(nt[key.first]), dd = deq(nd[key.second]);
+    if (dt < 20 && dd < 20) continue;
+    ++s.match;
+    s.deq_err.push_back(dd / dt - 1);
+  }
+  return s;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void packed_section(const PackedBedSettings& base, const std::string& overlay_dir) {
+  const fs::path dir = fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed";
+  std::printf(
+      "\n== packed beds: samples/shape/packed_bed (imagegrains FH tiles), IoU >= 0.5, "
+      "grains >= 20 px d_eq\n");
+  std::printf("   training split 1, 2, 3, 5; held out 6, 7 (scripts/train_packed_model.sh)\n");
+  TileScore held, train;
+  for (const fs::path& p : images_in(dir)) {
+    const LabelImage truth = read_label_image(dir / (p.stem().string() + "_mask.png"));
+    PackedBedSettings st = base;
+    st.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
+    const Image img = read_image(p);
+    const Segmentation seg = segment_packed(img, st);
+    if (!overlay_dir.empty()) {
+      std::vector<OverlayItem> items;
+      for (const auto& d : seg.particles) items.push_back({d.outline_px, d.id, "", 0});
+      const std::vector<std::uint8_t> png =
+          encode_png(draw_overlay(img, items, p.filename().string()));
+      std::ofstream(fs::path(overlay_dir) / (p.stem().string() + ".png"), std::ios::binary)
+          .write(reinterpret_cast<const char*>(png.data()),
+                 static_cast<std::streamsize>(png.size()));
+    }
+    const TileScore t = score_tile(truth, seg.labels);
+    const bool is_held = p.filename().string()[0] == '6' || p.filename().string()[0] == '7';
+    TileScore& acc = is_held ? held : train;
+    acc.truth += t.truth;
+    acc.det += t.det;
+    acc.match += t.match;
+    acc.deq_err.insert(acc.deq_err.end(), t.deq_err.begin(), t.deq_err.end());
+    const double pr = t.det ? double(t.match) / t.det : 0,
+                 rc = t.truth ? double(t.match) / t.truth : 0;
+    std::printf(
+        "%-8s %-18s hand %3d found %3d matched %3d precision %.3f recall %.3f F1 %.3f "
+        "d_eq err median %+.3f count err %+.3f\n",
+        is_held ? "held-out" : "train", p.filename().string().c_str(), t.truth, t.det, t.match, pr,
+        rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0, median(t.deq_err),
+        t.truth ? double(t.det) / t.truth - 1 : 0);
+  }
+  for (const auto& [name, t] :
+       {std::pair<const char*, const TileScore&>{"held-out", held}, {"train", train}}) {
+    const double pr = t.det ? double(t.match) / t.det : 0,
+                 rc = t.truth ? double(t.match) / t.truth : 0;
+    std::printf(
+        "%s total: precision %.3f recall %.3f, d_eq err median %+.3f, count %d vs hand %d "
+        "(%+.3f)\n",
+        name, pr, rc, median(t.deq_err), t.det, t.truth, t.truth ? double(t.det) / t.truth - 1 : 0);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const fs::path photos = argc > 1
                               ? fs::path(argv[1])
                               : fs::path(GANGUE_SOURCE_DIR) / ".." / "shared" / "data" / "photos";
-  bed_section(photos);
+  // Options after the photos folder: --set segment.packed.KEY=VALUE (as gangue shape),
+  // --overlays DIR (packed-bed overlays written there), --packed-only.
+  PhotoSettings st;
+  std::string overlay_dir;
+  bool only_packed = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--set" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      set_photo_setting(st, kv.substr(0, kv.find('=')), kv.substr(kv.find('=') + 1));
+    } else if (a == "--overlays" && i + 1 < argc) {
+      overlay_dir = argv[++i];
+    } else if (a == "--packed-only") {
+      only_packed = true;
+    }
+  }
+  if (!only_packed) bed_section(photos);
+  packed_section(st.packed, overlay_dir);
   return 0;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -138,10 +140,21 @@ const std::map<std::string, Setter, std::less<>>& setters() {
       {"segment.split_touching", boolean(seg, &S::split_touching)},
       {"segment.split_neck_ratio", number(seg, &S::split_neck_ratio)},
       {"segment.smoothing_sigma_px", number(seg, &S::smoothing_sigma_px)},
-      {"segment.packed.blur_sigma_px", number(pk, &P::blur_sigma_px)},
-      {"segment.packed.flat_gradient", number(pk, &P::flat_gradient)},
-      {"segment.packed.min_edge_contrast", number(pk, &P::min_edge_contrast)},
-      {"segment.packed.opening_radius_px", integer(pk, &P::opening_radius_px)},
+      {"segment.packed.model_file",
+       [](PhotoSettings& s, std::string_view k, std::string_view v) {
+         std::ifstream in{std::string(v), std::ios::binary};
+         if (!in)
+           throw std::invalid_argument(std::string(k) + " = '" + std::string(v) +
+                                       "': cannot open the model file");
+         s.packed.model.assign(std::istreambuf_iterator<char>(in), {});
+       }},
+      {"segment.packed.marker_probability", number(pk, &P::marker_probability)},
+      {"segment.packed.marker_erosion_px", number(pk, &P::marker_erosion_px)},
+      {"segment.packed.split_h_px", number(pk, &P::split_h_px)},
+      {"segment.packed.grain_margin", number(pk, &P::grain_margin)},
+      {"segment.packed.edge_weight", number(pk, &P::edge_weight)},
+      {"segment.packed.grow_px", integer(pk, &P::grow_px)},
+      {"segment.packed.min_mean_interior", number(pk, &P::min_mean_interior)},
       {"segment.packed.min_area_px", number(pk, &P::min_area_px)},
       {"segment.packed.remove_border", boolean(pk, &P::remove_border)},
       {"segment.packed.smoothing_sigma_px", number(pk, &P::smoothing_sigma_px)},

@@ -118,11 +118,18 @@ Segmentation segment(const Image& image, const SegmentSettings& settings = {});
 
 /// Settings of segment_packed(); validate() checks them.
 struct PackedBedSettings {
-  double blur_sigma_px = 1.0;       ///< Gaussian blur of the grey image before the gradient [px]
-  double flat_gradient = 0.7;       ///< markers: gradient < this x its Otsu threshold [-], > 0
-  double min_edge_contrast = 2.2;   ///< grain: outline gradient >= this x interior gradient [-]
-  int opening_radius_px = 2;        ///< morphological opening radius [px], >= 0
-  double min_area_px = 30.0;        ///< smaller regions are removed [px^2]
+  /// Pixel classifier: text of train_grain_classifier() (shape/grain_classifier.hpp);
+  /// empty = the built-in model.
+  std::string model;
+  double marker_probability = 0.5;  ///< seeds: P(interior) above this [-], in (0, 1)
+  double marker_erosion_px = 0;     ///< seeds are eroded by this radius [px], >= 0
+  double split_h_px = 6.0;  ///< a seed splits at necks: distance maxima standing this high [px]
+  /// a pixel joins a grain when P(interior) + edge_weight P(edge) - P(matrix) >= grain_margin
+  double grain_margin = 0.0;
+  double edge_weight = 0.0;  ///< [-], in [0, 1]
+  int grow_px = 1;           ///< rings of unclaimed pixels each grain takes after the flooding [px]
+  double min_mean_interior = 0.45;  ///< a grain's mean P(interior) is at least this [-]
+  double min_area_px = 30.0;        ///< smaller grains are removed [px^2]
   bool remove_border = true;        ///< remove grains touching the photo border
   double smoothing_sigma_px = 0.7;  ///< Gaussian smoothing of the outline along its arc [px]
 };
@@ -131,14 +138,17 @@ struct PackedBedSettings {
 void validate(const PackedBedSettings& s);
 
 /// Segments a photograph of a packed bed (grains touching each other and a sandy matrix, no
-/// plain background): watershed of the photo from flat-gradient markers (Beucher & Meyer
-/// 1993); a region is a grain when the gradient along its watershed line is at least
-/// min_edge_contrast times the mean gradient inside it (a grain is smooth within a sharp
-/// outline; matrix patches are as rough inside as along their edges). Outlines at the region
-/// edges (marching squares on the mask). Far below segment() on plain backgrounds: on the
-/// imagegrains gravel tiles 0.53 precision, 0.22 recall at IoU >= 0.5 (segment(): 0.12,
-/// 0.08). A grain of the matrix's own colour takes in matrix pixels along its edge.
-/// \throws std::invalid_argument for an empty image or bad settings.
+/// plain background). (1) Every pixel is classified grain interior / grain edge / matrix by a
+/// random forest on multi-scale features (classify_pixels(), trained on hand-masked gravel
+/// tiles); (2) seeds = pixels with P(interior) > marker_probability, eroded, each seed split
+/// at its necks by the h-maxima (height split_h_px) of its distance transform; (3) seeds
+/// grow by marker-controlled flooding (Beucher & Meyer 1993) in order of rising P(edge),
+/// through pixels where P(interior) - P(matrix) >= grain_margin, so grains stop at the
+/// matrix and meet each other along the edge class's ridge; (4) grains with mean P(interior)
+/// < min_mean_interior (shadows, sand patches) or below min_area_px are dropped. Outlines by
+/// marching squares on each grain's mask. On the held-out imagegrains tiles 6 and 7, grains
+/// >= 20 px, IoU >= 0.5: precision 0.77, recall 0.66, d_eq median -2.9 % (bench/shape_eval).
+/// \throws std::invalid_argument for an empty image, bad settings or an unreadable model.
 Segmentation segment_packed(const Image& image, const PackedBedSettings& settings = {});
 
 /// How particles_from_labels() traces outlines.

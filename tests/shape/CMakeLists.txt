@@ -12,6 +12,9 @@ add_executable(test_shape
   synthetic_test.cpp
   reference_photos_test.cpp
   bed_test.cpp
+  grain_classifier_test.cpp
+  segment_packed_test.cpp
+  photo_pipeline_test.cpp
 )
 target_link_libraries(test_shape PRIVATE gangue::shape gangue_warnings GTest::gtest_main)
 # Real photographs live in ../shared beside the clone (CI), or two levels up for a git

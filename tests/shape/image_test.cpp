@@ -1,10 +1,10 @@
 #include "shape/image.hpp"
 
 #include <gtest/gtest.h>
-#include <filesystem>
 #include <unistd.h>
-#include <cstring>
 
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace shape {
@@ -72,8 +72,8 @@ TEST(Image, DeclaredSizeOfEachHeaderFormat) {
   EXPECT_EQ(declared_image_size(bmp), std::make_pair(300LL, 200LL));
   // TIFF (little-endian): IFD at 8 with ImageWidth (SHORT 640) and ImageLength (LONG 480).
   const std::vector<std::uint8_t> tif =
-      bytes({'I', 'I', 42, 0, 8, 0, 0, 0, 2, 0, 0, 1, 3, 0, 1, 0, 0, 0, 0x80, 0x02, 0, 0,
-             1, 1, 4, 0, 1, 0, 0, 0, 0xe0, 0x01, 0, 0});
+      bytes({'I', 'I',  42,   0, 8, 0, 0, 0, 2, 0, 0, 1, 3, 0,    1,    0, 0,
+             0,   0x80, 0x02, 0, 0, 1, 1, 4, 0, 1, 0, 0, 0, 0xe0, 0x01, 0, 0});
   EXPECT_EQ(declared_image_size(tif), std::make_pair(640LL, 480LL));
   const std::string pgm = "P5\n# a comment\n30000 29000\n255\n";
   EXPECT_EQ(declared_image_size(std::vector<std::uint8_t>(pgm.begin(), pgm.end())),
@@ -89,8 +89,8 @@ TEST(Image, DeclaredSizeOfEachHeaderFormat) {
 }
 
 TEST(Image, HugeDeclaredSizeIsRefusedNamingTheFile) {
-  const std::filesystem::path f =
-      std::filesystem::temp_directory_path() / ("gangue_huge_" + std::to_string(::getpid()) + ".pgm");
+  const std::filesystem::path f = std::filesystem::temp_directory_path() /
+                                  ("gangue_huge_" + std::to_string(::getpid()) + ".pgm");
   std::ofstream(f, std::ios::binary) << "P5\n30000 30000\n255\n";
   try {
     read_image(f);
@@ -110,8 +110,8 @@ TEST(Image, LabelPngRoundTripsSixteenBitIds) {
   EXPECT_EQ(declared_image_size(png), std::make_pair(5LL, 3LL));
   const std::filesystem::path f = std::filesystem::temp_directory_path() /
                                   ("gangue_labels_" + std::to_string(::getpid()) + ".png");
-  std::ofstream(f, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
-                                           static_cast<std::streamsize>(png.size()));
+  std::ofstream(f, std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   const LabelImage back = read_label_image(f);
   std::filesystem::remove(f);
   EXPECT_EQ(back.width, 5);

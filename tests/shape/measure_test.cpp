@@ -96,7 +96,8 @@ TEST(Measure, IntermediateDimensionStableUnderRotationInFifteenDegreeSteps) {
   Outline o(2000, 2);
   for (int i = 0; i < 2000; ++i) {
     const double t = 2 * std::numbers::pi * i / 2000;
-    const double r = 45 * (1 + 0.10 * std::cos(2 * t) + 0.05 * std::cos(3 * t) + 0.04 * std::sin(5 * t));
+    const double r =
+        45 * (1 + 0.10 * std::cos(2 * t) + 0.05 * std::cos(3 * t) + 0.04 * std::sin(5 * t));
     o.row(i) << r * std::cos(t), r * std::sin(t);
   }
   const double exact = feret_diameters(o).min;

@@ -231,7 +231,8 @@ TEST(ReferencePhotos, PebbleScansOneParticleEach) {
 Image rotated(const Image& img, double deg) {
   const int w = static_cast<int>(img.width * 1.45), h = static_cast<int>(img.height * 1.45);
   Image out{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
-  const double c = std::cos(deg * std::numbers::pi / 180), s = std::sin(deg * std::numbers::pi / 180);
+  const double c = std::cos(deg * std::numbers::pi / 180),
+               s = std::sin(deg * std::numbers::pi / 180);
   const double cx = (img.width - 1) / 2.0, cy = (img.height - 1) / 2.0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -283,49 +284,6 @@ TEST(ReferencePhotos, PebbleScansIntermediateDimensionStableUnderRotation) {
             << median(spread_i) << " worst " << mx(spread_i)
             << "; min-area-rectangle short side median " << median(spread_rect) << " worst "
             << mx(spread_rect) << "\n";
-}
-
-// Packed gravel tiles (not a plain background): detection precision / recall against the
-// hand-made instance masks at IoU >= 0.5, for the plain-background segment() (reported) and
-// segment_packed() (floors at what it reaches: far from the red board's quality).
-TEST(ReferencePhotos, GravelTilesPrecisionRecall) {
-  const fs::path dir = kPhotos / "imagegrains_FH";
-  REQUIRE_SHARED(dir);
-  struct Count {
-    int truth = 0, det = 0, match = 0;
-  } plain, packed;
-  auto score = [](const LabelImage& truth, const Segmentation& s, Count& c) {
-    const auto m = test::match_labels(truth, s.labels);
-    std::set<int> used;
-    for (const auto& x : m)
-      if (x.iou >= 0.5 && !used.count(x.detection)) used.insert(x.detection);
-    c.truth += static_cast<int>(m.size());
-    c.det += static_cast<int>(s.particles.size());
-    c.match += static_cast<int>(used.size());
-  };
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".jpg") continue;
-    const LabelImage truth = read_label_image(dir / (e.path().stem().string() + "_mask.tif"));
-    const Image photo = read_image(e.path());
-    SegmentSettings st;
-    st.min_area_px = 30;
-    score(truth, segment(photo, st), plain);
-    PackedBedSettings pk;
-    pk.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
-    score(truth, segment_packed(photo, pk), packed);
-  }
-  auto report = [](const char* what, const Count& c) {
-    const double p = c.det ? double(c.match) / c.det : 0, r = double(c.match) / c.truth;
-    std::cout << std::setprecision(3) << "gravel tiles, " << what << ": " << c.truth
-              << " hand-labelled grains, " << c.det << " detections, " << c.match
-              << " matched (IoU >= 0.5): precision " << p << ", recall " << r << "\n";
-    return std::pair{p, r};
-  };
-  report("segment (plain background)", plain);
-  const auto [precision, recall] = report("segment_packed", packed);
-  ASSERT_GT(packed.truth, 0);
-  EXPECT_GE(precision, 0.50);
-  EXPECT_GE(recall, 0.20);
 }
 
 }  // namespace
