@@ -574,125 +574,45 @@ Segmentation segment(const Image& image, const SegmentSettings& s) {
             cv::MORPH_ELLIPSE, cv::Size(2 * s.opening_radius_px + 1, 2 * s.opening_radius_px + 1)));
   fill_holes(fg);
 
+  // Statistics for the bed test (shape/bed.hpp), over the support.
+  {
+    const double n_support = std::max(1, cv::countNonZero(support));
+    cv::Mat away;  // distance to the nearest foreground pixel [px]
+    cv::distanceTransform(~fg, away, cv::DIST_L2, 3);
+    const double reach = kOpenBackgroundReach * std::min(fg.cols, fg.rows);
+    out.foreground_fraction = cv::countNonZero(fg & support) / n_support;
+    const cv::Mat open_bg = (away > reach) & support;
+    out.open_background_fraction = cv::countNonZero(open_bg) / n_support;
+    // Median colour distance of the background (below the threshold, in the support) over
+    // the threshold, from a 64-bin histogram.
+    std::vector<double> hist(64, 0);
+    double n_bg = 0;
+    for (int y = 0; y < d.rows; ++y)
+      for (int x = 0; x < d.cols; ++x)
+        if (support.at<std::uint8_t>(y, x) && !fg.at<std::uint8_t>(y, x)) {
+          const double r = std::clamp(d.at<float>(y, x) / std::max(1e-9, t), 0.0, 0.999);
+          hist[static_cast<std::size_t>(r * 64)] += 1;
+          n_bg += 1;
+        }
+    double acc = 0;
+    for (std::size_t k = 0; k < hist.size(); ++k)
+      if ((acc += hist[k]) >= 0.5 * n_bg) {
+        out.background_spread = (k + 0.5) / 64;
+        break;
+      }
+    // Texture: mean grey gradient over the open background / over the whole support.
+    cv::Mat grey, gx, gy, mag;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(grey, CV_32F);
+    cv::GaussianBlur(grey, grey, cv::Size(), 1.0);
+    cv::Sobel(grey, gx, CV_32F, 1, 0);
+    cv::Sobel(grey, gy, CV_32F, 0, 1);
+    cv::magnitude(gx, gy, mag);
+    const double g_all = cv::mean(mag, support)[0];
+    out.background_texture =
+        cv::countNonZero(open_bg) > 0 && g_all > 0 ? cv::mean(mag, open_bg)[0] / g_all : 1.0;
+  }
   pieces_to_particles(fg, support, d, t, s, out);
-  return out;
-}
-
-void validate(const PackedBedSettings& s) {
-  auto bad = [](const std::string& field, double v, const std::string& rule) {
-    throw std::invalid_argument("packed-bed setting " + field + " = " + std::to_string(v) + ": " +
-                                rule);
-  };
-  if (!(s.blur_sigma_px > 0)) bad("blur_sigma_px", s.blur_sigma_px, "must be > 0");
-  if (!(s.flat_gradient > 0)) bad("flat_gradient", s.flat_gradient, "must be > 0");
-  if (!(s.min_edge_contrast >= 0)) bad("min_edge_contrast", s.min_edge_contrast, "must be >= 0");
-  if (s.opening_radius_px < 0) bad("opening_radius_px", s.opening_radius_px, "must be >= 0");
-  if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
-  if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
-}
-
-Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
-  validate(s);
-  cv::Mat bgr = bgr_of(image, "segment_packed");
-  cv::Mat g8, grey;
-  cv::cvtColor(bgr, g8, cv::COLOR_BGR2GRAY);
-  g8.convertTo(grey, CV_32F);
-  cv::GaussianBlur(grey, grey, cv::Size(), s.blur_sigma_px);
-  cv::Mat gx, gy, grad;
-  cv::Sobel(grey, gx, CV_32F, 1, 0);
-  cv::Sobel(grey, gy, CV_32F, 0, 1);
-  cv::magnitude(gx, gy, grad);
-
-  // Markers: flat patches (gradient below flat_gradient x its Otsu threshold), eroded so that
-  // a marker stays clear of the edges; then watershed of the colour photo from them.
-  cv::Mat flat = grad < s.flat_gradient * otsu_threshold(grad, cv::Mat());
-  cv::erode(flat, flat, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
-  cv::Mat regions;
-  const int n = cv::connectedComponents(flat, regions, 8, CV_32S);
-  cv::watershed(bgr, regions);
-
-  // Per region: pixel count, interior gradient, gradient along its watershed line, box.
-  std::vector<double> count(n, 0), inner(n, 0), line_sum(n, 0), line_n(n, 0);
-  std::vector<cv::Rect> box(n);
-  for (int y = 1; y + 1 < regions.rows; ++y)
-    for (int x = 1; x + 1 < regions.cols; ++x) {
-      const int l = regions.at<int>(y, x);
-      if (l > 0) {
-        box[l] = count[l]++ ? box[l] | cv::Rect(x, y, 1, 1) : cv::Rect(x, y, 1, 1);
-        inner[l] += grad.at<float>(y, x);
-        continue;
-      }
-      if (l != -1) continue;
-      std::array<int, 8> seen{};
-      int n_seen = 0;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int m = regions.at<int>(y + dy, x + dx);
-          if (m > 0 && std::find(seen.begin(), seen.begin() + n_seen, m) == seen.begin() + n_seen)
-            seen[n_seen++] = m;
-        }
-      for (int k = 0; k < n_seen; ++k) {
-        line_sum[seen[k]] += grad.at<float>(y, x);
-        line_n[seen[k]] += 1;
-      }
-    }
-  // A grain is bounded by a sharp outline and smooth inside; the patches of the sandy matrix
-  // between grains are bounded by the same texture they contain.
-  std::vector<bool> grain(n, false);
-  for (int l = 1; l < n; ++l)
-    grain[l] = count[l] > 0 && line_n[l] > 0 &&
-               line_sum[l] / line_n[l] >= s.min_edge_contrast * inner[l] / count[l];
-  cv::Mat fg = cv::Mat::zeros(regions.size(), CV_8U);
-  for (int y = 0; y < regions.rows; ++y)
-    for (int x = 0; x < regions.cols; ++x)
-      if (const int l = regions.at<int>(y, x); l > 0 && grain[l]) fg.at<std::uint8_t>(y, x) = 255;
-  // A watershed line pixel next to one grain only is that grain's edge pixel; one next to two
-  // grains, or next to another grain's edge pixel, stays background, and components are
-  // 4-connected, so neighbouring grains stay apart.
-  cv::Mat owner = cv::Mat::zeros(regions.size(), CV_32S);
-  for (int y = 1; y + 1 < regions.rows; ++y)
-    for (int x = 1; x + 1 < regions.cols; ++x) {
-      if (regions.at<int>(y, x) != -1) continue;
-      int o = 0;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int m = regions.at<int>(y + dy, x + dx);
-          if (m <= 0 || !grain[m] || m == o) continue;
-          o = o ? -1 : m;
-        }
-      owner.at<int>(y, x) = std::max(o, 0);
-    }
-  for (int y = 1; y + 1 < regions.rows; ++y)
-    for (int x = 1; x + 1 < regions.cols; ++x) {
-      const int o = owner.at<int>(y, x);
-      if (!o) continue;
-      bool alone = true;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int m = owner.at<int>(y + dy, x + dx);
-          alone &= m == 0 || m == o;
-        }
-      if (alone) fg.at<std::uint8_t>(y, x) = 255;
-    }
-  if (const int r = s.opening_radius_px; r > 0)
-    cv::morphologyEx(fg, fg, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
-  fill_holes(fg, 8);
-
-  SegmentSettings ps;
-  ps.min_area_px = s.min_area_px;
-  ps.opening_radius_px = s.opening_radius_px;
-  ps.remove_border = s.remove_border;
-  ps.split_touching = false;  // the watershed has already split them
-  ps.smoothing_sigma_px = s.smoothing_sigma_px;
-  Segmentation out;
-  cv::Mat field;
-  fg.convertTo(field, CV_32F, 1.0 / 255.0);
-  // The watershed marks the photo's outermost pixels as lines: a grain cut by the photo's
-  // edge ends one pixel inside it, so the support stops one pixel short.
-  cv::Mat support(fg.size(), CV_8U, cv::Scalar(0));
-  support(cv::Rect(1, 1, std::max(0, fg.cols - 2), std::max(0, fg.rows - 2))).setTo(255);
-  pieces_to_particles(fg, support, field, 0.5, ps, out, 4);
   return out;
 }
 
