@@ -1,5 +1,5 @@
 # clump: 3D surfaces -> inscribed sphere packings -> clump templates (CGAL, assimp, Eigen).
-# CGAL is confined to mesh.cpp, mesh_io.cpp and surface_distance.cpp (slow to compile).
+# CGAL is confined to mesh.cpp and surface_distance.cpp (slow to compile); assimp to mesh_io.cpp.
 add_library(clump
   mesh.cpp
   mesh_io.cpp

@@ -1,36 +1,22 @@
 #include "clump/mesh_io.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/OBJ.h>
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
-#include <bit>
 #include <cctype>
-#include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 namespace clump {
 namespace {
-
-using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
-
-std::string lower_ext(const std::filesystem::path& file) {
-  std::string e = file.extension().string();
-  if (!e.empty()) e.erase(0, 1);  // no dot
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 
 void check_finite(const TriMesh& m, const std::string& name) {
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
@@ -39,144 +25,81 @@ void check_finite(const TriMesh& m, const std::string& name) {
                                " has a non-finite coordinate (nan or inf)");
 }
 
-TriMesh from_soup(const std::vector<Point>& pts, const std::vector<std::vector<std::size_t>>& polys,
-                  const std::string& name) {
-  TriMesh m;
-  m.V.resize(pts.size(), 3);
-  for (std::size_t i = 0; i < pts.size(); ++i) m.V.row(i) << pts[i].x(), pts[i].y(), pts[i].z();
-  check_finite(m, name);
-  std::vector<std::array<int, 3>> tris;
-  for (const auto& p : polys) {
-    if (p.size() < 3) continue;
-    for (std::size_t k = 1; k + 1 < p.size(); ++k) {
-      if (p[0] >= pts.size() || p[k] >= pts.size() || p[k + 1] >= pts.size())
-        throw std::runtime_error(name + ": face refers to a missing vertex");
-      tris.push_back({static_cast<int>(p[0]), static_cast<int>(p[k]), static_cast<int>(p[k + 1])});
-    }
-  }
-  m.F.resize(tris.size(), 3);
-  for (std::size_t t = 0; t < tris.size(); ++t) m.F.row(t) << tris[t][0], tris[t][1], tris[t][2];
-  if (m.F.rows() == 0) return m;
-  return weld_vertices(m);
-}
-
-bool is_cgal_format(const std::string& ext) { return ext == "ply" || ext == "obj" || ext == "off"; }
-
-// PLY and OFF have our own readers: CGAL 5.5's trust their headers (they resize arrays to the
-// declared counts, index a PLY element before checking one exists, cast out-of-range numbers to
-// size_t), so a corrupt file of a few bytes could crash or exhaust memory (found by fuzzing,
-// tests/fuzz/fuzz_mesh.cpp). These allocate only as data is actually read, and name the file
-// and line of what is wrong. Both keep coordinates in double.
-
-using Soup = std::pair<std::vector<Point>, std::vector<std::vector<std::size_t>>>;
-
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw std::runtime_error(name + ": cannot read the mesh: " + what);
 }
 
-bool parse_double(const std::string& tok, double& v) {
-  if (tok.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(tok.c_str(), &end);
-  return end == tok.c_str() + tok.size();
+// --- Pre-checks -----------------------------------------------------------------------------
+// assimp 5.2.5 (Debian 12) trusts the counts a PLY or OFF header declares: it reserves them
+// before reading any data, and its ASCII PLY loop runs on to the declared count past the end of
+// the file. Measured with this assimp: a 300-byte binary PLY claiming 3e8 vertices took 11.7 GB
+// and 63 s before "File corrupted"; an ASCII PLY claiming 3e7 vertices ran 145 s and was then
+// accepted with 3e7 zero vertices; a truncated OFF was accepted with 12 empty faces. So the
+// structure (header, counts, list lengths) is walked here before assimp sees the bytes; nothing
+// is stored, and what the file cannot hold is refused naming the header line or the item.
+// assimp's post-processing steps (Triangulate, JoinIdenticalVertices) crash on a face index
+// past the vertices (segfaults on a truncated binary PLY and on one corrupt index; an abort on a
+// truncated OFF), so none is run: from_assimp checks the faces and splits them itself.
+
+/// Splits off the next line of `s` from `pos`. `eol` is the line end ("\n", "\r\n" or a lone
+/// "\r", as Rhino 7 writes PLY headers); empty: any of them. \returns false at the end of `s`.
+bool next_line(std::string_view s, std::size_t& pos, std::string_view& line,
+               std::string_view eol = {}) {
+  if (pos >= s.size()) return false;
+  const std::size_t end = eol.empty() ? s.find_first_of("\r\n", pos) : s.find(eol, pos);
+  if (end == std::string_view::npos) {
+    line = s.substr(pos);
+    pos = s.size();
+    return true;
+  }
+  line = s.substr(pos, end - pos);
+  pos = end + (eol.empty() ? 1 : eol.size());
+  if (eol.empty() && s[end] == '\r' && pos < s.size() && s[pos] == '\n') ++pos;
+  return true;
 }
 
-/// A vertex index given as text or a number: integral, >= 0 and < n_vertices.
-std::size_t vertex_index(double v, std::size_t n_vertices, const std::string& name,
-                         const std::string& where) {
-  if (!(v >= 0 && v < static_cast<double>(n_vertices)) || v != std::floor(v))
-    bad(name, where + ": vertex index " + std::to_string(v) + " is not one of the " +
-                  std::to_string(n_vertices) + " vertices");
-  return static_cast<std::size_t>(v);
+/// The line end of the first line of `s`: "\r\n", "\r" or "\n" (binary data follows a PLY
+/// header straight after its end_header line, so the header's own line end must be known).
+std::string_view first_eol(std::string_view s) {
+  const std::size_t end = s.find_first_of("\r\n");
+  if (end == std::string_view::npos || s[end] == '\n') return "\n";
+  return end + 1 < s.size() && s[end + 1] == '\n' ? "\r\n" : "\r";
 }
 
-// --- OFF (ASCII) --------------------------------------------------------------------------
-
-/// Next line with its comment removed that holds anything; false at the end of the stream.
-bool off_line(std::istream& in, std::vector<std::string>& tokens, long& line_no) {
-  std::string line;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    tokens.clear();
-    for (std::string t; ls >> t;) tokens.push_back(t);
-    if (!tokens.empty()) return true;
+std::vector<std::string> words(std::string_view line) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > b) out.emplace_back(line.substr(b, i - b));
   }
-  return false;
+  return out;
 }
 
-Soup read_off(std::istream& in, const std::string& name) {
-  Soup soup;
-  std::vector<std::string> tok;
-  long line = 0;
-  if (!off_line(in, tok, line)) bad(name, "empty file");
-  const std::string key = tok[0];
-  if (key.size() < 3 || key.compare(key.size() - 3, 3, "OFF") != 0)
-    bad(name, "not an OFF file (it does not start with OFF)");
-  std::size_t at = 1;
-  if (key.find('n') != std::string::npos) {  // nOFF: a dimension follows; only 3 is a solid
-    if (at >= tok.size() && !off_line(in, tok, line)) bad(name, "no dimension after nOFF");
-    if (at >= tok.size()) at = 0;
-    if (tok[at] != "3") bad(name, "line " + std::to_string(line) + ": only 3-D nOFF is read");
-    ++at;
-  }
-  if (at < tok.size() && tok[at] == "BINARY")
-    bad(name, "binary OFF is not read; convert the mesh to PLY or STL");
-  if (at >= tok.size()) {
-    if (!off_line(in, tok, line)) bad(name, "no vertex and face counts");
-    at = 0;
-  }
-  const bool homogeneous = key.find('4') != std::string::npos;
-  double nv_d = 0, nf_d = 0;
-  if (tok.size() < at + 2 || !parse_double(tok[at], nv_d) || !parse_double(tok[at + 1], nf_d) ||
-      !(nv_d >= 0 && nv_d <= 1e12 && nv_d == std::floor(nv_d)) ||
-      !(nf_d >= 0 && nf_d <= 1e12 && nf_d == std::floor(nf_d)))
-    bad(name, "line " + std::to_string(line) + ": expected 'VERTICES FACES EDGES' counts");
-  const auto nv = static_cast<std::size_t>(nv_d), nf = static_cast<std::size_t>(nf_d);
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (!off_line(in, tok, line))
-      bad(name,
-          "the file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
-    double x[4] = {0, 0, 0, 1};
-    const std::size_t need = homogeneous ? 4 : 3;
-    for (std::size_t c = 0; c < need; ++c)
-      if (c >= tok.size() || !parse_double(tok[c], x[c]))
-        bad(name, "line " + std::to_string(line) + ": expected a vertex 'x y z'");
-    if (homogeneous && x[3] == 0)
-      bad(name, "line " + std::to_string(line) + ": homogeneous vertex with w = 0");
-    soup.first.emplace_back(x[0] / x[3], x[1] / x[3], x[2] / x[3]);
-  }
-  for (std::size_t f = 0; f < nf; ++f) {
-    if (!off_line(in, tok, line))
-      bad(name,
-          "the file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
-    double k_d = 0;
-    if (!parse_double(tok[0], k_d) || !(k_d >= 0) || k_d != std::floor(k_d) ||
-        k_d > static_cast<double>(tok.size() - 1))
-      bad(name, "line " + std::to_string(line) + ": expected a face 'N i1 ... iN'");
-    std::vector<std::size_t> poly;
-    for (std::size_t c = 1; c <= static_cast<std::size_t>(k_d); ++c) {
-      double v = 0;
-      if (!parse_double(tok[c], v))
-        bad(name, "line " + std::to_string(line) + ": '" + tok[c] + "' is not a vertex index");
-      poly.push_back(vertex_index(v, nv, name, "line " + std::to_string(line)));
-    }
-    soup.second.push_back(std::move(poly));
-  }
-  return soup;
+/// A count token: a non-negative integer of at most 15 digits, else false.
+bool parse_count(std::string_view tok, unsigned long long& n) {
+  if (tok.empty() || tok.size() > 15 ||
+      !std::all_of(tok.begin(), tok.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return false;
+  n = std::stoull(std::string(tok));
+  return true;
 }
 
-// --- PLY (ASCII and binary) ---------------------------------------------------------------
-
-enum class PlyFormat { kAscii, kLittle, kBig };
+/// Bytes of a PLY scalar type, 0 when the name is not one.
+int ply_type_size(const std::string& t) {
+  static const std::map<std::string, int> kSizes = {
+      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},  {"short", 2}, {"int16", 2},
+      {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},  {"uint", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = kSizes.find(t);
+  return it == kSizes.end() ? 0 : it->second;
+}
 
 struct PlyProperty {
-  std::string name;
-  int size = 0;        ///< bytes of the value (the items of a list)
-  char kind = 'i';     ///< 'i' signed, 'u' unsigned, 'f' floating
-  int count_size = 0;  ///< > 0: a list whose length has this many bytes (unsigned)
-  char count_kind = 'u';
+  int size = 0;        ///< bytes of the value (of each item of a list)
+  int count_size = 0;  ///< > 0: a list whose length has this many bytes
 };
 
 struct PlyElement {
@@ -185,243 +108,299 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
-bool ply_type(const std::string& t, int& size, char& kind) {
-  static const std::map<std::string, std::pair<int, char>> kTypes = {
-      {"char", {1, 'i'}},  {"int8", {1, 'i'}},    {"uchar", {1, 'u'}},  {"uint8", {1, 'u'}},
-      {"short", {2, 'i'}}, {"int16", {2, 'i'}},   {"ushort", {2, 'u'}}, {"uint16", {2, 'u'}},
-      {"int", {4, 'i'}},   {"int32", {4, 'i'}},   {"uint", {4, 'u'}},   {"uint32", {4, 'u'}},
-      {"float", {4, 'f'}}, {"float32", {4, 'f'}}, {"double", {8, 'f'}}, {"float64", {8, 'f'}}};
-  const auto it = kTypes.find(t);
-  if (it == kTypes.end()) return false;
-  size = it->second.first;
-  kind = it->second.second;
-  return true;
-}
-
-template <class T>
-double load(const unsigned char* b) {
-  T x;
-  std::memcpy(&x, b, sizeof x);
-  return static_cast<double>(x);
-}
-
-/// Reads one value of the given type; false at the end of the data or on a bad token.
-bool ply_value(std::istream& in, PlyFormat format, int size, char kind, double& v) {
-  if (format == PlyFormat::kAscii) {
-    std::string t;
-    return static_cast<bool>(in >> t) && parse_double(t, v);
-  }
-  unsigned char b[8];
-  if (!in.read(reinterpret_cast<char*>(b), size)) return false;
-  if (format == PlyFormat::kBig) std::reverse(b, b + size);  // to the host's little-endian
-  if (kind == 'f')
-    v = size == 4 ? load<float>(b) : load<double>(b);
-  else if (kind == 'u')
-    v = size == 1 ? b[0] : size == 2 ? load<std::uint16_t>(b) : load<std::uint32_t>(b);
-  else
-    v = size == 1   ? load<std::int8_t>(b)
-        : size == 2 ? load<std::int16_t>(b)
-                    : load<std::int32_t>(b);
-  return true;
-}
-
-Soup read_ply(std::istream& in, const std::string& name) {
-  static_assert(std::endian::native == std::endian::little,
-                "binary PLY assumes a little-endian host");
-  std::string line;
-  long n = 0;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
+/// Walks a PLY's header and data without storing them: every declared item must be there, and
+/// each list length read from the data must fit in what is left.
+/// \returns the bytes to give assimp instead of the file's when assimp would misread them (else
+///          empty): assimp 5.2.5 skips a '\n' after the end_header line, so a binary PLY whose
+///          first data byte is 0x0A (one in 256 of them: the low byte of the first x) loses it
+///          unless the header's lines end in CRLF, which it parses correctly; the header is
+///          rewritten so.
+std::string precheck_ply(std::string_view s, const std::string& name) {
+  std::size_t pos = 0;
+  std::string_view line;
+  const std::string_view eol = first_eol(s);
+  if (!next_line(s, pos, line, eol) || words(line) != std::vector<std::string>{"ply"})
     bad(name, "not a PLY file (it does not start with 'ply')");
-  PlyFormat format = PlyFormat::kAscii;
-  bool have_format = false, ended = false;
+  enum class Format { kNone, kAscii, kLittle, kBig } format = Format::kNone;
   std::vector<PlyElement> elements;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    const std::string where = "header line " + std::to_string(n + 1);
-    if (word == "end_header") {
+  bool ended = false;
+  for (long n = 2; next_line(s, pos, line, eol); ++n) {
+    const std::vector<std::string> w = words(line);
+    const std::string where = "header line " + std::to_string(n);
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "end_header") {
       ended = true;
       break;
     }
-    if (word == "format") {
-      std::string f;
-      ls >> f;
-      if (f == "ascii")
-        format = PlyFormat::kAscii;
-      else if (f == "binary_little_endian")
-        format = PlyFormat::kLittle;
-      else if (f == "binary_big_endian")
-        format = PlyFormat::kBig;
+    if (w[0] == "format") {
+      if (w.size() < 2) bad(name, where + ": 'format' without a format");
+      if (w[1] == "ascii")
+        format = Format::kAscii;
+      else if (w[1] == "binary_little_endian")
+        format = Format::kLittle;
+      else if (w[1] == "binary_big_endian")
+        format = Format::kBig;
       else
-        bad(name, where + ": unknown format '" + f + "'");
-      have_format = true;
-    } else if (word == "element") {
+        bad(name, where + ": unknown format '" + w[1] + "'");
+    } else if (w[0] == "element") {
       PlyElement e;
-      std::string count;
-      ls >> e.name >> count;
-      double c = 0;
-      if (e.name.empty() || !parse_double(count, c) || !(c >= 0 && c <= 1e15) || c != std::floor(c))
-        bad(name, where + ": expected 'element NAME COUNT', got '" + line + "'");
-      e.count = static_cast<unsigned long long>(c);
+      if (w.size() != 3 || !parse_count(w[2], e.count))
+        bad(name, where + ": expected 'element NAME COUNT', got '" + std::string(line) + "'");
+      e.name = w[1];
       elements.push_back(std::move(e));
-    } else if (word == "property") {
+    } else if (w[0] == "property") {
       if (elements.empty()) bad(name, where + ": a property before any element");
       PlyProperty p;
-      std::string type;
-      ls >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        ls >> count_type >> item_type >> p.name;
-        if (!ply_type(count_type, p.count_size, p.count_kind) || p.count_kind == 'f' ||
-            !ply_type(item_type, p.size, p.kind) || p.name.empty())
-          bad(name, where + ": expected 'property list COUNT_TYPE TYPE NAME', got '" + line + "'");
+      if (w.size() == 5 && w[1] == "list") {
+        p.count_size = ply_type_size(w[2]);
+        p.size = ply_type_size(w[3]);
+        const bool float_count = w[2].find("float") != std::string::npos || w[2] == "double";
+        if (p.count_size == 0 || p.size == 0 || float_count)
+          bad(name, where + ": expected 'property list COUNT_TYPE TYPE NAME', got '" +
+                        std::string(line) + "'");
+      } else if (w.size() == 3 && ply_type_size(w[1]) > 0) {
+        p.size = ply_type_size(w[1]);
       } else {
-        ls >> p.name;
-        if (!ply_type(type, p.size, p.kind) || p.name.empty())
-          bad(name, where + ": expected 'property TYPE NAME', got '" + line + "'");
+        bad(name, where + ": expected 'property TYPE NAME', got '" + std::string(line) + "'");
       }
       elements.back().properties.push_back(p);
-    } else if (word != "comment" && word != "obj_info" && !word.empty()) {
-      bad(name, where + ": unknown header keyword '" + word + "'");
+    } else {
+      bad(name, where + ": unknown header keyword '" + w[0] + "'");
     }
   }
   if (!ended) bad(name, "the PLY header has no end_header");
-  if (!have_format) bad(name, "the PLY header has no format line");
+  if (format == Format::kNone) bad(name, "the PLY header has no format line");
+  std::string rewritten;
+  if (format != Format::kAscii && eol != "\r\n" && pos < s.size() && s[pos] == '\n') {
+    std::size_t at = 0;
+    for (std::string_view l; at < pos && next_line(s, at, l, eol);)
+      rewritten.append(l).append("\r\n");
+    rewritten.append(s.substr(pos));
+  }
 
-  Soup soup;
-  for (const PlyElement& e : elements) {
-    const bool is_vertex = e.name == "vertex" || e.name == "vertices";
-    const bool is_face = e.name == "face" || e.name == "faces";
-    for (unsigned long long item = 0; item < e.count; ++item) {
-      double xyz[3] = {0, 0, 0};
-      std::vector<std::size_t> poly;
-      for (const PlyProperty& p : e.properties) {
-        const auto where = [&] { return e.name + " " + std::to_string(item); };
-        if (p.count_size > 0) {
-          double len = 0;
-          if (!ply_value(in, format, p.count_size, p.count_kind, len) || !(len >= 0) ||
-              len != std::floor(len))
+  if (format == Format::kAscii) {
+    std::size_t i = pos;
+    auto token = [&](std::string_view& t) {
+      while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+      const std::size_t b = i;
+      while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+      t = s.substr(b, i - b);
+      return i > b;
+    };
+    for (const PlyElement& e : elements) {
+      std::size_t tokens = 0;  // each needs at least 2 bytes ("0 "): bound the count first
+      for (const PlyProperty& p : e.properties) tokens += 1 + (p.count_size > 0 ? 1 : 0);
+      if (tokens > 0 && e.count > (s.size() - i) / (2 * tokens - 1) + 1)
+        bad(name, "the header declares " + std::to_string(e.count) + " " + e.name +
+                      " items, more than the " + std::to_string(s.size() - i) +
+                      " bytes left can hold (truncated file?)");
+      for (unsigned long long item = 0; item < e.count; ++item)
+        for (const PlyProperty& p : e.properties) {
+          const auto where = [&] {
+            return e.name + " " + std::to_string(item) + " of " + std::to_string(e.count);
+          };
+          std::string_view t;
+          unsigned long long len = 1;
+          if (p.count_size > 0 && !(token(t) && parse_count(t, len)))
             bad(name, where() + ": bad or missing list length (truncated file?)");
-          const bool indices = is_face && (p.name == "vertex_indices" || p.name == "vertex_index");
-          // Each value is read before it is stored: memory grows with the data, not the count.
-          for (double k = 0; k < len; ++k) {
-            double v = 0;
-            if (!ply_value(in, format, p.size, p.kind, v))
-              bad(name, where() + ": the list ends early (truncated file?)");
-            if (indices) poly.push_back(vertex_index(v, soup.first.size(), name, where()));
-          }
-        } else {
-          double v = 0;
-          if (!ply_value(in, format, p.size, p.kind, v))
-            bad(name, where() + ": the data ends early (truncated file?)");
-          if (is_vertex && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z')
-            xyz[p.name[0] - 'x'] = v;
+          for (unsigned long long k = 0; k < len; ++k)
+            if (!token(t)) bad(name, where() + ": the file ends early (truncated file?)");
         }
+    }
+    return rewritten;
+  }
+  const std::size_t size = s.size();
+  std::size_t at = pos;
+  for (const PlyElement& e : elements) {
+    std::size_t fixed = 0;  // the least bytes one item takes (an empty list: its length only)
+    bool lists = false;
+    for (const PlyProperty& p : e.properties) {
+      fixed += static_cast<std::size_t>(p.count_size > 0 ? p.count_size : p.size);
+      lists = lists || p.count_size > 0;
+    }
+    if (fixed > 0 && e.count > (size - at) / fixed)
+      bad(name, "the header declares " + std::to_string(e.count) + " " + e.name +
+                    " items of at least " + std::to_string(fixed) + " bytes, but only " +
+                    std::to_string(size - at) + " bytes are left (truncated file?)");
+    if (!lists) {
+      at += static_cast<std::size_t>(e.count) * fixed;
+      continue;
+    }
+    for (unsigned long long item = 0; item < e.count; ++item)
+      for (const PlyProperty& p : e.properties) {
+        const std::string where = e.name + " " + std::to_string(item);
+        if (p.count_size == 0) {
+          at += static_cast<std::size_t>(p.size);
+          if (at > size) bad(name, where + ": the file ends early (truncated file?)");
+          continue;
+        }
+        if (at + static_cast<std::size_t>(p.count_size) > size)
+          bad(name, where + ": the file ends early (truncated file?)");
+        std::uint64_t len = 0;
+        for (int k = 0; k < p.count_size; ++k) {
+          const int byte = format == Format::kBig ? k : p.count_size - 1 - k;
+          len = (len << 8) | static_cast<unsigned char>(s[at + static_cast<std::size_t>(byte)]);
+        }
+        at += static_cast<std::size_t>(p.count_size);
+        if (len * static_cast<std::uint64_t>(p.size) > size - at)
+          bad(name, where + ": a list of " + std::to_string(len) + " items does not fit in the " +
+                        std::to_string(size - at) + " bytes left (truncated file?)");
+        at += static_cast<std::size_t>(len) * static_cast<std::size_t>(p.size);
       }
-      if (is_vertex) soup.first.emplace_back(xyz[0], xyz[1], xyz[2]);
-      if (is_face) soup.second.push_back(std::move(poly));
-    }
   }
-  return soup;
+  return rewritten;
 }
 
-/// PLY and OFF through our readers, OBJ through CGAL's (double coordinates). `ext` without the
-/// dot. The stream is opened in binary mode for PLY (binary PLY).
-TriMesh read_soup(std::istream& in, const std::string& ext, const std::string& name) {
-  Soup soup;
-  if (ext == "ply") {
-    soup = read_ply(in, name);
-  } else if (ext == "off") {
-    soup = read_off(in, name);
-  } else {
-    bool ok = false;
-    try {
-      CGAL::IO::set_mode(in, CGAL::IO::ASCII);
-      ok = CGAL::IO::read_OBJ(in, soup.first, soup.second, CGAL::parameters::verbose(false));
-    } catch (const std::exception& e) {
-      bad(name, e.what());
-    }
-    if (!ok && !soup.first.empty() && soup.second.empty())
-      throw std::runtime_error(name + ": empty mesh (no triangles): " +
-                               std::to_string(soup.first.size()) + " vertices and no faces");
-    if (!ok) throw std::runtime_error(name + ": cannot read the mesh (not a valid obj file)");
+/// OFF: the counts line against the numbers the file holds (comments after '#' removed).
+void precheck_off(std::string_view s, const std::string& name) {
+  std::size_t pos = 0;
+  std::string_view line;
+  std::vector<std::string> head;  // the keyword and the three counts, over one or two lines
+  unsigned long long n_numbers = 0;
+  long line_no = 0, counts_line = 0;
+  while (next_line(s, pos, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
+    std::vector<std::string> w = words(line);
+    std::size_t k = 0;
+    for (; k < w.size() && head.size() < 4; ++k) head.push_back(w[k]);
+    if (k > 0) counts_line = line_no;
+    n_numbers += w.size() - k;
   }
-  return from_soup(soup.first, soup.second, name);
+  if (head.empty()) bad(name, "empty file");
+  const std::string& key = head[0];
+  if (key.size() < 3 || key.compare(key.size() - 3, 3, "OFF") != 0)
+    bad(name, "not an OFF file (it does not start with OFF)");
+  if (key.find('n') != std::string::npos || key.find('4') != std::string::npos)
+    bad(name, "'" + key + "' (n-dimensional or homogeneous OFF) is not read; convert to OFF");
+  if (head.size() > 1 && head[1] == "BINARY")
+    bad(name, "binary OFF is not read; convert the mesh to PLY or STL");
+  unsigned long long nv = 0, nf = 0;
+  if (head.size() < 3 || !parse_count(head[1], nv) || !parse_count(head[2], nf))
+    bad(name, "line " + std::to_string(counts_line) + ": expected 'VERTICES FACES EDGES' counts");
+  if (head.size() == 3) n_numbers = 0;  // no edge count: nothing followed the face count
+  const unsigned long long need = 3 * nv + 4 * nf;  // 'x y z' and at least 'N i1 i2 i3'
+  if (n_numbers < need)
+    bad(name, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                  " faces (at least " + std::to_string(need) + " numbers), but the file holds " +
+                  std::to_string(n_numbers) + " (truncated file?)");
 }
 
-/// An assimp scene's triangles as one welded mesh; refuses indices past a mesh's vertices.
+/// The pre-checks for the format; \returns bytes to read instead, or empty (see precheck_ply).
+std::string precheck(std::string_view bytes, const std::string& ext, const std::string& name) {
+  if (bytes.empty()) throw std::runtime_error(name + ": empty file, not a mesh");
+  if (ext == "ply") return precheck_ply(bytes, name);
+  if (ext == "off") precheck_off(bytes, name);
+  return {};
+}
+
+/// Appends the triangles of one assimp mesh, its vertices mapped by `to_world`: polygons split
+/// into fans, points and lines dropped, an index past the mesh's vertices refused.
+void append_mesh(const aiMesh& am, const aiMatrix4x4& to_world, const std::string& name,
+                 std::vector<std::array<double, 3>>& v, std::vector<std::array<int, 3>>& f) {
+  if (am.mNumVertices > 0 && !am.mVertices) return;
+  const int base = static_cast<int>(v.size());
+  const aiMatrix4x4& t = to_world;
+  for (unsigned i = 0; i < am.mNumVertices; ++i) {
+    const double x = am.mVertices[i].x, y = am.mVertices[i].y, z = am.mVertices[i].z;
+    v.push_back({t.a1 * x + t.a2 * y + t.a3 * z + t.a4, t.b1 * x + t.b2 * y + t.b3 * z + t.b4,
+                 t.c1 * x + t.c2 * y + t.c3 * z + t.c4});
+  }
+  for (unsigned k = 0; am.mFaces && k < am.mNumFaces; ++k) {
+    const aiFace& face = am.mFaces[k];
+    if (face.mNumIndices < 3 || !face.mIndices) continue;  // points and lines: no surface
+    for (unsigned c = 0; c < face.mNumIndices; ++c)
+      if (face.mIndices[c] >= am.mNumVertices)
+        throw std::runtime_error(name + ": face " + std::to_string(k) + " refers to vertex " +
+                                 std::to_string(face.mIndices[c]) + " of " +
+                                 std::to_string(am.mNumVertices) + " (corrupt file?)");
+    for (unsigned c = 1; c + 1 < face.mNumIndices; ++c)
+      f.push_back({base + int(face.mIndices[0]), base + int(face.mIndices[c]),
+                   base + int(face.mIndices[c + 1])});
+  }
+}
+
+/// Every mesh a node (or its children) places, in the scene's frame. Depth-limited: a corrupt
+/// file cannot recurse without end.
+void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, int depth,
+                 const std::string& name, std::vector<std::array<double, 3>>& v,
+                 std::vector<std::array<int, 3>>& f, bool& placed) {
+  if (depth > 64) throw std::runtime_error(name + ": the scene's node tree is deeper than 64");
+  const aiMatrix4x4 to_world = parent * node.mTransformation;
+  for (unsigned k = 0; node.mMeshes && k < node.mNumMeshes; ++k) {
+    if (node.mMeshes[k] >= scene.mNumMeshes || !scene.mMeshes[node.mMeshes[k]]) continue;
+    append_mesh(*scene.mMeshes[node.mMeshes[k]], to_world, name, v, f);
+    placed = true;
+  }
+  for (unsigned c = 0; node.mChildren && c < node.mNumChildren; ++c)
+    if (node.mChildren[c])
+      append_node(scene, *node.mChildren[c], to_world, depth + 1, name, v, f, placed);
+}
+
+/// An assimp scene's surfaces as one welded triangle mesh in the scene's frame (node transforms
+/// applied, as glTF and 3MF place their meshes).
 TriMesh from_assimp(const aiScene* scene, const Assimp::Importer& importer,
                     const std::string& name) {
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw std::runtime_error(name + ": cannot read the mesh (assimp: " + importer.GetErrorString() +
                              ")");
-  TriMesh m;
   std::vector<std::array<double, 3>> v;
   std::vector<std::array<int, 3>> f;
-  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
-    const aiMesh* am = scene->mMeshes[k];
-    if (!am || (am->mNumVertices > 0 && !am->mVertices)) continue;
-    const int base = static_cast<int>(v.size());
-    for (unsigned i = 0; i < am->mNumVertices; ++i)
-      v.push_back({am->mVertices[i].x, am->mVertices[i].y, am->mVertices[i].z});
-    for (unsigned t = 0; am->mFaces && t < am->mNumFaces; ++t) {
-      const aiFace& face = am->mFaces[t];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      for (unsigned c = 0; c < 3; ++c)
-        if (face.mIndices[c] >= am->mNumVertices)
-          throw std::runtime_error(name + ": face " + std::to_string(t) +
-                                   " refers to a missing vertex");
-      f.push_back({base + int(face.mIndices[0]), base + int(face.mIndices[1]),
-                   base + int(face.mIndices[2])});
-    }
-  }
-  m.V.resize(v.size(), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) m.V.row(i) << v[i][0], v[i][1], v[i][2];
+  bool placed = false;
+  append_node(*scene, *scene->mRootNode, aiMatrix4x4(), 0, name, v, f, placed);
+  if (!placed)  // no node places a mesh: take them as they are
+    for (unsigned k = 0; k < scene->mNumMeshes; ++k)
+      if (scene->mMeshes[k]) append_mesh(*scene->mMeshes[k], aiMatrix4x4(), name, v, f);
+  TriMesh m;
+  m.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    m.V.row(static_cast<Eigen::Index>(i)) << v[i][0], v[i][1], v[i][2];
   check_finite(m, name);
-  m.F.resize(f.size(), 3);
-  for (std::size_t t = 0; t < f.size(); ++t) m.F.row(t) << f[t][0], f[t][1], f[t][2];
-  if (m.F.rows() == 0) return m;
+  if (f.empty())
+    throw std::runtime_error(name + ": empty mesh (no triangles): " + std::to_string(v.size()) +
+                             " vertices and no faces");
+  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t t = 0; t < f.size(); ++t)
+    m.F.row(static_cast<Eigen::Index>(t)) << f[t][0], f[t][1], f[t][2];
   return weld_vertices(m);
 }
 
-constexpr unsigned kAssimpSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+std::string normalised_ext(std::string e) {
+  if (!e.empty() && e[0] == '.') e.erase(0, 1);
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
 
 }  // namespace
-
-TriMesh read_mesh_assimp(const std::filesystem::path& file) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file.string(), kAssimpSteps);
-  return from_assimp(scene, importer, file.string());
-}
 
 TriMesh read_mesh(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw std::runtime_error(file.string() + ": no such mesh file");
-  const std::string ext = lower_ext(file);
-  if (!is_cgal_format(ext)) return read_mesh_assimp(file);
-  std::ifstream in(file, ext == "ply" ? std::ios::in | std::ios::binary : std::ios::in);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open the mesh file");
-  return read_soup(in, ext, file.string());
+  const std::string ext = normalised_ext(file.extension().string());
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec || size == 0) throw std::runtime_error(file.string() + ": empty file, not a mesh");
+  if (ext == "ply" || ext == "off") {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error(file.string() + ": cannot open the mesh file");
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string rewritten = precheck(bytes, ext, file.string());
+    if (!rewritten.empty()) return read_mesh_from_memory(rewritten, ext, file.string());
+  }
+  // From the file, not from memory: an OBJ or a glTF may refer to files beside it.
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(file.string(), 0);
+  return from_assimp(scene, importer, file.string());
 }
 
 TriMesh read_mesh_from_memory(std::string_view bytes, const std::string& format,
                               const std::string& name) {
-  std::string ext = format;
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
-  if (is_cgal_format(ext)) {
-    std::istringstream in(std::string(bytes), std::ios::in | std::ios::binary);
-    return read_soup(in, ext, name);
-  }
-  if (bytes.empty()) throw std::runtime_error(name + ": empty file, not a mesh");
+  const std::string ext = normalised_ext(format);
+  const std::string rewritten = precheck(bytes, ext, name);
+  if (!rewritten.empty()) bytes = rewritten;
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFileFromMemory(bytes.data(), bytes.size(), kAssimpSteps, ext.c_str());
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, ext.c_str());
   return from_assimp(scene, importer, name);
 }
 
@@ -430,8 +409,11 @@ TriMesh load_mesh(const std::filesystem::path& file, const RepairOptions& option
 }
 
 std::string encode_mesh(const TriMesh& mesh, const std::string& format) {
-  std::string id = format == "stl" ? "stlb" : format == "ply" ? "plyb" : format;
-  if (id != "stlb" && id != "stl" && id != "obj" && id != "plyb" && id != "stla")
+  std::string id = format == "stl"   ? "stlb"
+                   : format == "ply" ? "plyb"
+                   : format == "glb" ? "glb2"
+                                     : format;
+  if (id != "stlb" && id != "stl" && id != "obj" && id != "plyb" && id != "stla" && id != "glb2")
     throw std::invalid_argument("encode_mesh: unknown format '" + format + "'");
   if (id == "stla") id = "stl";
   aiScene scene;

@@ -10,7 +10,7 @@ target_link_libraries(fuzz_config PRIVATE gangue::dem gangue_warnings tomlpluspl
 target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
 
-# Mesh readers (CGAL for PLY/OBJ/OFF, assimp for STL) and the checks/repair that follow them.
+# Mesh reading (assimp, after our PLY/OFF pre-checks) and the checks/repair that follow it.
 add_executable(fuzz_mesh fuzz_mesh.cpp
   ${PROJECT_SOURCE_DIR}/clump/mesh.cpp
   ${PROJECT_SOURCE_DIR}/clump/mesh_io.cpp)
