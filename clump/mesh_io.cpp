@@ -34,12 +34,13 @@ void check_finite(const TriMesh& m, const std::string& name) {
 // before reading any data, and its ASCII PLY loop runs on to the declared count past the end of
 // the file. Measured with this assimp: a 300-byte binary PLY claiming 3e8 vertices took 11.7 GB
 // and 63 s before "File corrupted"; an ASCII PLY claiming 3e7 vertices ran 145 s and was then
-// accepted with 3e7 zero vertices; a truncated OFF was accepted with 12 empty faces. So the
-// structure (header, counts, list lengths) is walked here before assimp sees the bytes; nothing
-// is stored, and what the file cannot hold is refused naming the header line or the item.
-// assimp's post-processing steps (Triangulate, JoinIdenticalVertices) crash on a face index
-// past the vertices (segfaults on a truncated binary PLY and on one corrupt index; an abort on a
-// truncated OFF), so none is run: from_assimp checks the faces and splits them itself.
+// accepted with 3e7 zero vertices; a truncated OFF was accepted with 12 empty faces, and the OFF
+// face "3 0 1 9" of a 4-vertex file as a triangle. So the structure (header, counts, list
+// lengths, OFF indices) is walked here before assimp sees the bytes; nothing is stored, and what
+// the file cannot hold is refused naming the header line or the item. assimp's post-processing
+// steps (Triangulate, JoinIdenticalVertices) crash on a face index past the vertices (segfaults
+// on a truncated binary PLY and on one corrupt index; an abort on a truncated OFF), so none is
+// run: from_assimp checks the faces and splits them itself.
 
 /// Splits off the next line of `s` from `pos`. `eol` is the line end ("\n", "\r\n" or a lone
 /// "\r", as Rhino 7 writes PLY headers); empty: any of them. \returns false at the end of `s`.
@@ -251,40 +252,62 @@ std::string precheck_ply(std::string_view s, const std::string& name) {
   return rewritten;
 }
 
-/// OFF: the counts line against the numbers the file holds (comments after '#' removed).
+/// OFF: the counts line, then one line per vertex and per face, each face's indices naming a
+/// vertex (assimp 5.2.5 takes "3 0 1 9" of a 4-vertex file as a triangle without a word).
 void precheck_off(std::string_view s, const std::string& name) {
   std::size_t pos = 0;
   std::string_view line;
-  std::vector<std::string> head;  // the keyword and the three counts, over one or two lines
-  unsigned long long n_numbers = 0;
-  long line_no = 0, counts_line = 0;
-  while (next_line(s, pos, line)) {
-    ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos)
-      line = line.substr(0, hash);
-    std::vector<std::string> w = words(line);
-    std::size_t k = 0;
-    for (; k < w.size() && head.size() < 4; ++k) head.push_back(w[k]);
-    if (k > 0) counts_line = line_no;
-    n_numbers += w.size() - k;
-  }
-  if (head.empty()) bad(name, "empty file");
-  const std::string& key = head[0];
+  long line_no = 0;
+  // The next line holding anything once its comment is cut; false at the end.
+  auto next = [&](std::vector<std::string>& w) {
+    while (next_line(s, pos, line)) {
+      ++line_no;
+      if (const auto hash = line.find('#'); hash != std::string_view::npos)
+        line = line.substr(0, hash);
+      w = words(line);
+      if (!w.empty()) return true;
+    }
+    return false;
+  };
+  std::vector<std::string> w;
+  if (!next(w)) bad(name, "empty file");
+  const std::string key = w[0];
   if (key.size() < 3 || key.compare(key.size() - 3, 3, "OFF") != 0)
     bad(name, "not an OFF file (it does not start with OFF)");
   if (key.find('n') != std::string::npos || key.find('4') != std::string::npos)
     bad(name, "'" + key + "' (n-dimensional or homogeneous OFF) is not read; convert to OFF");
-  if (head.size() > 1 && head[1] == "BINARY")
+  if (w.size() > 1 && w[1] == "BINARY")
     bad(name, "binary OFF is not read; convert the mesh to PLY or STL");
+  if (w.size() == 1 && !next(w)) bad(name, "no vertex and face counts");
+  const std::size_t at = w[0] == key ? 1 : 0;
   unsigned long long nv = 0, nf = 0;
-  if (head.size() < 3 || !parse_count(head[1], nv) || !parse_count(head[2], nf))
-    bad(name, "line " + std::to_string(counts_line) + ": expected 'VERTICES FACES EDGES' counts");
-  if (head.size() == 3) n_numbers = 0;  // no edge count: nothing followed the face count
-  const unsigned long long need = 3 * nv + 4 * nf;  // 'x y z' and at least 'N i1 i2 i3'
-  if (n_numbers < need)
+  if (w.size() < at + 2 || !parse_count(w[at], nv) || !parse_count(w[at + 1], nf))
+    bad(name, "line " + std::to_string(line_no) + ": expected 'VERTICES FACES EDGES' counts");
+  // Each vertex line takes at least 6 bytes ("0 0 0\n"), each face line 8: bound them first.
+  if (nv > s.size() / 6 || nf > s.size() / 8)
     bad(name, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-                  " faces (at least " + std::to_string(need) + " numbers), but the file holds " +
-                  std::to_string(n_numbers) + " (truncated file?)");
+                  " faces, more than the file's " + std::to_string(s.size()) +
+                  " bytes can hold (truncated file?)");
+  for (unsigned long long i = 0; i < nv; ++i) {
+    if (!next(w))
+      bad(name, "the file ends after " + std::to_string(i) + " of " + std::to_string(nv) +
+                    " vertices (truncated file?)");
+    if (w.size() < 3) bad(name, "line " + std::to_string(line_no) + ": expected a vertex 'x y z'");
+  }
+  for (unsigned long long f = 0; f < nf; ++f) {
+    if (!next(w))
+      bad(name, "the file ends after " + std::to_string(f) + " of " + std::to_string(nf) +
+                    " faces (truncated file?)");
+    unsigned long long k = 0;
+    if (!parse_count(w[0], k) || k + 1 > w.size())
+      bad(name, "line " + std::to_string(line_no) + ": expected a face 'N i1 ... iN'");
+    for (std::size_t c = 1; c <= k; ++c) {
+      unsigned long long v = 0;
+      if (!parse_count(w[c], v) || v >= nv)
+        bad(name, "line " + std::to_string(line_no) + ": vertex index " + w[c] +
+                      " is not one of the " + std::to_string(nv) + " vertices");
+    }
+  }
 }
 
 /// The pre-checks for the format; \returns bytes to read instead, or empty (see precheck_ply).

@@ -4,6 +4,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 namespace clump {
 namespace {
@@ -93,16 +94,78 @@ std::string template_to_liggghts_spheres(const ClumpTemplate& t) {
   return s.str();
 }
 
-std::string template_to_liggghts_fix(const ClumpTemplate& t, const std::string& sphere_file) {
+namespace {
+bool is_prime(long long n) {
+  if (n < 2) return false;
+  for (long long d = 2; d * d <= n; ++d)
+    if (n % d == 0) return false;
+  return true;
+}
+}  // namespace
+
+std::vector<long long> liggghts_seeds(long long from, int n) {
+  std::vector<long long> out;
+  for (long long p = from; static_cast<int>(out.size()) < n; ++p)
+    if (is_prime(p)) out.push_back(p);
+  return out;
+}
+
+std::string template_to_liggghts_fix(const ClumpTemplate& t, const std::string& sphere_file,
+                                     const LiggghtsTemplateId& id) {
+  if (id.type < 1 || id.atom_type < 1)
+    throw std::invalid_argument("LIGGGHTS template '" + t.name + "': type " +
+                                std::to_string(id.type) + " and atom_type " +
+                                std::to_string(id.atom_type) + " must be >= 1");
+  if (id.seed <= 10000 || !is_prime(id.seed))
+    throw std::invalid_argument("LIGGGHTS template '" + t.name + "': seed " +
+                                std::to_string(id.seed) + " is not a prime > 10000");
   auto s = precise();
   const Eigen::Matrix3d& I = t.mass.inertia;
   s << "# LIGGGHTS multisphere template '" << t.name << "' written by gangue clump (SI units).\n"
     << "# Mass and inertia are the source surface's (exact), not the sphere union's.\n"
-    << "fix pts_" << t.name
-    << " all particletemplate/multisphere 15485863 atom_type 1 density constant " << t.density
-    << " nspheres " << t.spheres.size() << " ntry 1000000 spheres file " << sphere_file
-    << " scale 1.0 type 1 mass " << t.mass.mass << " inertia_tensor " << I(0, 0) << " " << I(0, 1)
-    << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << " use_density\n";
+    << "fix pts_" << t.name << " all particletemplate/multisphere " << id.seed << " atom_type "
+    << id.atom_type << " density constant " << t.density << " nspheres " << t.spheres.size()
+    << " ntry 1000000 spheres file " << sphere_file << " scale 1.0 type " << id.type << " mass "
+    << t.mass.mass << " inertia_tensor " << I(0, 0) << " " << I(0, 1) << " " << I(0, 2) << " "
+    << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << " use_density\n";
+  return s.str();
+}
+
+std::string liggghts_template_set(const std::vector<LiggghtsSetMember>& members,
+                                  long long first_seed, int atom_type) {
+  if (members.empty()) throw std::invalid_argument("LIGGGHTS template set: no template");
+  double total = 0;
+  for (const LiggghtsSetMember& m : members) {
+    if (!m.t) throw std::invalid_argument("LIGGGHTS template set: a member has no template");
+    if (!(m.number_share >= 0))
+      throw std::invalid_argument("LIGGGHTS template set: '" + m.t->name + "' has number share " +
+                                  std::to_string(m.number_share) + "; shares must be >= 0");
+    total += m.number_share * m.t->mass.mass;
+  }
+  if (!(total > 0))
+    throw std::invalid_argument("LIGGGHTS template set: the shares weigh nothing (all zero)");
+  const int n = static_cast<int>(members.size());
+  const std::vector<long long> seeds = liggghts_seeds(first_seed, n + 1);
+  auto s = precise();
+  s << "# LIGGGHTS template set written by gangue clump (SI units): " << n
+    << " multisphere templates, each with its own type and prime seed, and the distribution\n"
+    << "# pdd_gangue drawing them by mass fraction (particledistribution/discrete weights are\n"
+    << "# mass fractions): w = n m / sum(n m) for the number share n and template mass m.\n"
+    << "# Include it after the materials, then insert with 'distributiontemplate pdd_gangue';\n"
+    << "# seeds from " << liggghts_seeds(seeds.back() + 1, 1).front() << " on are free.\n";
+  std::ostringstream dist;
+  dist << std::setprecision(std::numeric_limits<double>::max_digits10);
+  dist << "fix pdd_gangue all particledistribution/discrete " << seeds.back() << " " << n;
+  for (int k = 0; k < n; ++k) {
+    const LiggghtsSetMember& m = members[static_cast<std::size_t>(k)];
+    s << "# " << m.t->name << ": number share " << m.number_share << ", mass " << m.t->mass.mass
+      << " kg\n";
+    std::string fix = template_to_liggghts_fix(
+        *m.t, m.sphere_file, {k + 1, seeds[static_cast<std::size_t>(k)], atom_type});
+    s << fix.substr(fix.find("fix pts_"));
+    dist << " pts_" << m.t->name << " " << m.number_share * m.t->mass.mass / total;
+  }
+  s << dist.str() << "\n";
   return s.str();
 }
 

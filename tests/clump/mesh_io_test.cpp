@@ -189,11 +189,18 @@ TEST(MeshIo, LyingCountsTruncationAndCorruptIndicesAreRefusedQuickly) {
   std::memcpy(&corrupt[faces + 1], &far, 4);
   EXPECT_NE(refusal("corrupt.ply", corrupt).find("refers to vertex 99999 of 8"), std::string::npos)
       << refusal("corrupt.ply", corrupt);
-  EXPECT_NE(refusal("truncated.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n").find("holds 6 (truncated"),
-            std::string::npos)
-      << refusal("truncated.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n");
+  std::string off = "OFF\n8 12 0\n";
+  for (int i = 0; i < 8; ++i) off += "0.0 0.0 0.0\n";
+  for (int f = 0; f < 4; ++f) off += "3 0 1 2\n";
+  EXPECT_NE(refusal("truncated.off", off).find("ends after 4 of 12 faces"), std::string::npos)
+      << refusal("truncated.off", off);
   EXPECT_NE(refusal("lying.off", "OFF\n3000000000 1 0\n0 0 0\n").find("3000000000 vertices"),
             std::string::npos);
+  // assimp alone reads this face as a triangle.
+  const std::string bad_index = "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 9\n";
+  EXPECT_NE(refusal("bad_index.off", bad_index).find("line 7: vertex index 9 is not one of the 4"),
+            std::string::npos)
+      << refusal("bad_index.off", bad_index);
   EXPECT_NE(refusal("header.ply", "ply\nformat ascii 1.0\nelement vertex 2\n").find("end_header"),
             std::string::npos);
   EXPECT_NE(refusal("empty.stl", "").find("empty file"), std::string::npos);

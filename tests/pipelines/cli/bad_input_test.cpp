@@ -250,7 +250,7 @@ TEST_F(BadInput, TruncatedOrLyingMeshFilesAreRefusedBeforeAssimpTrustsThem) {
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("lying.off"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("refers to vertex 9 of 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vertex index 9"), std::string::npos) << e.what();
   }
   const fs::path nan = write("nan.ply",
                              "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\n"
