@@ -148,9 +148,9 @@ std::string liggghts_template_set(const std::vector<LiggghtsSetMember>& members,
   const std::vector<long long> seeds = liggghts_seeds(first_seed, n + 1);
   auto s = precise();
   s << "# LIGGGHTS template set written by gangue clump (SI units): " << n
-    << " multisphere templates, each with its own type and prime seed, and the distribution\n"
-    << "# pdd_gangue drawing them by mass fraction (particledistribution/discrete weights are\n"
-    << "# mass fractions): w = n m / sum(n m) for the number share n and template mass m.\n"
+    << " multisphere templates,\n# each with its own type and prime seed, and the distribution "
+       "pdd_gangue drawing them by\n# mass fraction (particledistribution/discrete weights are "
+       "mass fractions):\n# w = n m / sum(n m) for the number share n and the template mass m.\n"
     << "# Include it after the materials, then insert with 'distributiontemplate pdd_gangue';\n"
     << "# seeds from " << liggghts_seeds(seeds.back() + 1, 1).front() << " on are free.\n";
   std::ostringstream dist;

@@ -9,12 +9,13 @@ packages=(
   libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgmp-dev libmpfr-dev libboost-dev
   python3 python3-vtk9
+  liggghts                 # LIGGGHTS-PUBLIC 3.8: the exported template set is run in a test
   clang libclang-rt-14-dev
 )
 
 # --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).
 if [ "${1:-}" = "--bench" ]; then
-  packages+=(liggghts lammps yade openmpi-bin time)
+  packages+=(lammps yade openmpi-bin time)
 fi
 
 missing=()

@@ -30,7 +30,7 @@ struct ClumpArgs {
   double min_radius_ratio = 0.05;
   double max_spill = 0.003;
   int resolution = 0;
-  double density = 2650.0;
+  double density = 2700.0;  // the study's gangue (samples/compress); gangue run passes its own
   double rounding = 0.2;
   int prism_sides = 3;
   bool principal_axes = false;
@@ -46,6 +46,7 @@ struct Job {
   std::string name;
   clump::TriMesh mesh;  // in source units
   clump::TemplateSource source;
+  double number_share = 1;  // particles of this shape and size class by number (library count)
 };
 
 std::string sanitize(std::string s) {
@@ -141,6 +142,7 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
       j.source.shape_class = clump::to_string(e.shape);
       j.source.mesh_unit = "mm";
       j.source.unit_to_m = 1e-3;
+      j.number_share = e.count > 0 ? e.count : e.ratio > 0 ? e.ratio : 1.0;
       jobs.push_back(std::move(j));
     }
   }
@@ -189,15 +191,24 @@ void run_clump(const ClumpArgs& a) {
            "sphericity mesh / clump | build s |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json summary = nlohmann::json::array();
+  // Every template gets its own LIGGGHTS type and prime seed, so that any of the single
+  // *_liggghts.in files can be included together, and liggghts_templates.in holds them all.
+  const std::vector<long long> seeds =
+      clump::liggghts_seeds(15485863, static_cast<int>(jobs.size()));
+  std::vector<clump::ClumpTemplate> templates;
+  templates.reserve(jobs.size());
   for (Job& j : jobs) {
     to.name = j.name;
-    const clump::ClumpTemplate t = clump::build_template(j.mesh, j.source, to);
+    const clump::ClumpTemplate& t =
+        templates.emplace_back(clump::build_template(j.mesh, j.source, to));
+    const std::size_t k = templates.size() - 1;
     const std::filesystem::path& out = a.common.out;
     write_file_atomic(out / (j.name + ".json"), clump::template_to_json(t));
     write_file_atomic(out / (j.name + "_liggghts_spheres.txt"),
                       clump::template_to_liggghts_spheres(t));
     write_file_atomic(out / (j.name + "_liggghts.in"),
-                      clump::template_to_liggghts_fix(t, j.name + "_liggghts_spheres.txt"));
+                      clump::template_to_liggghts_fix(t, j.name + "_liggghts_spheres.txt",
+                                                      {static_cast<int>(k) + 1, seeds[k], 1}));
     write_file_atomic(out / (j.name + "_edem.csv"), clump::template_to_csv(t));
     write_file_atomic(out / (j.name + "_clump.vtk"), clump::template_to_vtk(t));
     write_file_atomic(out / (j.name + "_clump.obj"), clump::template_to_obj(t));
@@ -230,6 +241,11 @@ void run_clump(const ClumpArgs& a) {
                 << f3(t.has_metrics ? m.iou : t.fill.grid_iou) << " in " << std::setprecision(3)
                 << t.build_seconds << " s\n";
   }
+  std::vector<clump::LiggghtsSetMember> set;
+  for (std::size_t k = 0; k < jobs.size(); ++k)
+    set.push_back({&templates[k], jobs[k].name + "_liggghts_spheres.txt", jobs[k].number_share});
+  // The set's seeds follow the single files' (the same templates, the same seeds).
+  write_file_atomic(a.common.out / "liggghts_templates.in", clump::liggghts_template_set(set));
   write_file_atomic(a.common.out / "clumps.md", table.str());
   write_file_atomic(a.common.out / "summary.json", summary.dump(2) + "\n");
   if (!a.quiet) std::cout << table.str();
@@ -265,7 +281,9 @@ void register_clump_command(CLI::App& app) {
   cmd->add_option("--resolution", a->resolution,
                   "fill grid voxels along the longest side (0 = automatic)")
       ->capture_default_str();
-  cmd->add_option("--density", a->density, "particle density [kg/m^3]")->capture_default_str();
+  cmd->add_option("--density", a->density,
+                  "particle material density [kg/m^3] (gangue run: the compress config's)")
+      ->capture_default_str();
   cmd->add_option("--rounding", a->rounding, "parametric edge rounding, fraction of S/2 in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--prism-sides", a->prism_sides, "sides of the prism's cross-section")

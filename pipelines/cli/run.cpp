@@ -357,8 +357,22 @@ void run_project(const RunArgs& a) {
 
   // 2. clump: one template per (size class, shape class) of the library.
   const fs::path library = out / "shape" / "library.json";
+  // The templates carry the sample's material density (the compress config's sample.material).
+  double density = 0;
+  {
+    std::vector<std::string> sets;
+    for (const std::string& s : compress_sets) sets.push_back(s.substr(9));
+    const Config cc = Config::load(compress_cfg, sets);
+    const std::string material = cc.string_or("sample.material", "gangue");
+    density = cc.number("materials." + material + ".density", Unit::kDensity);
+    if (!(density > 0)) cc.fail("materials." + material + ".density", "must be > 0 kg/m^3");
+  }
+  std::ostringstream density_str;
+  density_str.precision(17);
+  density_str << density;
   Stage clump{"clump", "", {"clump", "--library", library.string(), "--spheres", std::to_string(spheres),
-                            "--out", (out / "clump").string(), "--force", "--quiet"}};
+                            "--density", density_str.str(), "--out", (out / "clump").string(), "--force",
+                            "--quiet"}};
   {
     Hash h;
     h.add_file(library);

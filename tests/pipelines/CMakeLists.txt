@@ -12,6 +12,7 @@ add_executable(test_pipelines
   cli/run_test.cpp
   cli/shape_cli_test.cpp
   cli/bad_input_test.cpp
+  cli/liggghts_export_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
