@@ -40,6 +40,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+# PLplot (C++ API, cairo drivers) draws the compression plots as PNG and SVG.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 if(GANGUE_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()

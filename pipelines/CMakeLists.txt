@@ -24,7 +24,7 @@ add_library(gangue::compress ALIAS gangue_compress)
 target_include_directories(gangue_compress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_compress
   PUBLIC gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
-  PRIVATE gangue_warnings tomlplusplus::tomlplusplus opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus PkgConfig::PLPLOT)
 
 add_library(gangue_cli
   cli/common_options.cpp

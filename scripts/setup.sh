@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgmp-dev libmpfr-dev libboost-dev
   python3 python3-vtk9
+  libplplot-dev plplot-driver-cairo   # the compression plots (PNG and SVG)
   liggghts                 # LIGGGHTS-PUBLIC 3.8: the exported template set is run in a test
   clang libclang-rt-14-dev
 )

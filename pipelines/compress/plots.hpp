@@ -1,8 +1,10 @@
 #pragma once
-/// \file PNG plots drawn with OpenCV's drawing functions (cv::line, cv::putText) and encoded
-/// by cv::imencode: the stress-strain curve with its typical points, vertical sections of
-/// the force-chain network and particle trajectories / angular velocities; a generic line
-/// chart for the sweep. OpenCV stays inside plots.cpp.
+/// \file Plots drawn with PLplot (C++ API, cairo drivers): each PNG has a vector SVG of the same
+/// figure beside it (same stem). The stress-strain curve with its typical points and, when an
+/// experimental curve is given, the measured points; vertical sections of the force-chain
+/// network; particle trajectories and angular speeds; a generic line chart for the sweep.
+/// Every panel has axis ticks and units; sections and trajectories have a scale bar. PLplot
+/// stays inside plots.cpp.
 
 #include <array>
 #include <filesystem>
@@ -15,8 +17,8 @@
 namespace pipelines {
 
 /// Writes stress_strain.png, force_chains_<state>.png (one per analysis state) and
-/// trajectories.png into `out`; returns the file names. `slab`: thickness [m] of the
-/// vertical section y in [-slab/2, slab/2] that is drawn.
+/// trajectories.png, each with its .svg, into `out`; returns the PNG names. `slab`: thickness [m]
+/// of the vertical section y in [-slab/2, slab/2] that is drawn.
 std::vector<std::string> write_compression_plots(const CompressionRun& run,
                                                  const MacroAnalysis& macro,
                                                  const std::vector<std::size_t>& state_index,
@@ -32,8 +34,8 @@ struct PlotSeries {
   bool markers = false;
 };
 
-/// A line chart (axes, ticks, labels, legend) written as PNG to `file`.
-/// \throws std::runtime_error if encoding or writing fails.
+/// A line chart (axes, ticks, labels, legend) written as PNG to `file` and as SVG beside it.
+/// \throws std::runtime_error naming the file if PLplot writes nothing.
 void write_line_plot(const std::filesystem::path& file, const std::string& title,
                      const std::string& x_label, const std::string& y_label,
                      const std::vector<PlotSeries>& series);

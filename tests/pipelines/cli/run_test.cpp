@@ -71,6 +71,18 @@ TEST(GangueRun, TinyProjectReportSkipAndResumeSlow) {
                         "**Bed after deposition**", "porosity"})
     EXPECT_NE(report.find(t), std::string::npos) << t << "\n" << report;
   EXPECT_EQ(report.find("```json"), std::string::npos);
+  // The templates carry the compress config's gangue density (ci.toml: 2700 kg/m^3), and the
+  // LIGGGHTS set is written beside them.
+  EXPECT_TRUE(fs::exists(straight / "clump" / "liggghts_templates.in"));
+  int n_templates = 0;
+  for (const auto& e : fs::directory_iterator(straight / "clump")) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() != ".json" || f == "summary.json") continue;
+    const auto t = nlohmann::json::parse(slurp(e.path()));
+    EXPECT_EQ(t["mass_properties"]["density"].get<double>(), 2700.0) << f;
+    ++n_templates;
+  }
+  EXPECT_GE(n_templates, 1);
   const auto manifest = nlohmann::json::parse(slurp(straight / "manifest.json"));
   for (const char* s : {"shape", "clump", "compress"}) EXPECT_TRUE(manifest["stages"].contains(s));
   EXPECT_FALSE(manifest.contains("started") && !manifest["started"].empty());
