@@ -8,7 +8,7 @@ packages=(
   libopencv-dev libcgal-dev libeigen3-dev libfftw3-dev libassimp-dev
   libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgmp-dev libmpfr-dev libboost-dev
-  python3 python3-vtk9
+  python3 python3-vtk9 xvfb xauth   # scripts/render.py renders VTK frames off screen
   libplplot-dev plplot-driver-cairo   # the compression plots (PNG and SVG)
   liggghts                 # LIGGGHTS-PUBLIC 3.8: the exported template set is run in a test
   clang libclang-rt-14-dev

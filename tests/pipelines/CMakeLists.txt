@@ -8,13 +8,14 @@ add_executable(test_pipelines
   compress/compression_test.cpp
   compress/vtk_output_test.cpp
   compress/plots_test.cpp
+  compress/render_script_test.cpp
   compress/checkpoint_test.cpp
   cli/run_test.cpp
   cli/shape_cli_test.cpp
   cli/bad_input_test.cpp
   cli/liggghts_export_test.cpp
 )
-target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgcodecs)
+target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GANGUE_BIN="$<TARGET_FILE:gangue>")
 add_dependencies(test_pipelines gangue)  # the CLI tests run the executable as a user would
