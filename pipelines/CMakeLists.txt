@@ -31,7 +31,7 @@ find_package(dlib REQUIRED)
 target_include_directories(gangue_compress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gangue_compress
   PUBLIC gangue::core gangue::shape gangue::clump gangue::dem nlohmann_json::nlohmann_json
-  PRIVATE gangue_warnings tomlplusplus::tomlplusplus dlib::dlib opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE gangue_warnings tomlplusplus::tomlplusplus dlib::dlib PkgConfig::PLPLOT)
 
 add_library(gangue_cli
   cli/common_options.cpp

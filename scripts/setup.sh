@@ -8,7 +8,9 @@ packages=(
   libopencv-dev libcgal-dev libeigen3-dev libfftw3-dev libassimp-dev
   libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgmp-dev libmpfr-dev libboost-dev
-  python3 python3-vtk9
+  python3 python3-vtk9 xvfb xauth   # scripts/render.py renders VTK frames off screen
+  libplplot-dev plplot-driver-cairo   # the compression plots (PNG and SVG)
+  liggghts                 # LIGGGHTS-PUBLIC 3.8: the exported template set is run in a test
   clang libclang-rt-14-dev
   slurmctld slurmd slurm-client munge   # scripts/slurm/start.sh: the local cluster of the Slurm tests
   libdlib-dev                           # gangue calibrate's optimizer (docs/calibration.md)
@@ -16,7 +18,7 @@ packages=(
 
 # --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).
 if [ "${1:-}" = "--bench" ]; then
-  packages+=(liggghts lammps yade openmpi-bin time)
+  packages+=(lammps yade openmpi-bin time)
 fi
 
 missing=()

@@ -237,6 +237,7 @@ struct Project {
   std::string marker;
   long spheres = 12;
   fs::path compress_config;
+  std::string density;  ///< the sample material's density [kg/m^3], 17 digits, for the templates
 };
 
 /// Reads the project file and checks every stage's settings (photos and scale, clump
@@ -283,7 +284,13 @@ Project read_project(const RunArgs& a) {
   cfg.check_unused();
   // The compression config as the compress stage will read it, but with its own shape
   // ratio and templates (the library's are known only after the shape stage).
-  read_compress_spec(Config::load(p.compress_config, p.compress_sets));
+  // The templates carry the sample's material density (sample.material of that config).
+  const double rho =
+      read_compress_spec(Config::load(p.compress_config, p.compress_sets)).factory.density;
+  std::ostringstream density;
+  density.precision(17);
+  density << rho;
+  p.density = density.str();
   return p;
 }
 
@@ -360,7 +367,7 @@ Stage clump_stage(const Project& p, const fs::path& out) {
   Stage clump{"clump",
               "",
               {"clump", "--library", library.string(), "--spheres", std::to_string(p.spheres),
-               "--out", (out / "clump").string(), "--force", "--quiet"}};
+               "--density", p.density, "--out", (out / "clump").string(), "--force", "--quiet"}};
   Hash h;
   h.add_file(library);
   for (const std::string& x : clump.args) h.add(x);

@@ -245,7 +245,7 @@ TEST_F(BadInput, EmptyMeshIsRefusedNamingTheFile) {
   expect_refused(r, {"empty.obj", "empty mesh (no triangles)"}, out());
 }
 
-TEST_F(BadInput, TruncatedOrLyingMeshFilesAreRefusedByOurReaders) {
+TEST_F(BadInput, TruncatedOrLyingMeshFilesAreRefusedBeforeAssimpTrustsThem) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
