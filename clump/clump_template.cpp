@@ -98,6 +98,15 @@ ClumpTemplate build_template(const TriMesh& mesh, TemplateSource source, const T
 
 ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, double S, int n_spheres,
                                        const ParametricOptions& shape, double density) {
+  FillOptions fill;
+  fill.n_spheres = n_spheres;
+  fill.refine_sweeps = 6;
+  return make_parametric_template(cls, L, I, S, fill, shape, density);
+}
+
+ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, double S,
+                                       const FillOptions& fill, const ParametricOptions& shape,
+                                       double density) {
   ParametricOptions so = shape;
   so.n_around = std::min(so.n_around, 48);
   so.subdivisions = std::min(so.subdivisions, 3);
@@ -109,9 +118,8 @@ ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, doubl
   o.name = to_string(cls);
   o.density = density;
   o.compute_metrics = false;
-  o.fill.n_spheres = n_spheres;
-  o.fill.resolution = 48;
-  o.fill.refine_sweeps = 6;
+  o.fill = fill;
+  if (o.fill.resolution == 0) o.fill.resolution = 48;
   return build_template(mesh, src, o);
 }
 

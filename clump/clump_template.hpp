@@ -57,6 +57,12 @@ ClumpTemplate build_template(const TriMesh& mesh, TemplateSource source,
 ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, double S, int n_spheres,
                                        const ParametricOptions& shape = {},
                                        double density = 2650.0);
+/// The same with the fill's settings given (n_spheres, target_iou, min_radius_ratio, ...);
+/// resolution 0 means the 48-voxel grid above. \throws std::invalid_argument for bad fill
+/// settings or dimensions.
+ClumpTemplate make_parametric_template(ShapeClass cls, double L, double I, double S,
+                                       const FillOptions& fill, const ParametricOptions& shape = {},
+                                       double density = 2650.0);
 
 /// The template as its JSON file holds it (core/clump_template.hpp); write the file with
 /// core::template_to_json(to_record(t)).

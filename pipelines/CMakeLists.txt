@@ -10,7 +10,6 @@ add_library(gangue_compress
   common/body_template.cpp
   common/dem_output.cpp
   compress/grading.cpp
-  compress/shape_templates.cpp
   compress/particle_factory.cpp
   compress/compress_spec.cpp
   compress/compression.cpp

@@ -11,6 +11,7 @@
 #include "clump/clump_template.hpp"
 #include "core/file_names.hpp"
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "core/units.hpp"
 #include "clump/library.hpp"
 #include "clump/mesh_io.hpp"
@@ -47,6 +48,7 @@ struct ClumpArgs {
 // One surface to turn into a template.
 struct Job {
   std::string name;
+  std::optional<core::TemplateCell> cell;  // the library cell it stands for, if any
   clump::TriMesh mesh;  // in source units
   clump::TemplateSource source;
 };
@@ -105,8 +107,20 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
       j.mesh = clump::validate_mesh(
           j.mesh, a.library + " [" + e.size_class + ", " + clump::to_string(e.shape) + "]");
       j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape));
-      j.source.kind = "library (parametric)";
+      j.source.kind = "parametric";
       j.source.file = a.library;
+      core::TemplateCell cell;
+      cell.size_class = e.size_class;
+      const int k = lib.size_index(e);
+      const std::vector<double>& edges = lib.sieve_edges_mm;
+      if (k >= 0) cell.sieve_lo_mm = edges[k], cell.sieve_hi_mm = edges[k + 1];
+      if (k == -1 && !edges.empty()) cell.sieve_lo_mm = cell.sieve_hi_mm = edges.back();
+      cell.shape = e.shape;
+      cell.count = e.count;
+      cell.fraction_of_size_class = e.fraction_of_size_class;
+      cell.elongation = d->x() / d->y();
+      cell.flatness = d->z() / d->y();
+      j.cell = cell;
       j.source.shape_class = clump::to_string(e.shape);
       j.source.mesh_unit = "mm";
       j.source.unit_to_m = 1e-3;
@@ -161,6 +175,11 @@ void run_clump(const ClumpArgs& a) {
            "sphericity mesh / clump | build s |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json summary = nlohmann::json::array();
+  core::TemplateLibrary templates;  // templates.json, for --library
+  if (!a.library.empty()) {
+    templates.library = a.library;
+    templates.shape_ratio = core::read_library(a.library).shape_ratio;
+  }
   for (Job& j : jobs) {
     to.name = j.name;
     const clump::ClumpTemplate t = clump::build_template(j.mesh, j.source, to);
@@ -198,11 +217,23 @@ void run_clump(const ClumpArgs& a) {
                        {"iou", t.has_metrics ? m.iou : t.fill.grid_iou},
                        {"build_seconds", t.build_seconds},
                        {"metrics_seconds", t.metrics_seconds}});
+    if (j.cell) {
+      core::TemplateCell cell = *j.cell;
+      core::TemplateEntry e;
+      e.file = j.name + ".json";
+      e.kind = t.source.kind;
+      e.n_spheres = static_cast<int>(t.spheres.size());
+      e.iou = t.has_metrics ? m.iou : t.fill.grid_iou;
+      cell.templates.push_back(e);
+      templates.cells.push_back(cell);
+    }
     if (!a.quiet)
       std::cerr << "gangue clump: " << j.name << ": " << t.spheres.size() << " spheres, IoU "
                 << f3(t.has_metrics ? m.iou : t.fill.grid_iou) << " in " << std::setprecision(3)
                 << t.build_seconds << " s\n";
   }
+  if (!a.library.empty())
+    write_file_atomic(a.common.out / "templates.json", core::template_library_to_json(templates));
   write_file_atomic(a.common.out / "clumps.md", table.str());
   write_file_atomic(a.common.out / "summary.json", summary.dump(2) + "\n");
   if (!a.quiet) std::cout << table.str();

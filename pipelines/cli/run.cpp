@@ -24,6 +24,7 @@
 #include "core/file_names.hpp"
 #include "core/json_file.hpp"
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/hash.hpp"
@@ -139,6 +140,27 @@ std::string compression_tables(const json& s) {
     for (core::ShapeClass c : core::kShapeClasses)
       r << " " << sample.at("shape_count").value(core::to_string(c), 0) << " |";
     r << "\n\n";
+  }
+  if (sample.contains("cells") && sample.at("cells").is_array() && !sample.at("cells").empty()) {
+    // Per sieve class x shape class: what the factory drew, from which templates, and the
+    // fallback it took where the library measured nothing (particle_factory.hpp).
+    r << "| sieve mm | shape | target share | particles | templates | fallback |\n"
+         "|---|---|---|---|---|---|\n";
+    for (const json& c : sample.at("cells")) {
+      const json range = c.value("sieve_mm", json::array());
+      std::string names;
+      for (const json& t : c.value("templates", json::array()))
+        names += (names.empty() ? "" : ", ") + t.value("name", std::string()) + " × " +
+                 std::to_string(t.value("count", 0));
+      r << "| " << (range.size() == 2 ? fmt(range[0].get<double>()) + "–" +
+                                             fmt(range[1].get<double>())
+                                       : std::string("?"))
+        << " | " << c.value("shape", "") << " | " << fmt(num(c, "target_ratio")) << " | "
+        << c.value("count", 0) << " | " << names << " | "
+        << (c.value("fallback", std::string()).empty() ? "–" : c.value("fallback", std::string()))
+        << " |\n";
+    }
+    r << "\n";
   }
   r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles |\n"
        "|---|---|---|---|---|---|\n";
@@ -354,41 +376,26 @@ void run_project(const RunArgs& a) {
   }
   run_stage(clump);
 
-  // 3. compress with the library's shape ratio and, per class, the template of its most
-  //    populous size class.
-  const core::ShapeLibrary lib = core::read_library(library);
-  std::map<std::string, std::pair<int, std::string>> best;  // shape -> (count, template file)
-  for (const core::LibraryEntry& e : lib.entries) {
-    const std::string shape_name = core::to_string(e.shape);
-    const fs::path t = out / "clump" / (core::file_stem(e.size_class + "_" + shape_name) + ".json");
-    if (e.count > 0 && fs::exists(t) && e.count > best[shape_name].first)
-      best[shape_name] = {e.count, t.string()};
-  }
-  std::vector<double> ratio(core::kNumShapeClasses, 0.0);
-  for (core::ShapeClass c : core::kShapeClasses) {
-    const auto it = best.find(core::to_string(c));
-    ratio[static_cast<int>(c)] = it != best.end() ? it->second.first : 0.0;
-  }
-  if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
-    throw std::runtime_error(library.string() +
-                             ": no shape class has both counted particles and a clump template "
-                             "in " + (out / "clump").string() +
-                             "; the compress stage needs at least one (see " +
-                             (out / "shape" / "report.json").string() + ": were particles found?)");
-  std::string ratio_str = "[";
-  for (int k = 0; k < core::kNumShapeClasses; ++k)
-    ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
-  ratio_str += "]";
+  // 3. compress with the template library: per sieve class its measured shape ratio and
+  //    its cells' templates; the library's totals where a sieve class was not measured.
+  const fs::path templates = out / "clump" / "templates.json";
+  const core::TemplateLibrary tlib = core::read_template_library(templates);
+  if (tlib.cells.empty())
+    throw std::runtime_error(templates.string() +
+                             ": no cell has a clump template; the compress stage needs at least "
+                             "one (see " + (out / "shape" / "report.json").string() +
+                             ": were particles found?)");
   Stage compress{"compress", "", {"compress", compress_cfg.string(), "--out", (out / "compress").string(),
-                                  "--force", "--seed", seed, "--set", "shapes.ratio=" + ratio_str}};
-  for (const auto& [shape_name, v] : best)
-    compress.args.insert(compress.args.end(), {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
+                                  "--force", "--seed", seed, "--set",
+                                  "shapes.templates=\"" + templates.string() + "\""}};
   for (const std::string& s : compress_sets) compress.args.insert(compress.args.end(), {"--set", s.substr(9)});
   if (a.common.threads > 0) compress.args.insert(compress.args.end(), {"--threads", std::to_string(a.common.threads)});
   {
     Hash h;
     h.add_file(compress_cfg);
-    for (const auto& [shape_name, v] : best) h.add_file(v.second);
+    h.add_file(templates);
+    for (const core::TemplateCell& c : tlib.cells)
+      for (const core::TemplateEntry& e : c.templates) h.add_file(templates.parent_path() / e.file);
     for (const std::string& x : compress.args) h.add(x);
     compress.hash = h.hex();
   }

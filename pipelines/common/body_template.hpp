@@ -19,4 +19,14 @@ dem::BodyTemplate to_body_template(const core::ClumpTemplateRecord& record);
 /// \throws std::invalid_argument / std::runtime_error naming the file and the field.
 dem::BodyTemplate read_body_template(const std::filesystem::path& file);
 
+/// Scales a template (centres, radii and, when present, mass properties) by s [-] > 0:
+/// lengths by s, volume and mass by s^3, inertia by s^5.
+/// \throws std::invalid_argument unless s > 0.
+dem::BodyTemplate scaled_template(const dem::BodyTemplate& t, double s);
+
+/// Axis-aligned half-extents of a template's spheres about its origin [m] (x, y, z).
+dem::Vec3 template_half_extents(const dem::BodyTemplate& t);
+/// Largest distance from the template origin to a sphere surface [m].
+double template_bounding_radius(const dem::BodyTemplate& t);
+
 }  // namespace pipelines

@@ -95,6 +95,21 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
                  {"largest_length_mm", ps.largest_length * 1e3}};
   for (int k = 0; k < core::kNumShapeClasses; ++k)
     j["sample"]["shape_count"][std::string(core::shape_name(core::ShapeClass(k)))] = ps.shape_count[k];
+  // Per (sieve class, shape class): target ratio, what was drawn, from which templates, and
+  // any fallback taken (particle_factory.hpp).
+  j["sample"]["cells"] = nlohmann::json::array();
+  for (const CellStats& c : ps.cells) {
+    nlohmann::json t = nlohmann::json::array();
+    for (const auto& [name, n] : c.templates) t.push_back({{"name", name}, {"count", n}});
+    j["sample"]["cells"].push_back({{"sieve_mm", {c.lower * 1e3, c.upper * 1e3}},
+                                    {"shape", core::to_string(c.shape)},
+                                    {"target_ratio", c.target_ratio},
+                                    {"count", c.count},
+                                    {"mass_kg", c.mass},
+                                    {"templates", t},
+                                    {"source", c.source},
+                                    {"fallback", c.fallback}});
+  }
   for (const ClassStats& c : ps.classes)
     j["sample"]["classes"].push_back({{"resolved_mm", {c.lower * 1e3, c.upper * 1e3}},
                                       {"table_percent", c.table_percent},

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "pipelines/common/body_template.hpp"
 #include "pipelines/common/scenario.hpp"
 
@@ -24,7 +26,51 @@ double positive(const Config& cfg, const std::string& key, Unit u, double fallba
   return v;
 }
 
+/// Fills the factory's measured sieve classes, totals and mean proportions from a
+/// templates.json (core/template_library.hpp); template files relative to it.
+void read_template_library_into(const std::filesystem::path& file, FactorySpec& f) {
+  const core::TemplateLibrary lib = core::read_template_library(file);
+  f.shape_ratio = lib.shape_ratio;
+  std::array<double, core::kNumShapeClasses> n{}, e{}, fl{};
+  for (const core::TemplateCell& c : lib.cells) {
+    auto it = std::find_if(f.measured.begin(), f.measured.end(),
+                           [&](const MeasuredSieve& m) { return m.label == c.size_class; });
+    if (it == f.measured.end()) {
+      MeasuredSieve m;
+      m.label = c.size_class;
+      m.lo = c.sieve_lo_mm * 1e-3;
+      m.hi = c.sieve_hi_mm * 1e-3;
+      f.measured.push_back(m);
+      it = f.measured.end() - 1;
+    }
+    const int k = static_cast<int>(c.shape);
+    it->ratio[k] += c.count;
+    for (const core::TemplateEntry& t : c.templates) {
+      TemplateChoice ch;
+      ch.name = std::filesystem::path(t.file).stem().string();
+      ch.record = core::read_template_json(file.parent_path() / t.file);
+      ch.weight = t.weight;
+      it->templates[k].push_back(std::move(ch));
+    }
+    n[k] += c.count;
+    e[k] += c.count * c.elongation;
+    fl[k] += c.count * c.flatness;
+  }
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
+    if (n[k] > 0) f.measured_proportions[k] = core::ShapeProportions{e[k] / n[k], fl[k] / n[k]};
+}
+
 }  // namespace
+
+std::filesystem::path default_template_cache() {
+  if (const char* d = std::getenv("GANGUE_CACHE_DIR"); d && *d)
+    return std::filesystem::path(d) / "templates";
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d)
+    return std::filesystem::path(d) / "gangue" / "templates";
+  if (const char* d = std::getenv("HOME"); d && *d)
+    return std::filesystem::path(d) / ".cache" / "gangue" / "templates";
+  return {};
+}
 
 CompressSpec read_compress_spec(const Config& cfg) {
   CompressSpec s;
@@ -70,9 +116,18 @@ CompressSpec read_compress_spec(const Config& cfg) {
     cfg.fail("grading.fines", "expected \"keep_fraction\" (default) or \"drop\"");
 
   // --- shapes ---------------------------------------------------------------------------
-  if (cfg.has("shapes.library") && cfg.has("shapes.ratio"))
-    cfg.fail("shapes.library", "give either shapes.ratio or shapes.library, not both");
-  if (cfg.has("shapes.ratio")) {
+  // shapes.templates (measured shapes) replaces the config's shapes.ratio, so that a
+  // project's compression config runs with its library (gangue run); shapes.ratio and
+  // shapes.library exclude each other, and shapes.library excludes shapes.templates.
+  if (cfg.has("shapes.library") && (cfg.has("shapes.ratio") || cfg.has("shapes.templates")))
+    cfg.fail("shapes.library",
+             "give one of shapes.ratio, shapes.library and shapes.templates");
+  const std::string ratio_key = cfg.has("shapes.templates") ? "shapes.templates"
+                                : cfg.has("shapes.library") ? "shapes.library"
+                                                            : "shapes.ratio";
+  if (cfg.has("shapes.templates") && cfg.has("shapes.ratio"))
+    cfg.numbers("shapes.ratio", Unit::kNone);  // replaced by the library's (read: not unknown)
+  if (cfg.has("shapes.ratio") && !cfg.has("shapes.templates")) {
     const std::vector<double> r = cfg.numbers("shapes.ratio", Unit::kNone);
     if (r.size() != core::kNumShapeClasses)
       cfg.fail("shapes.ratio", "expected " + std::to_string(core::kNumShapeClasses) +
@@ -86,27 +141,40 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.fail("shapes.library", e.what());
     }
   }
+  if (cfg.has("shapes.templates")) {
+    const std::filesystem::path file = relative_to(cfg, cfg.string("shapes.templates"));
+    try {
+      read_template_library_into(file, f);
+    } catch (const std::exception& e) {
+      cfg.fail("shapes.templates", e.what());
+    }
+  }
   double ratio_sum = 0;
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
     if (!(f.shape_ratio[k] >= 0))
-      cfg.fail(cfg.has("shapes.ratio") ? "shapes.ratio" : "shapes.library",
-               "the ratio of '" + std::string(core::shape_name(core::ShapeClass(k))) + "' is " +
-                   std::to_string(f.shape_ratio[k]) + "; ratios must be >= 0");
+      cfg.fail(ratio_key, "the ratio of '" + core::to_string(core::ShapeClass(k)) + "' is " +
+                              std::to_string(f.shape_ratio[k]) + "; ratios must be >= 0");
     ratio_sum += f.shape_ratio[k];
   }
-  if (!(ratio_sum > 0))
-    cfg.fail(cfg.has("shapes.ratio") ? "shapes.ratio" : "shapes.library",
-             "all shape ratios are zero; at least one must be > 0");
-  f.resolution.spheres_along = static_cast<int>(cfg.integer_or("shapes.spheres_along", 3));
-  if (f.resolution.spheres_along < 1) cfg.fail("shapes.spheres_along", "must be >= 1");
-  f.resolution.max_rows = static_cast<int>(cfg.integer_or("shapes.max_rows", 3));
-  if (f.resolution.max_rows < 1) cfg.fail("shapes.max_rows", "must be >= 1");
-  f.resolution.max_spacing = positive(cfg, "shapes.max_spacing", Unit::kNone, 1.5);
-  f.resolution.min_radius_fraction = cfg.number_or("shapes.min_radius_fraction", Unit::kNone, 0.6);
-  if (!(f.resolution.min_radius_fraction > 0 && f.resolution.min_radius_fraction <= 1))
-    cfg.fail("shapes.min_radius_fraction", "expected a value in (0, 1]");
+  if (!(ratio_sum > 0)) cfg.fail(ratio_key, "all shape ratios are zero; at least one must be > 0");
+  TemplateFillSpec& fill = f.fill;
+  fill.n_spheres = static_cast<int>(cfg.integer_or("shapes.spheres", fill.n_spheres));
+  if (fill.n_spheres < 1 || fill.n_spheres > 1000)
+    cfg.fail("shapes.spheres", "expected 1 to 1000 spheres per template");
+  fill.min_radius_ratio =
+      cfg.number_or("shapes.min_radius_ratio", Unit::kNone, fill.min_radius_ratio);
+  if (!(fill.min_radius_ratio > 0 && fill.min_radius_ratio <= 1))
+    cfg.fail("shapes.min_radius_ratio", "expected a value in (0, 1]");
+  fill.prism_sides = static_cast<int>(cfg.integer_or("shapes.prism_sides", fill.prism_sides));
+  if (fill.prism_sides < 3) cfg.fail("shapes.prism_sides", "must be >= 3");
+  fill.rounding = cfg.number_or("shapes.rounding", Unit::kNone, fill.rounding);
+  if (!(fill.rounding > 0 && fill.rounding <= 1))
+    cfg.fail("shapes.rounding", "expected a value in (0, 1]");
+  fill.cache_dir = cfg.has("shapes.cache") ? std::filesystem::path(cfg.string("shapes.cache"))
+                                           : default_template_cache();
+  if (!fill.cache_dir.empty()) fill.cache_dir = relative_to(cfg, fill.cache_dir.string());
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
-    const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
+    const std::string key = "shapes." + core::to_string(core::ShapeClass(k));
     ShapeSpec& sh = f.shapes[k];
     sh.elongation = cfg.number_or(key + ".elongation", Unit::kNone, sh.elongation);
     if (!(sh.elongation >= 1)) cfg.fail(key + ".elongation", "L/I must be >= 1");
@@ -115,7 +183,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.fail(key + ".flatness", "S/I must be in (0, 1]");
     if (cfg.has(key + ".template")) {
       try {
-        sh.file_template = read_body_template(relative_to(cfg, cfg.string(key + ".template")));
+        sh.file_template = core::read_template_json(relative_to(cfg, cfg.string(key + ".template")));
+        unit_template(*sh.file_template, f.density);  // refuses a template without extent
       } catch (const std::exception& e) {
         cfg.fail(key + ".template", e.what());
       }
@@ -126,25 +195,27 @@ CompressSpec read_compress_spec(const Config& cfg) {
   s.drum.diameter = positive(cfg, "drum.diameter", Unit::kLength, 0.120);
   s.drum.height = positive(cfg, "drum.height", Unit::kLength, 0.200);
   {
-    // The longest particle (the largest sieve size times the most elongated class) must fit.
-    // A template file is scaled so that its intermediate extent is the sieve size, so its
-    // elongation is its longest over its intermediate bounding-box extent.
+    // The longest particle (the largest sieve size times the most elongated template that
+    // can be drawn) must fit. Templates are scaled so that their intermediate dimension is
+    // the sieve size, so a template's elongation is its L over its I.
     double longest = 0;
     std::string longest_class;
-    for (int k = 0; k < core::kNumShapeClasses; ++k) {
-      if (!(f.shape_ratio[k] > 0)) continue;
-      double elongation = f.shapes[k].elongation;
-      if (f.shapes[k].file_template) {
-        const dem::Vec3 e = template_half_extents(*f.shapes[k].file_template);
-        double ext[3] = {e.x, e.y, e.z};
-        std::sort(ext, ext + 3);
-        elongation = ext[1] > 0 ? ext[2] / ext[1] : 1.0;
-      }
+    auto consider = [&](double elongation, const std::string& what) {
       if (elongation * f.grading.d_max > longest) {
         longest = elongation * f.grading.d_max;
-        longest_class = std::string(core::shape_name(core::ShapeClass(k))) +
-                        (f.shapes[k].file_template ? " (template file)" : "");
+        longest_class = what;
       }
+    };
+    for (int k = 0; k < core::kNumShapeClasses; ++k) {
+      const std::string name = core::to_string(core::ShapeClass(k));
+      if (f.shapes[k].file_template)
+        consider(unit_template(*f.shapes[k].file_template, f.density).length,
+                 name + " (template file)");
+      else if (f.shape_ratio[k] > 0 && f.measured.empty())
+        consider(f.shapes[k].elongation, name);
+      for (const MeasuredSieve& m : f.measured)
+        for (const TemplateChoice& t : m.templates[k])
+          consider(unit_template(t.record, f.density).length, name + " (template " + t.name + ")");
     }
     if (longest >= s.drum.diameter)
       cfg.fail(

@@ -77,6 +77,11 @@ struct CompressSpec {
   CheckpointSpec checkpoint;
 };
 
+/// Where filled factory templates are kept between runs unless `shapes.cache` says: the
+/// folder "templates" under $GANGUE_CACHE_DIR, else $XDG_CACHE_HOME/gangue, else
+/// ~/.cache/gangue; empty when none is set.
+std::filesystem::path default_template_cache();
+
 /// Reads and validates the whole configuration; refuses unknown keys.
 /// \throws ConfigError naming the file, key and value.
 CompressSpec read_compress_spec(const Config& cfg);

@@ -11,42 +11,89 @@
 /// every coarser class keeps its Table 1 fraction; `kDrop` leaves the mass below the cut-off
 /// out (the sample is lighter than the target).
 
+///
+/// Shapes: each sieve class takes its own shape ratio by number and, within a (sieve class,
+/// shape class) cell, one of the cell's templates drawn by weight, scaled so that its
+/// intermediate dimension I equals the drawn sieve size. Where a library measured the
+/// cells (`measured`, from a `gangue clump` templates.json), a cell without a measurement
+/// falls back, in this order (listed in ParticleSet::cells and summary.json `sample.cells`):
+/// 1. a sieve class with no measured counterpart takes the library's total ratio and, per
+///    shape, the templates of the same shape in the nearest measured sieve class;
+/// 2. a shape without any measured template: clump/'s parametric surface of the class with
+///    the class's measured mean proportions (over the library), else its default ones.
+/// Without a library, every sieve class takes `shape_ratio` and each class's parametric
+/// surface (core::default_proportions, or `shapes`), filled with spheres by clump/.
+
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/clump_template.hpp"
+#include "core/shape_class.hpp"
 #include "dem/system.hpp"
 #include "pipelines/compress/grading.hpp"
-#include "pipelines/compress/shape_templates.hpp"
 
 namespace pipelines {
 
 /// What happens to the mass finer than the cut-off.
 enum class FinesPolicy { kKeepFraction, kDrop };
 
-/// One shape class: its proportions, or a template file standing in for it.
+/// One shape class without a measured template: its proportions, or a template file.
 struct ShapeSpec {
   double elongation = 1.5;  ///< L / I [-], >= 1
   double flatness = 0.7;    ///< S / I [-], in (0, 1]
-  /// A clump template (e.g. from `gangue clump`) used instead of the parametric one; it is
-  /// scaled so that its intermediate bounding-box dimension equals the sieve size.
-  std::optional<dem::BodyTemplate> file_template;
+  /// A clump template (e.g. from `gangue clump`) used instead of the parametric surface.
+  std::optional<core::ClumpTemplateRecord> file_template;
 };
 
 /// The classes' default proportions, core::default_proportions.
 std::array<ShapeSpec, core::kNumShapeClasses> default_shapes();
+
+/// How clump/ fills the parametric surfaces of the factory.
+struct TemplateFillSpec {
+  /// Spheres per template [-], >= 1. Chosen from the sphere-budget study of docs/compress.md.
+  int n_spheres = 12;
+  /// No sphere smaller than this times the largest [-], in (0, 1]: a small sphere sets the
+  /// time step (the Rayleigh time scales with the radius).
+  double min_radius_ratio = 0.4;
+  int prism_sides = 3;    ///< sides of the prism's section (clump::ParametricOptions)
+  double rounding = 0.2;  ///< edge rounding, fraction of S/2 (clump::ParametricOptions)
+  /// Folder of filled templates kept between runs (template JSON named by a hash of
+  /// everything that makes them); empty: fill in memory every run.
+  std::filesystem::path cache_dir;
+};
+
+/// A template a cell can draw.
+struct TemplateChoice {
+  std::string name;                  ///< for the summary (file stem or class name)
+  core::ClumpTemplateRecord record;  ///< any size: scaled so that its I is the sieve size
+  double weight = 1;                 ///< within the cell [-], > 0
+};
+
+/// One measured sieve class of a template library.
+struct MeasuredSieve {
+  std::string label;      ///< "10-20 mm", "unscaled"
+  double lo = 0, hi = 0;  ///< [m]; both 0: unscaled (holds for every size)
+  std::array<double, core::kNumShapeClasses> ratio{};  ///< counts by number [-]
+  std::array<std::vector<TemplateChoice>, core::kNumShapeClasses> templates;
+};
 
 struct FactorySpec {
   double target_mass = 2.0;  ///< [kg], > 0
   Grading grading;           ///< n, D, sieves
   double cutoff = 0.005;     ///< smallest resolved sieve size [m], in (0, D)
   FinesPolicy fines = FinesPolicy::kKeepFraction;
-  /// Shape mix by number, ShapeClass order [-], >= 0, not all zero (default: the study's).
+  /// Shape mix by number, ShapeClass order [-], >= 0, not all zero (default: the study's);
+  /// with `measured`, the library's totals (used by sieve classes it did not measure).
   std::array<double, core::kNumShapeClasses> shape_ratio{3.0, 1.2, 2.3, 1.5, 2.0};
   std::array<ShapeSpec, core::kNumShapeClasses> shapes = default_shapes();
-  TemplateResolution resolution;
+  /// Measured mean proportions per class (fallback surface), if the library had the class.
+  std::array<std::optional<core::ShapeProportions>, core::kNumShapeClasses> measured_proportions;
+  std::vector<MeasuredSieve> measured;  ///< empty: no library
+  TemplateFillSpec fill;
   double density = 2700.0;  ///< particle material density [kg/m^3], > 0
 };
 
@@ -58,10 +105,11 @@ struct Particle {
   int sieve_class = 0;  ///< index into the grading classes
   core::ShapeClass shape = core::ShapeClass::kEllipsoid;
   double size = 0;    ///< sieve size = intermediate dimension I [m]
-  double length = 0;  ///< longest dimension L [m] (bounding box of the template)
+  double length = 0;  ///< longest dimension L [m] (of the template's surface)
   double mass = 0;    ///< [kg]
-  double volume = 0;  ///< solid volume (sphere union) [m^3]
+  double volume = 0;  ///< solid volume [m^3]
   int tmpl = 0;       ///< index into ParticleSet::templates
+  int cell = 0;       ///< index into ParticleSet::cells
 };
 
 /// Per sieve class: target and achieved mass.
@@ -72,15 +120,45 @@ struct ClassStats {
   int count = 0;
 };
 
+/// Per (sieve class, shape class) with a ratio > 0: what was drawn and from where.
+struct CellStats {
+  int sieve_class = 0;
+  double lower = 0, upper = 0;  ///< resolved size range [m]
+  core::ShapeClass shape = core::ShapeClass::kEllipsoid;
+  double target_ratio = 0;  ///< share by number within the sieve class [-]
+  int count = 0;
+  double mass = 0;                                     ///< [kg]
+  std::vector<std::pair<std::string, int>> templates;  ///< name, particles drawn
+  std::string source;    ///< "measured", "parametric" (no library) or "file"
+  std::string fallback;  ///< "" or which fallback of the file comment was taken, and why
+};
+
 struct ParticleSet {
   std::vector<dem::BodyTemplate> templates;  ///< one per particle, with mass properties
   std::vector<Particle> particles;
   std::vector<ClassStats> classes;
+  std::vector<CellStats> cells;
   std::array<int, core::kNumShapeClasses> shape_count{};
   double mass = 0, volume = 0;  ///< totals [kg], [m^3]
   long n_spheres = 0;
   double largest_length = 0;  ///< largest L [m]
 };
+
+/// A template ready to be scaled: I = 1 m, mass properties at `density`.
+struct UnitTemplate {
+  dem::BodyTemplate tmpl;
+  double length = 1;  ///< L at I = 1 m [m]
+};
+/// Scales a record so that its intermediate dimension is 1 m: the source surface's I
+/// (source.dimensions_LIS_m) when recorded, else the spheres' intermediate bounding-box
+/// extent; mass properties of the surface rescaled to `density`, or the sphere union's.
+UnitTemplate unit_template(const core::ClumpTemplateRecord& record, double density);
+
+/// The filled parametric template of class c with L/I = elongation, S/I = flatness (I = 1 m),
+/// from fill.cache_dir when it holds it (bit-identical to a fresh fill), else filled by
+/// clump/ and stored there.
+core::ClumpTemplateRecord parametric_record(core::ShapeClass c, double elongation, double flatness,
+                                            const TemplateFillSpec& fill, double density);
 
 /// Draws the particles (seeded, reproducible for a given seed and spec).
 /// \throws std::invalid_argument (validate).

@@ -1,7 +1,7 @@
 add_executable(test_pipelines
   common/config_test.cpp
+  common/body_template_test.cpp
   compress/grading_test.cpp
-  compress/shape_templates_test.cpp
   compress/particle_factory_test.cpp
   compress/analysis_test.cpp
   compress/compress_spec_test.cpp
