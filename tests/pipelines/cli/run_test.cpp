@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -71,6 +72,31 @@ TEST(GangueRun, TinyProjectReportSkipAndResumeSlow) {
                         "**Bed after deposition**", "porosity"})
     EXPECT_NE(report.find(t), std::string::npos) << t << "\n" << report;
   EXPECT_EQ(report.find("```json"), std::string::npos);
+  // The compress stage draws from the clump stage's templates.json with the library's totals
+  // as shape ratio (the photos carry no scale: one "unscaled" sieve class for every size),
+  // each class's share being its count over all particles, not its most populous cell's.
+  const auto lib = nlohmann::json::parse(slurp(straight / "shape" / "library.json"));
+  const auto summary = nlohmann::json::parse(slurp(straight / "compress" / "summary.json"));
+  const auto tlib = nlohmann::json::parse(slurp(straight / "clump" / "templates.json"));
+  EXPECT_EQ(tlib.at("shape_ratio"), lib.at("shape_ratio"));
+  ASSERT_EQ(tlib.at("cells").size(), lib.at("classes").size());  // a template per cell
+  for (std::size_t i = 0; i < tlib.at("cells").size(); ++i) {
+    EXPECT_EQ(tlib["cells"][i]["count"], lib["classes"][i]["count"]);
+    EXPECT_EQ(tlib["cells"][i]["templates"][0]["source"]["kind"], "parametric");
+  }
+  const std::vector<std::string> order = lib.at("shape_ratio_order");
+  ASSERT_FALSE(summary.at("sample").at("cells").empty());
+  for (const auto& c : summary.at("sample").at("cells")) {
+    const std::string shape = c.at("shape");
+    const auto k = std::find(order.begin(), order.end(), shape) - order.begin();
+    EXPECT_NEAR(c.at("target_ratio").get<double>(), lib.at("shape_ratio").at(k).get<double>(),
+                1e-12)
+        << shape;
+    EXPECT_EQ(c.at("source"), "measured");
+    for (const auto& t : c.at("templates"))
+      EXPECT_EQ(t.at("name"), "unscaled_" + shape);  // the clump stage's template of the cell
+  }
+  EXPECT_NE(report.find("| sieve mm | shape | target share |"), std::string::npos) << report;
   const auto manifest = nlohmann::json::parse(slurp(straight / "manifest.json"));
   for (const char* s : {"shape", "clump", "compress"}) EXPECT_TRUE(manifest["stages"].contains(s));
   EXPECT_FALSE(manifest.contains("started") && !manifest["started"].empty());

@@ -298,7 +298,8 @@ TEST(ParticleFactory, UnmeasuredCellsFallBackInTheDocumentedOrder) {
   }
   EXPECT_EQ(prisms, 1);
   for (const Particle& p : ps.particles) {
-    if (p.shape == core::ShapeClass::kPrism) EXPECT_NEAR(p.length / p.size, 1.3, 1e-6);
+    if (p.shape != core::ShapeClass::kPrism) continue;
+    EXPECT_NEAR(p.length / p.size, 1.3, 1e-6);
   }
 }
 
