@@ -11,6 +11,7 @@
 #include "clump/clump_template.hpp"
 #include "core/file_names.hpp"
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "core/units.hpp"
 #include "clump/library.hpp"
 #include "clump/mesh_io.hpp"
@@ -47,6 +48,7 @@ struct ClumpArgs {
 // One surface to turn into a template.
 struct Job {
   std::string name;
+  std::optional<core::TemplateCell> cell;  // the library cell it stands for, if any
   clump::TriMesh mesh;  // in source units
   clump::TemplateSource source;
   double number_share = 1;  // particles of this shape and size class by number (library count)
@@ -106,8 +108,20 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
       j.mesh = clump::validate_mesh(
           j.mesh, a.library + " [" + e.size_class + ", " + clump::to_string(e.shape) + "]");
       j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape));
-      j.source.kind = "library (parametric)";
+      j.source.kind = "parametric";
       j.source.file = a.library;
+      core::TemplateCell cell;
+      cell.size_class = e.size_class;
+      const int k = lib.size_index(e);
+      const std::vector<double>& edges = lib.sieve_edges_mm;
+      if (k >= 0) cell.sieve_lo_mm = edges[k], cell.sieve_hi_mm = edges[k + 1];
+      if (k == -1 && !edges.empty()) cell.sieve_lo_mm = cell.sieve_hi_mm = edges.back();
+      cell.shape = e.shape;
+      cell.count = e.count;
+      cell.fraction_of_size_class = e.fraction_of_size_class;
+      cell.elongation = d->x() / d->y();
+      cell.flatness = d->z() / d->y();
+      j.cell = cell;
       j.source.shape_class = clump::to_string(e.shape);
       j.source.mesh_unit = "mm";
       j.source.unit_to_m = 1e-3;
@@ -169,6 +183,11 @@ void run_clump(const ClumpArgs& a) {
       clump::liggghts_seeds(15485863, static_cast<int>(jobs.size()));
   std::vector<clump::ClumpTemplate> templates;
   templates.reserve(jobs.size());
+  core::TemplateLibrary tlib;  // templates.json, for --library
+  if (!a.library.empty()) {
+    tlib.library = a.library;
+    tlib.shape_ratio = core::read_library(a.library).shape_ratio;
+  }
   for (Job& j : jobs) {
     to.name = j.name;
     const clump::ClumpTemplate& t =
@@ -209,6 +228,16 @@ void run_clump(const ClumpArgs& a) {
                        {"iou", t.has_metrics ? m.iou : t.fill.grid_iou},
                        {"build_seconds", t.build_seconds},
                        {"metrics_seconds", t.metrics_seconds}});
+    if (j.cell) {
+      core::TemplateCell cell = *j.cell;
+      core::TemplateEntry e;
+      e.file = j.name + ".json";
+      e.kind = t.source.kind;
+      e.n_spheres = static_cast<int>(t.spheres.size());
+      e.iou = t.has_metrics ? m.iou : t.fill.grid_iou;
+      cell.templates.push_back(e);
+      tlib.cells.push_back(cell);
+    }
     if (!a.quiet)
       std::cerr << "gangue clump: " << j.name << ": " << t.spheres.size() << " spheres, IoU "
                 << f3(t.has_metrics ? m.iou : t.fill.grid_iou) << " in " << std::setprecision(3)
@@ -219,6 +248,8 @@ void run_clump(const ClumpArgs& a) {
     set.push_back({&templates[k], jobs[k].name + "_liggghts_spheres.txt", jobs[k].number_share});
   // The set's seeds follow the single files' (the same templates, the same seeds).
   write_file_atomic(a.common.out / "liggghts_templates.in", clump::liggghts_template_set(set));
+  if (!a.library.empty())
+    write_file_atomic(a.common.out / "templates.json", core::template_library_to_json(tlib));
   write_file_atomic(a.common.out / "clumps.md", table.str());
   write_file_atomic(a.common.out / "summary.json", summary.dump(2) + "\n");
   if (!a.quiet) std::cout << table.str();

@@ -20,6 +20,7 @@
 #include "core/file_names.hpp"
 #include "core/json_file.hpp"
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/cli/subprocess.hpp"
 #include "pipelines/common/config.hpp"
@@ -98,6 +99,21 @@ std::string compression_tables(const CompressSummary& s) {
   r << "\n| particles |";
   for (int k = 0; k < core::kNumShapeClasses; ++k) r << " " << sample.shape_count[k] << " |";
   r << "\n\n";
+  if (!sample.cells.empty()) {
+    // Per sieve class x shape class: what the factory drew, from which templates, and the
+    // fallback it took where the library measured nothing (particle_factory.hpp).
+    r << "| sieve mm | shape | target share | particles | templates | fallback |\n"
+         "|---|---|---|---|---|---|\n";
+    for (const SummaryCell& c : sample.cells) {
+      std::string names;
+      for (const auto& [name, n] : c.templates)
+        names += (names.empty() ? "" : ", ") + name + " × " + std::to_string(n);
+      r << "| " << fmt(c.sieve_mm[0]) << "–" << fmt(c.sieve_mm[1]) << " | " << c.shape << " | "
+        << fmt(c.target_ratio) << " | " << c.count << " | " << names << " | "
+        << (c.fallback.empty() ? "–" : c.fallback) << " |\n";
+    }
+    r << "\n";
+  }
   r << "| resolved sizes mm | Talbol class % | target kg | resolved kg | % of sample | particles "
        "|\n"
        "|---|---|---|---|---|---|\n";
@@ -375,55 +391,30 @@ Stage clump_stage(const Project& p, const fs::path& out) {
   return clump;
 }
 
-/// Per shape class: its particle count and the template of its most populous size class.
-std::map<std::string, std::pair<int, std::string>> best_templates(const fs::path& out) {
-  const fs::path library = out / "shape" / "library.json";
-  const core::ShapeLibrary lib = core::read_library(library);
-  std::map<std::string, std::pair<int, std::string>> best;  // shape -> (count, template file)
-  for (const core::LibraryEntry& e : lib.entries) {
-    const std::string shape_name = core::to_string(e.shape);
-    const fs::path t = out / "clump" / (core::file_stem(e.size_class + "_" + shape_name) + ".json");
-    if (e.count > 0 && fs::exists(t) && e.count > best[shape_name].first)
-      best[shape_name] = {e.count, t.string()};
-  }
-  return best;
-}
-
-/// The compression test with the library's shape ratio and, per class, the template of its
-/// most populous size class.
 Stage compress_stage(const Project& p, const fs::path& out, const CommonOptions& common) {
-  const auto best = best_templates(out);
-  std::vector<double> ratio(core::kNumShapeClasses, 0.0);
-  for (core::ShapeClass c : core::kShapeClasses) {
-    const auto it = best.find(core::to_string(c));
-    ratio[static_cast<int>(c)] = it != best.end() ? it->second.first : 0.0;
-  }
-  if (std::all_of(ratio.begin(), ratio.end(), [](double v) { return v == 0; }))
-    throw std::runtime_error((out / "shape" / "library.json").string() +
-                             ": no shape class has both counted particles and a clump template "
-                             "in " +
-                             (out / "clump").string() +
-                             "; the compress stage needs at least one (see " +
+  // The template library: per sieve class its measured shape ratio and its cells'
+  // templates; the library's totals where a sieve class was not measured.
+  const fs::path templates = out / "clump" / "templates.json";
+  const core::TemplateLibrary tlib = core::read_template_library(templates);
+  if (tlib.cells.empty())
+    throw std::runtime_error(templates.string() +
+                             ": no cell has a clump template; the compress stage needs at least "
+                             "one (see " +
                              (out / "shape" / "report.json").string() + ": were particles found?)");
-  std::string ratio_str = "[";
-  for (int k = 0; k < core::kNumShapeClasses; ++k)
-    ratio_str += (k ? "," : "") + std::to_string(ratio[k]);
-  ratio_str += "]";
-  Stage compress{
-      "compress",
-      "",
-      {"compress", p.compress_config.string(), "--out", (out / "compress").string(), "--force",
-       "--seed", std::to_string(common.seed), "--set", "shapes.ratio=" + ratio_str}};
-  for (const auto& [shape_name, v] : best)
-    compress.args.insert(compress.args.end(),
-                         {"--set", "shapes." + shape_name + ".template=\"" + v.second + "\""});
+  Stage compress{"compress",
+                 "",
+                 {"compress", p.compress_config.string(), "--out", (out / "compress").string(),
+                  "--force", "--seed", std::to_string(common.seed), "--set",
+                  "shapes.templates=\"" + templates.string() + "\""}};
   for (const std::string& s : p.compress_sets)
     compress.args.insert(compress.args.end(), {"--set", s});
   if (common.threads > 0)
     compress.args.insert(compress.args.end(), {"--threads", std::to_string(common.threads)});
   Hash h;
   h.add_file(p.compress_config);
-  for (const auto& [shape_name, v] : best) h.add_file(v.second);
+  h.add_file(templates);
+  for (const core::TemplateCell& c : tlib.cells)
+    for (const core::TemplateEntry& e : c.templates) h.add_file(templates.parent_path() / e.file);
   for (const std::string& x : compress.args) h.add(x);
   compress.hash = h.hex();
   return compress;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/shape_library.hpp"
+#include "core/template_library.hpp"
 #include "pipelines/common/body_template.hpp"
 #include "pipelines/common/scenario.hpp"
 
@@ -18,7 +20,51 @@ std::filesystem::path relative_to(const Config& cfg, const std::string& p) {
   return f;
 }
 
+/// Fills the factory's measured sieve classes, totals and mean proportions from a
+/// templates.json (core/template_library.hpp); template files relative to it.
+void read_template_library_into(const std::filesystem::path& file, FactorySpec& f) {
+  const core::TemplateLibrary lib = core::read_template_library(file);
+  f.shape_ratio = lib.shape_ratio;
+  std::array<double, core::kNumShapeClasses> n{}, e{}, fl{};
+  for (const core::TemplateCell& c : lib.cells) {
+    auto it = std::find_if(f.measured.begin(), f.measured.end(),
+                           [&](const MeasuredSieve& m) { return m.label == c.size_class; });
+    if (it == f.measured.end()) {
+      MeasuredSieve m;
+      m.label = c.size_class;
+      m.lo = c.sieve_lo_mm * 1e-3;
+      m.hi = c.sieve_hi_mm * 1e-3;
+      f.measured.push_back(m);
+      it = f.measured.end() - 1;
+    }
+    const int k = static_cast<int>(c.shape);
+    it->ratio[k] += c.count;
+    for (const core::TemplateEntry& t : c.templates) {
+      TemplateChoice ch;
+      ch.name = std::filesystem::path(t.file).stem().string();
+      ch.record = core::read_template_json(file.parent_path() / t.file);
+      ch.weight = t.weight;
+      it->templates[k].push_back(std::move(ch));
+    }
+    n[k] += c.count;
+    e[k] += c.count * c.elongation;
+    fl[k] += c.count * c.flatness;
+  }
+  for (int k = 0; k < core::kNumShapeClasses; ++k)
+    if (n[k] > 0) f.measured_proportions[k] = core::ShapeProportions{e[k] / n[k], fl[k] / n[k]};
+}
+
 }  // namespace
+
+std::filesystem::path default_template_cache() {
+  if (const char* d = std::getenv("GANGUE_CACHE_DIR"); d && *d)
+    return std::filesystem::path(d) / "templates";
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d)
+    return std::filesystem::path(d) / "gangue" / "templates";
+  if (const char* d = std::getenv("HOME"); d && *d)
+    return std::filesystem::path(d) / ".cache" / "gangue" / "templates";
+  return {};
+}
 
 namespace {
 
@@ -30,27 +76,29 @@ void require(bool ok, const std::string& key, const std::string& message) {
   if (!ok) throw SpecError(key, message);
 }
 
-/// The longest particle (the largest sieve size times the most elongated class) must fit in
-/// the drum. A template file is scaled so that its intermediate extent is the sieve size, so
-/// its elongation is its longest over its intermediate bounding-box extent.
+/// The longest particle (the largest sieve size times the most elongated template that can
+/// be drawn) must fit in the drum. Templates are scaled so that their intermediate dimension
+/// is the sieve size, so a template's elongation is its L over its I.
 void validate_fit(const CompressSpec& s) {
   const FactorySpec& f = s.factory;
   double longest = 0;
   std::string longest_class;
-  for (int k = 0; k < core::kNumShapeClasses; ++k) {
-    if (!(f.shape_ratio[k] > 0)) continue;
-    double elongation = f.shapes[k].elongation;
-    if (f.shapes[k].file_template) {
-      const dem::Vec3 e = template_half_extents(*f.shapes[k].file_template);
-      double ext[3] = {e.x, e.y, e.z};
-      std::sort(ext, ext + 3);
-      elongation = ext[1] > 0 ? ext[2] / ext[1] : 1.0;
-    }
+  auto consider = [&](double elongation, const std::string& what) {
     if (elongation * f.grading.d_max > longest) {
       longest = elongation * f.grading.d_max;
-      longest_class = std::string(core::shape_name(core::ShapeClass(k))) +
-                      (f.shapes[k].file_template ? " (template file)" : "");
+      longest_class = what;
     }
+  };
+  for (int k = 0; k < core::kNumShapeClasses; ++k) {
+    const std::string name = core::to_string(core::ShapeClass(k));
+    if (f.shapes[k].file_template)
+      consider(unit_template(*f.shapes[k].file_template, f.density).length,
+               name + " (template file)");
+    else if (f.shape_ratio[k] > 0 && f.measured.empty())
+      consider(f.shapes[k].elongation, name);
+    for (const MeasuredSieve& m : f.measured)
+      for (const TemplateChoice& t : m.templates[k])
+        consider(unit_template(t.record, f.density).length, name + " (template " + t.name + ")");
   }
   require(longest < s.drum.diameter, "drum.diameter",
           "the drum is too small for the largest particle: L = " + std::to_string(longest * 1e3) +
@@ -90,11 +138,14 @@ void validate(const CompressSpec& s) {
     ratio_sum += f.shape_ratio[k];
   }
   require(ratio_sum > 0, "shapes.ratio", "all shape ratios are zero; at least one must be > 0");
-  require(f.resolution.spheres_along >= 1, "shapes.spheres_along", "must be >= 1");
-  require(f.resolution.max_rows >= 1, "shapes.max_rows", "must be >= 1");
-  require(f.resolution.max_spacing > 0, "shapes.max_spacing", "must be > 0");
-  require(f.resolution.min_radius_fraction > 0 && f.resolution.min_radius_fraction <= 1,
-          "shapes.min_radius_fraction", "expected a value in (0, 1]");
+  const TemplateFillSpec& fill = f.fill;
+  require(fill.n_spheres >= 1 && fill.n_spheres <= 1000, "shapes.spheres",
+          "expected 1 to 1000 spheres per template");
+  require(fill.min_radius_ratio > 0 && fill.min_radius_ratio <= 1, "shapes.min_radius_ratio",
+          "expected a value in (0, 1]");
+  require(fill.prism_sides >= 3, "shapes.prism_sides", "must be >= 3");
+  require(fill.rounding > 0 && fill.rounding <= 1, "shapes.rounding",
+          "expected a value in (0, 1]");
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
     require(f.shapes[k].elongation >= 1, key + ".elongation", "L/I must be >= 1");
@@ -182,9 +233,14 @@ CompressSpec read_compress_spec(const Config& cfg) {
     cfg.fail("grading.fines", "expected \"keep_fraction\" (default) or \"drop\"");
 
   // --- shapes ---------------------------------------------------------------------------
-  if (cfg.has("shapes.library") && cfg.has("shapes.ratio"))
-    cfg.fail("shapes.library", "give either shapes.ratio or shapes.library, not both");
-  if (cfg.has("shapes.ratio")) {
+  // shapes.templates (measured shapes) replaces the config's shapes.ratio, so that a
+  // project's compression config runs with its library (gangue run); shapes.ratio and
+  // shapes.library exclude each other, and shapes.library excludes shapes.templates.
+  if (cfg.has("shapes.library") && (cfg.has("shapes.ratio") || cfg.has("shapes.templates")))
+    cfg.fail("shapes.library", "give one of shapes.ratio, shapes.library and shapes.templates");
+  if (cfg.has("shapes.templates") && cfg.has("shapes.ratio"))
+    cfg.numbers("shapes.ratio", Unit::kNone);  // replaced by the library's (read: not unknown)
+  if (cfg.has("shapes.ratio") && !cfg.has("shapes.templates")) {
     const std::vector<double> r = cfg.numbers("shapes.ratio", Unit::kNone);
     if (r.size() != core::kNumShapeClasses)
       cfg.fail("shapes.ratio", "expected " + std::to_string(core::kNumShapeClasses) +
@@ -198,12 +254,23 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.fail("shapes.library", e.what());
     }
   }
-  TemplateResolution& res = f.resolution;
-  res.spheres_along = static_cast<int>(cfg.integer_or("shapes.spheres_along", res.spheres_along));
-  res.max_rows = static_cast<int>(cfg.integer_or("shapes.max_rows", res.max_rows));
-  res.max_spacing = cfg.number_or("shapes.max_spacing", Unit::kNone, res.max_spacing);
-  res.min_radius_fraction =
-      cfg.number_or("shapes.min_radius_fraction", Unit::kNone, res.min_radius_fraction);
+  if (cfg.has("shapes.templates")) {
+    const std::filesystem::path file = relative_to(cfg, cfg.string("shapes.templates"));
+    try {
+      read_template_library_into(file, f);
+    } catch (const std::exception& e) {
+      cfg.fail("shapes.templates", e.what());
+    }
+  }
+  TemplateFillSpec& fill = f.fill;
+  fill.n_spheres = static_cast<int>(cfg.integer_or("shapes.spheres", fill.n_spheres));
+  fill.min_radius_ratio =
+      cfg.number_or("shapes.min_radius_ratio", Unit::kNone, fill.min_radius_ratio);
+  fill.prism_sides = static_cast<int>(cfg.integer_or("shapes.prism_sides", fill.prism_sides));
+  fill.rounding = cfg.number_or("shapes.rounding", Unit::kNone, fill.rounding);
+  fill.cache_dir = cfg.has("shapes.cache") ? std::filesystem::path(cfg.string("shapes.cache"))
+                                           : default_template_cache();
+  if (!fill.cache_dir.empty()) fill.cache_dir = relative_to(cfg, fill.cache_dir.string());
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
     ShapeSpec& sh = f.shapes[k];
@@ -211,7 +278,9 @@ CompressSpec read_compress_spec(const Config& cfg) {
     sh.flatness = cfg.number_or(key + ".flatness", Unit::kNone, sh.flatness);
     if (cfg.has(key + ".template")) {
       try {
-        sh.file_template = read_body_template(relative_to(cfg, cfg.string(key + ".template")));
+        sh.file_template =
+            core::read_template_json(relative_to(cfg, cfg.string(key + ".template")));
+        unit_template(*sh.file_template, f.density);  // refuses a template without extent
       } catch (const std::exception& e) {
         cfg.fail(key + ".template", e.what());
       }
@@ -269,6 +338,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     // shape ratio from shapes.library, the largest size from the last of grading.sieves.
     std::string key = e.key;
     if (key == "shapes.ratio" && !cfg.has(key) && cfg.has("shapes.library")) key = "shapes.library";
+    if (key == "shapes.ratio" && cfg.has("shapes.templates")) key = "shapes.templates";
     if (key == "grading.d_max" && !cfg.has(key) && cfg.has("grading.sieves"))
       key = "grading.sieves";
     cfg.fail(key, e.message);

@@ -104,6 +104,11 @@ class SpecError : public std::invalid_argument {
 /// \throws SpecError naming the key.
 void validate(const CompressSpec& s);
 
+/// Where filled factory templates are kept between runs unless `shapes.cache` says: the
+/// folder "templates" under $GANGUE_CACHE_DIR, else $XDG_CACHE_HOME/gangue, else
+/// ~/.cache/gangue; empty when none is set.
+std::filesystem::path default_template_cache();
+
 /// Reads the whole configuration (a key left out keeps the struct's default), validates it
 /// and refuses unknown keys. \throws ConfigError naming the file, key and value.
 CompressSpec read_compress_spec(const Config& cfg);

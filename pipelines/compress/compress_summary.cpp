@@ -64,6 +64,15 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
                                 c.mass,
                                 100.0 * c.mass / ps.mass,
                                 c.count});
+  for (const CellStats& c : ps.cells)
+    s.sample.cells.push_back({{c.lower * 1e3, c.upper * 1e3},
+                              core::to_string(c.shape),
+                              c.target_ratio,
+                              c.count,
+                              c.mass,
+                              c.templates,
+                              c.source,
+                              c.fallback});
 
   s.bed = {run.bed.height * 1e3,
            "mean over 10x10 columns (inside 0.8 R) of the highest sphere top; H0, strain, porosity "
@@ -241,6 +250,21 @@ json to_json(const CompressSummary& s) {
                                       {"mass_kg", c.mass_kg},
                                       {"percent", c.percent},
                                       {"count", c.count}});
+  // Per (sieve class, shape class): target ratio, what was drawn, from which templates, and
+  // any fallback taken (particle_factory.hpp).
+  j["sample"]["cells"] = json::array();
+  for (const SummaryCell& c : sa.cells) {
+    json t = json::array();
+    for (const auto& [name, n] : c.templates) t.push_back({{"name", name}, {"count", n}});
+    j["sample"]["cells"].push_back({{"sieve_mm", c.sieve_mm},
+                                    {"shape", c.shape},
+                                    {"target_ratio", c.target_ratio},
+                                    {"count", c.count},
+                                    {"mass_kg", c.mass_kg},
+                                    {"templates", t},
+                                    {"source", c.source},
+                                    {"fallback", c.fallback}});
+  }
   const SummaryBed& b = s.bed;
   j["bed"] = {{"height_mm", b.height_mm},
               {"height_rule", b.height_rule},
@@ -388,6 +412,19 @@ CompressSummary compress_summary_from_json(const json& j) {
                                 get_num(c, "table_percent"), get_num(c, "target_kg"),
                                 get_num(c, "mass_kg"), get_num(c, "percent"),
                                 c.at("count").get<int>()});
+  for (const json& c : sa.value("cells", json::array())) {
+    SummaryCell cell{c.at("sieve_mm").get<std::array<double, 2>>(),
+                     c.at("shape").get<std::string>(),
+                     get_num(c, "target_ratio"),
+                     c.at("count").get<int>(),
+                     get_num(c, "mass_kg"),
+                     {},
+                     c.value("source", ""),
+                     c.value("fallback", "")};
+    for (const json& t : c.value("templates", json::array()))
+      cell.templates.emplace_back(t.at("name").get<std::string>(), t.at("count").get<int>());
+    s.sample.cells.push_back(std::move(cell));
+  }
   const json& b = j.at("bed");
   s.bed = {get_num(b, "height_mm"),
            b.at("height_rule").get<std::string>(),

@@ -31,12 +31,26 @@ struct SummaryClass {
   int count = 0;
 };
 
+/// One (sieve class, shape class) cell of the sample: what was drawn and from where
+/// (particle_factory.hpp, CellStats).
+struct SummaryCell {
+  std::array<double, 2> sieve_mm{};  ///< resolved size range [mm]
+  std::string shape;
+  double target_ratio = 0;  ///< share by number within the sieve class [-]
+  int count = 0;
+  double mass_kg = 0;
+  std::vector<std::pair<std::string, int>> templates;  ///< name, particles drawn
+  std::string source;                                  ///< measured, parametric or file
+  std::string fallback;                                ///< "" or the fallback taken
+};
+
 struct SummarySample {
   std::uint64_t particles = 0;
   long spheres = 0;
   double mass_kg = 0, solid_volume_m3 = 0, mean_size_mm = 0, largest_length_mm = 0;
   std::array<int, core::kNumShapeClasses> shape_count{};  ///< in class order
   std::vector<SummaryClass> classes;
+  std::vector<SummaryCell> cells;
 };
 
 struct SummaryBed {

@@ -113,7 +113,7 @@ TEST(CompressSpec, AKeyLeftOutKeepsTheStructDefault) {
   const CompressSpec read = read_compress_spec(cfg);
   const CompressSpec def;
   // Keys n04.toml does not set: the reader's value is the struct's.
-  EXPECT_EQ(read.factory.resolution.spheres_along, def.factory.resolution.spheres_along);
+  EXPECT_EQ(read.factory.fill.min_radius_ratio, def.factory.fill.min_radius_ratio);
   EXPECT_EQ(read.analysis.height_bins, def.analysis.height_bins);
   EXPECT_EQ(read.checkpoint.wall_interval, def.checkpoint.wall_interval);
   EXPECT_EQ(read.deposition.fill_height, def.deposition.fill_height);
