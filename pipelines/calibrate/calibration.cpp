@@ -49,7 +49,7 @@ double bound(const Config& cfg, const std::string& key) {
   for (Unit u : {Unit::kPressure, Unit::kLength, Unit::kTime, Unit::kVelocity, Unit::kAcceleration,
                  Unit::kDensity, Unit::kMass, Unit::kForce, Unit::kAngularVelocity, Unit::kAngle}) {
     try {
-      return parse_quantity(text, u, key);
+      return pipelines::parse_quantity(text, u, key);
     } catch (const ConfigError&) {
     }
   }

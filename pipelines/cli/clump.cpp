@@ -125,7 +125,7 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
       j.source.shape_class = clump::to_string(e.shape);
       j.source.mesh_unit = "mm";
       j.source.unit_to_m = 1e-3;
-      j.number_share = e.count > 0 ? e.count : e.ratio > 0 ? e.ratio : 1.0;
+      j.number_share = e.count > 0 ? e.count : e.fraction_of_all > 0 ? e.fraction_of_all : 1.0;
       jobs.push_back(std::move(j));
     }
     if (jobs.size() == before)
