@@ -15,6 +15,7 @@
 
 #include "shape/bed.hpp"
 #include "shape/image.hpp"
+#include "shape/indices.hpp"
 #include "shape/overlay.hpp"
 #include "shape/photo_pipeline.hpp"
 #include "shape/segment.hpp"
@@ -151,6 +152,97 @@ void packed_section(const PackedBedSettings& base, const std::string& overlay_di
   }
 }
 
+// `img` turned by `deg` about its centre on a 1.45x canvas filled with its corner colour.
+Image rotated(const Image& img, double deg) {
+  const int w = static_cast<int>(img.width * 1.45), h = static_cast<int>(img.height * 1.45);
+  Image out{w, h, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
+  const double c = std::cos(deg * std::numbers::pi / 180),
+               sn = std::sin(deg * std::numbers::pi / 180);
+  const double cx = (img.width - 1) / 2.0, cy = (img.height - 1) / 2.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double dx = x - (w - 1) / 2.0, dy = y - (h - 1) / 2.0;
+      const double sx = cx + c * dx + sn * dy, sy = cy - sn * dx + c * dy;
+      const int x0 = static_cast<int>(std::floor(sx)), y0 = static_cast<int>(std::floor(sy));
+      const double fx = sx - x0, fy = sy - y0;
+      for (int ch = 0; ch < 3; ++ch) {
+        auto at = [&](int xx, int yy) -> double {
+          if (xx < 0 || yy < 0 || xx >= img.width || yy >= img.height) return img.data[ch];
+          return img.data[(static_cast<std::size_t>(yy) * img.width + xx) * 3 + ch];
+        };
+        const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+                         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+        out.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)));
+      }
+    }
+  return out;
+}
+
+// Item 6: I (minimum Feret width) of each scanned pebble over 24 turns of 15 deg.
+void rotation_section(const fs::path& photos) {
+  const fs::path dir = photos / "pebble_dataset_scans";
+  if (!fs::exists(dir)) return;
+  std::vector<double> si, sr;
+  for (const fs::path& p : images_in(dir)) {
+    const Image img = read_image(p);
+    std::vector<double> wi, wr;
+    for (int k = 0; k < 24; ++k) {
+      const Segmentation s = segment(rotated(img, 15.0 * k));
+      if (s.particles.size() != 1) continue;
+      wi.push_back(shape_indices(s.particles[0].outline_px).width);
+      wr.push_back(min_area_rect(s.particles[0].outline_px).width);
+    }
+    if (wi.size() < 2) continue;
+    si.push_back(*std::max_element(wi.begin(), wi.end()) / *std::min_element(wi.begin(), wi.end()) -
+                 1);
+    sr.push_back(*std::max_element(wr.begin(), wr.end()) / *std::min_element(wr.begin(), wr.end()) -
+                 1);
+  }
+  std::printf("\n== size measure: %zu scanned pebbles turned 0..345 deg in 15 deg steps\n",
+              si.size());
+  std::printf("I (min Feret width) spread max/min-1: median %.4f worst %.4f (target < 0.02)\n",
+              median(si), si.empty() ? NAN : *std::max_element(si.begin(), si.end()));
+  std::printf("min-area-rectangle short side (before): median %.4f worst %.4f\n", median(sr),
+              sr.empty() ? NAN : *std::max_element(sr.begin(), sr.end()));
+}
+
+// Separate particles: the synthetic set (as tests/shape/synthetic_test.cpp) with --bed auto.
+void separate_section() {
+  SyntheticSettings ss;
+  ss.n_scatter_scenes = 13;
+  ss.n_row_scenes = 32;
+  int truth = 0, det = 0, match = 0, packed = 0;
+  for (int i = 0; i < n_synthetic_scenes(ss); ++i) {
+    const SyntheticScene sc = make_synthetic_scene(ss, i);
+    const Segmentation seg = segment(sc.plan);
+    packed += detect_bed(seg).kind == BedKind::kPacked;
+    const TileScore t = [&] {
+      TileScore r;
+      std::map<int, long> nt, nd;
+      std::map<std::pair<int, int>, long> both;
+      for (std::size_t k = 0; k < sc.plan_labels.labels.size(); ++k) {
+        const int a = sc.plan_labels.labels[k], b = seg.labels.labels[k];
+        if (a > 0) ++nt[a];
+        if (b > 0) ++nd[b];
+        if (a > 0 && b > 0) ++both[{a, b}];
+      }
+      r.truth = static_cast<int>(nt.size());
+      r.det = static_cast<int>(seg.particles.size());
+      for (const auto& [key, n] : both)
+        r.match += double(n) / (nt[key.first] + nd[key.second] - n) >= 0.5;
+      return r;
+    }();
+    truth += t.truth;
+    det += t.det;
+    match += t.match;
+  }
+  std::printf(
+      "\n== separate particles: synthetic set, %d particles: recall %.4f precision %.4f; "
+      "scenes taken for packed beds by --bed auto: %d of %d\n",
+      truth, double(match) / truth, double(match) / det, packed, n_synthetic_scenes(ss));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -175,5 +267,9 @@ int main(int argc, char** argv) {
   }
   if (!only_packed) bed_section(photos);
   packed_section(st.packed, overlay_dir);
+  if (!only_packed) {
+    separate_section();
+    rotation_section(photos);
+  }
   return 0;
 }
