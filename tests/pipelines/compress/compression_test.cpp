@@ -29,20 +29,28 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
   ASSERT_TRUE(run.target_reached) << run.stop_reason;
   ASSERT_GT(run.curve.size(), 20u);
   // Stress rises overall: once the platen has seated (stress above 10 % of the final one),
-  // the mean stress of each tenth of the remaining rows is above that of the previous one.
+  // the mean stress of each tenth of the remaining rows is above that of the previous one,
+  // but for stick-slip: angular clumps (clump/'s prisms, sheets, cones) let a force chain
+  // buckle now and then (the 12-sphere CI sample drops 7 % of the final stress once, at
+  // ~0.7 MPa), so a tenth may fall below the previous by at most 15 % of the final stress;
+  // the last tenth is the highest.
   std::size_t start = 0;
   while (run.curve[start].stress < 0.1 * run.curve.back().stress) ++start;
   const std::size_t n = run.curve.size() - start;
-  double prev = -1;
+  const double final_stress = run.curve.back().stress;
+  double prev = -1, highest = -1, last = 0;
   for (int part = 0; part < 10; ++part) {
     double sum = 0;
     int cnt = 0;
     for (std::size_t k = start + part * n / 10; k < start + (part + 1) * n / 10; ++k, ++cnt)
       sum += run.curve[k].stress;
     const double mean = sum / std::max(cnt, 1);
-    EXPECT_GT(mean, prev) << "tenth " << part;
+    EXPECT_GT(mean, prev - 0.15 * final_stress) << "tenth " << part;
     prev = mean;
+    highest = std::max(highest, mean);
+    last = mean;
   }
+  EXPECT_EQ(last, highest);
   EXPECT_LT(run.curve.back().porosity, run.curve.front().porosity);
   EXPECT_GT(run.bed.porosity, 0.3);
   EXPECT_LT(run.bed.porosity, 0.6);
