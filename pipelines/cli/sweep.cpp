@@ -5,14 +5,13 @@
 
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "pipelines/cli/commands.hpp"
-#include "pipelines/cli/subprocess.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/output.hpp"
 #include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/exec/executor.hpp"
 
 namespace pipelines {
 namespace {
@@ -21,6 +20,7 @@ struct SweepArgs {
   std::string config = "samples/compress/n04.toml";
   std::string n_list = "0.3,0.4,0.5,0.6,0.7";
   int jobs = 0;
+  std::string executor = "local", partition, account, time_limit;
   CommonOptions common;
 };
 
@@ -45,6 +45,7 @@ std::vector<double> parse_list(const std::string& s) {
 
 void run_sweep(const SweepArgs& a) {
   const std::vector<double> ns = parse_list(a.n_list);
+  const ExecutorKind kind = parse_executor_kind(a.executor, "--executor");
   // Check the configuration for every n before anything runs or is written.
   for (double n : ns) {
     std::vector<std::string> set = a.common.set;
@@ -57,45 +58,45 @@ void run_sweep(const SweepArgs& a) {
   const int threads =
       a.common.threads > 0 ? a.common.threads : std::max(1, static_cast<int>(cores / jobs));
   std::vector<std::filesystem::path> dirs;
-  std::map<pid_t, std::size_t> running;
-  std::size_t next = 0;
-  int failures = 0;
-  auto start = [&](std::size_t k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "n%g", ns[k]);
-    const std::filesystem::path dir = a.common.out / name;
-    std::vector<std::string> args{"compress",
-                                  a.config,
-                                  "--out",
-                                  dir.string(),
-                                  "--force",
-                                  "--seed",
-                                  std::to_string(a.common.seed),
-                                  "--threads",
-                                  std::to_string(threads),
-                                  "-q",
-                                  "--set",
-                                  "grading.n=" + std::to_string(ns[k])};
-    for (const std::string& s : a.common.set) args.insert(args.end(), {"--set", s});
-    running[spawn_self(args)] = k;
-    std::cerr << "gangue sweep: started n = " << ns[k] << " (" << jobs << " at a time, " << threads
-              << " threads each) -> " << dir.string() << "\n";
-  };
+  std::vector<Task> tasks;
   for (double n : ns) {
     char name[32];
     std::snprintf(name, sizeof name, "n%g", n);
     dirs.push_back(a.common.out / name);
+    Task t;
+    t.argv = {self_executable().string(),
+              "compress",
+              std::filesystem::absolute(a.config).string(),
+              "--out",
+              std::filesystem::absolute(dirs.back()).string(),
+              "--force",
+              "--seed",
+              std::to_string(a.common.seed),
+              "--threads",
+              std::to_string(threads),
+              "-q",
+              "--set",
+              "grading.n=" + std::to_string(n)};
+    for (const std::string& s : a.common.set) t.argv.insert(t.argv.end(), {"--set", s});
+    tasks.push_back(t);
   }
-  while (next < ns.size() || !running.empty()) {
-    while (next < ns.size() && static_cast<int>(running.size()) < jobs) start(next++);
-    const auto [pid, code] = wait_any_child();
-    if (pid < 0) break;
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const bool ok = code == 0;
-    std::cerr << "gangue sweep: n = " << ns[it->second] << (ok ? " done" : " FAILED") << "\n";
-    if (!ok) ++failures;
-    running.erase(it);
+  ExecutorOptions xo;
+  xo.kind = kind;
+  xo.jobs = xo.kind == ExecutorKind::kLocal ? jobs : a.jobs;
+  xo.cpus_per_task = threads;
+  xo.partition = a.partition;
+  xo.account = a.account;
+  xo.time_limit = a.time_limit;
+  xo.job_name = "gangue-sweep";
+  // Locally a failed run fails again (same inputs); on a cluster it may have met a bad node.
+  xo.max_attempts = xo.kind == ExecutorKind::kSlurm ? 2 : 1;
+  std::cerr << "gangue sweep: " << ns.size() << " runs (" << a.executor << ", " << threads
+            << " thread(s) each) -> " << a.common.out.string() << "\n";
+  const std::vector<TaskResult> results = run_tasks(tasks, xo, a.common.out / "exec");
+  int failures = 0;
+  for (std::size_t k = 0; k < ns.size(); ++k) {
+    std::cerr << "gangue sweep: n = " << ns[k] << (results[k].ok() ? " done" : " FAILED") << "\n";
+    failures += !results[k].ok();
   }
   if (failures)
     throw std::runtime_error(std::to_string(failures) + " of the sweep's runs failed; see above");
@@ -121,7 +122,14 @@ void register_sweep_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::ExistingFile);
   cmd->add_option("--n", args->n_list, "grading exponents, comma separated")->capture_default_str();
-  cmd->add_option("--jobs", args->jobs, "runs at a time (0 = one per core)")->capture_default_str();
+  cmd->add_option("--jobs", args->jobs,
+                  "local: runs at a time (0 = one per core); slurm: array throttle (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--executor", args->executor, "local or slurm (a job array; docs/calibration.md)")
+      ->capture_default_str();
+  cmd->add_option("--partition", args->partition, "slurm: sbatch --partition");
+  cmd->add_option("--account", args->account, "slurm: sbatch --account");
+  cmd->add_option("--time", args->time_limit, "slurm: sbatch --time per run (HH:MM:SS)");
   add_common_options(*cmd, args->common, "out/sweep");
   cmd->callback([args] { run_sweep(*args); });
 }

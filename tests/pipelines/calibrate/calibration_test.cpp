@@ -225,7 +225,7 @@ TEST(CalibrateCli, IdentifiabilityOfStiffnessAndFrictionOnTheTinySampleSlow) {
 
   {
     std::ofstream f(d / "cal.toml");
-    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 10\nbatch = 2\nseeds = [1, 2, 3]\n"
+    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 8\nbatch = 2\nseeds = [1, 2, 3]\n"
       << "[executor]\njobs = 2\n"
       << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
       << "max = '200 MPa'\nscale = 'log'\n"

@@ -160,5 +160,39 @@ TEST(SlurmExecutor, ThreeGangueRunsAsAJobArrayAndOnlyTheFailedTaskIsResubmitted)
   fs::remove_all(d);
 }
 
+TEST(SlurmExecutor, SweepOfThreeGradingsRunsAsOneJobArray) {
+  if (!need_slurm()) {
+    if (!HasFailure()) GTEST_SKIP() << "no Slurm cluster (bash scripts/slurm/start.sh)";
+    return;
+  }
+  const fs::path d = fresh_dir("sweep");
+  const std::string config = std::string(GANGUE_SOURCE_DIR) + "/samples/calibrate/tiny.toml";
+  std::vector<std::string> argv{GANGUE_BIN,
+                                "sweep",
+                                config,
+                                "--n",
+                                "0.3,0.4,0.5",
+                                "--out",
+                                (d / "out").string(),
+                                "--threads",
+                                "1",
+                                "--executor",
+                                "slurm",
+                                "--set",
+                                "sample.mass=\"0.03 kg\""};
+  std::string cmd;
+  for (const std::string& a : argv) cmd += shell_quote(a) + " ";
+  cmd += "> " + shell_quote((d / "log.txt").string()) + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "log.txt");
+  const std::string script = slurp(d / "out/exec/array_1.sh");
+  EXPECT_NE(script.find("#SBATCH --array=0,1,2\n"), std::string::npos) << script;
+  EXPECT_FALSE(fs::exists(d / "out/exec/array_2.sh")) << "nothing failed, nothing resubmitted";
+  const std::string csv = slurp(d / "out/sweep.csv");
+  EXPECT_EQ(count(csv, "\n"), 4) << csv;  // header + n = 0.3, 0.4, 0.5
+  for (const char* n : {"n0.3", "n0.4", "n0.5"})
+    EXPECT_TRUE(fs::exists(d / "out" / n / "summary.json")) << n;
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace pipelines
