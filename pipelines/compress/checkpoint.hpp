@@ -30,6 +30,7 @@ struct RunCursor {
   double loading_wall_seconds = 0;     ///< [s]
   bool seated = false;   ///< the platen has carried the seating stress (the curve started)
   double seating_z = 0;  ///< platen height then [m]
+  int seat_rows = 0;     ///< rows since, while the seating is being confirmed
 };
 
 struct CompressCheckpoint {

@@ -42,6 +42,63 @@ double CompressSummary::strain_at_MPa(double stress_MPa) const {
   return kNaN;
 }
 
+namespace {
+
+/// states, Table 4 and motion from the micro analysis.
+void add_micro(const std::vector<MicroState>& micro, const std::vector<MotionStats>& motion,
+               CompressSummary& s) {
+  for (const MicroState& m : micro) {
+    SummaryState st;
+    st.state = m.label;
+    st.strain = m.strain;
+    st.stress_MPa = m.stress * 1e-6;
+    st.height_mm = m.height * 1e3;
+    st.force_chains = m.chains;
+    st.strong_chains = m.strong;
+    st.weak_chains = m.weak;
+    st.particle_pairs = m.pairs;
+    st.strong_chains_mean = m.strong_mean;
+    st.weak_chains_mean = m.weak_mean;
+    st.strong_fraction = m.chains ? double(m.strong) / m.chains : 0.0;
+    st.max_contact_force_N = m.max_force;
+    st.max_wall_contact_force_N = m.max_wall_force;
+    st.mean_contact_force_N = m.mean_force;
+    st.coordination_number = m.coordination;
+    for (int k = 0; k < 3; ++k) {
+      st.chains_by_third[k] = m.chains_by_third[k];
+      st.strong_by_third[k] = m.strong_by_third[k];
+      st.max_force_by_third_N[k] = m.max_force_by_third[k];
+    }
+    st.resultant_mean_N = m.resultant_mean;
+    st.resultant_mean_abs_cos_to_vertical = m.resultant_mean_abs_cos;
+    st.resultant_mostly_vertical_fraction = m.resultant_vertical_fraction;
+    st.resultant_radially_outward_fraction = m.resultant_outward_fraction;
+    st.porosity_by_height = m.porosity_by_height;
+    s.states.push_back(st);
+  }
+  bool any_stress_state = false;
+  for (const MicroState& m : micro) any_stress_state |= m.label.rfind("stress ", 0) == 0;
+  for (const MicroState& m : micro)
+    if (any_stress_state ? m.label.rfind("stress ", 0) == 0 : m.label.size() == 1)
+      s.table4.push_back({m.label, m.stress * 1e-6, m.strain, m.chains, m.pairs, m.max_force,
+                          m.strong, m.weak, m.strong_mean, m.weak_mean, m.mean_force});
+  for (const MotionStats& m : motion) {
+    SummaryMotion x;
+    x.from = m.from;
+    x.to = m.to;
+    for (int k = 0; k < 3; ++k) {
+      x.max_displacement_mm[k] = m.max_displacement[k] * 1e3;
+      x.mean_displacement_mm[k] = m.mean_displacement[k] * 1e3;
+      x.mean_vertical_displacement_mm[k] = m.mean_vertical_displacement[k] * 1e3;
+      x.max_rotation_deg[k] = m.max_rotation[k] * 180 / M_PI;
+      x.mean_angular_speed_rad_s[k] = m.mean_angular_speed[k];
+    }
+    s.motion.push_back(x);
+  }
+}
+
+}  // namespace
+
 CompressSummary make_compress_summary(const CompressSpec& spec, const CompressionRun& run,
                                       const MacroAnalysis& macro,
                                       const std::vector<MicroState>& micro,
@@ -130,54 +187,7 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
           {e.stress[k] * 1e-6, e.strain_measured[k], e.strain_simulated[k], e.relative_error[k]});
     s.experiment = x;
   }
-  for (const MicroState& m : micro) {
-    SummaryState st;
-    st.state = m.label;
-    st.strain = m.strain;
-    st.stress_MPa = m.stress * 1e-6;
-    st.height_mm = m.height * 1e3;
-    st.force_chains = m.chains;
-    st.strong_chains = m.strong;
-    st.weak_chains = m.weak;
-    st.particle_pairs = m.pairs;
-    st.strong_chains_mean = m.strong_mean;
-    st.weak_chains_mean = m.weak_mean;
-    st.strong_fraction = m.chains ? double(m.strong) / m.chains : 0.0;
-    st.max_contact_force_N = m.max_force;
-    st.max_wall_contact_force_N = m.max_wall_force;
-    st.mean_contact_force_N = m.mean_force;
-    st.coordination_number = m.coordination;
-    for (int k = 0; k < 3; ++k) {
-      st.chains_by_third[k] = m.chains_by_third[k];
-      st.strong_by_third[k] = m.strong_by_third[k];
-      st.max_force_by_third_N[k] = m.max_force_by_third[k];
-    }
-    st.resultant_mean_N = m.resultant_mean;
-    st.resultant_mean_abs_cos_to_vertical = m.resultant_mean_abs_cos;
-    st.resultant_mostly_vertical_fraction = m.resultant_vertical_fraction;
-    st.resultant_radially_outward_fraction = m.resultant_outward_fraction;
-    st.porosity_by_height = m.porosity_by_height;
-    s.states.push_back(st);
-  }
-  bool any_stress_state = false;
-  for (const MicroState& m : micro) any_stress_state |= m.label.rfind("stress ", 0) == 0;
-  for (const MicroState& m : micro)
-    if (any_stress_state ? m.label.rfind("stress ", 0) == 0 : m.label.size() == 1)
-      s.table4.push_back({m.label, m.stress * 1e-6, m.strain, m.chains, m.pairs, m.max_force,
-                          m.strong, m.weak, m.strong_mean, m.weak_mean, m.mean_force});
-  for (const MotionStats& m : motion) {
-    SummaryMotion x;
-    x.from = m.from;
-    x.to = m.to;
-    for (int k = 0; k < 3; ++k) {
-      x.max_displacement_mm[k] = m.max_displacement[k] * 1e3;
-      x.mean_displacement_mm[k] = m.mean_displacement[k] * 1e3;
-      x.mean_vertical_displacement_mm[k] = m.mean_vertical_displacement[k] * 1e3;
-      x.max_rotation_deg[k] = m.max_rotation[k] * 180 / M_PI;
-      x.mean_angular_speed_rad_s[k] = m.mean_angular_speed[k];
-    }
-    s.motion.push_back(x);
-  }
+  add_micro(micro, motion, s);
   if (spec.analysis.compare_study) s.study = compare_with_study(s, run);
   return s;
 }
@@ -225,8 +235,10 @@ SummaryStudy compare_with_study(const CompressSummary& s, const CompressionRun& 
   return c;
 }
 
-json to_json(const CompressSummary& s) {
-  json j;
+namespace {
+
+/// config, sample, bed, dem, loading.
+void head_to_json(const CompressSummary& s, json& j) {
   j["config"] = s.config;
   const SummarySample& sa = s.sample;
   j["sample"] = {{"particles", sa.particles},       {"spheres", sa.spheres},
@@ -278,6 +290,10 @@ json to_json(const CompressSummary& s) {
                     {"inertial_number_max", l.quasi_static.inertial_number_max},
                     {"inertial_number_mean", l.quasi_static.inertial_number_mean},
                     {"kinetic_elastic_ratio_max", l.quasi_static.kinetic_elastic_ratio_max}}}};
+}
+
+/// moduli, strain_at, typical points, experiment, states, Table 4, motion.
+void tables_to_json(const CompressSummary& s, json& j) {
   for (const SummaryModulus& m : s.moduli)
     j["moduli"].push_back({{"stress_MPa", m.stress_MPa},
                            {"strain", {num(m.strain[0]), num(m.strain[1])}},
@@ -344,6 +360,10 @@ json to_json(const CompressSummary& s) {
          {"mean_vertical_displacement_mm", thirds(m.mean_vertical_displacement_mm)},
          {"max_rotation_deg", thirds(m.max_rotation_deg)},
          {"mean_angular_speed_rad_s", thirds(m.mean_angular_speed_rad_s)}});
+}
+
+/// comparison.study and files.
+void study_and_files_to_json(const CompressSummary& s, json& j) {
   if (s.study) {
     const SummaryStudy& c = *s.study;
     json& o = j["comparison"]["study"];
@@ -367,11 +387,9 @@ json to_json(const CompressSummary& s) {
   }
   if (s.plot_files) j["files"]["plots"] = *s.plot_files;
   if (s.vtk_files) j["files"]["vtk"] = *s.vtk_files;
-  return j;
 }
 
-CompressSummary compress_summary_from_json(const json& j) {
-  CompressSummary s;
+void head_from_json(const json& j, CompressSummary& s) {
   s.config = j.at("config").get<std::string>();
   const json& sa = j.at("sample");
   s.sample.particles = sa.at("particles").get<std::uint64_t>();
@@ -422,6 +440,9 @@ CompressSummary compress_summary_from_json(const json& j) {
   const json& q = l.at("quasi_static");
   sl.quasi_static = {q.at("rule").get<std::string>(), get_num(q, "inertial_number_max"),
                      get_num(q, "inertial_number_mean"), get_num(q, "kinetic_elastic_ratio_max")};
+}
+
+void tables_from_json(const json& j, CompressSummary& s) {
   for (const json& m : j.value("moduli", json::array()))
     s.moduli.push_back({m.at("stress_MPa").get<std::array<double, 2>>(),
                         {get_num(m.at("strain")[0]), get_num(m.at("strain")[1])},
@@ -488,6 +509,9 @@ CompressSummary compress_summary_from_json(const json& j) {
                         get_thirds<double>(m.at("mean_vertical_displacement_mm")),
                         get_thirds<double>(m.at("max_rotation_deg")),
                         get_thirds<double>(m.at("mean_angular_speed_rad_s"))});
+}
+
+void study_and_files_from_json(const json& j, CompressSummary& s) {
   if (j.contains("comparison") && j.at("comparison").contains("study")) {
     const json& o = j.at("comparison").at("study");
     SummaryStudy c;
@@ -514,6 +538,23 @@ CompressSummary compress_summary_from_json(const json& j) {
     if (f.contains("plots")) s.plot_files = f.at("plots").get<std::vector<std::string>>();
     if (f.contains("vtk")) s.vtk_files = f.at("vtk").get<std::vector<std::string>>();
   }
+}
+
+}  // namespace
+
+json to_json(const CompressSummary& s) {
+  json j;
+  head_to_json(s, j);
+  tables_to_json(s, j);
+  study_and_files_to_json(s, j);
+  return j;
+}
+
+CompressSummary compress_summary_from_json(const json& j) {
+  CompressSummary s;
+  head_from_json(j, s);
+  tables_from_json(j, s);
+  study_and_files_from_json(j, s);
   return s;
 }
 

@@ -14,6 +14,10 @@ namespace pipelines {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// The platen is seated when its stress stays at or above compression.seating_stress over
+/// the first row and this many more (docs/compress.md).
+constexpr int kSeatRows = 5;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -324,6 +328,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         continue;
       }
       cursor.seated = true;
+      cursor.seat_rows = 0;
       cursor.seating_z = sys.walls()[run.platen_wall].point.z;
       run.seating_z = cursor.seating_z;
       run.curve.push_back(point_now(fp / record_every, ff / record_every));
@@ -332,12 +337,23 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
           take_snapshot(sys, "initial", p0.step, p0.time, 0, p0.stress, p0.platen_z));
       next_snapshot = L.snapshot_strain;
       next_user = 0;
-      say(fmt("loading: the platen carries %.3g kPa after %.2f mm of travel: strain 0, bed "
-              "height H0 = %.1f mm",
-              p0.stress * 1e-3, (run.bed.top_max - p0.platen_z) * 1e3, h0 * 1e3));
       continue;
     }
     const CurvePoint p = point_now(fp / record_every, ff / record_every);
+    if (cursor.seat_rows < kSeatRows) {
+      // Seated only if the load holds: a grain knocked by the moving platen gives a
+      // transient that depends on the rate, not a bed carrying load. Below the seating
+      // stress within kSeatRows rows, the start is taken back.
+      if (p.stress < L.seating_stress) {
+        cursor.seated = false;
+        cursor.seat_rows = 0;
+        run.curve.clear();
+        run.snapshots.clear();
+        next_user = 0;
+        continue;
+      }
+      ++cursor.seat_rows;
+    }
     run.curve.push_back(p);
     if (p.strain >= next_snapshot) {
       run.snapshots.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
@@ -361,6 +377,12 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
               p.stress * 1e-6, p.strain, std::min(by_stress, by_strain)));
       last_print_stress = p.stress;
       last_print_wall = wall;
+    }
+    if (cursor.seat_rows == kSeatRows) {
+      ++cursor.seat_rows;
+      say(fmt("loading: the platen carries the seating stress from %.2f mm below the highest "
+              "grain: strain 0 there, bed height H0 = %.1f mm",
+              (run.bed.top_max - cursor.seating_z) * 1e3, h0 * 1e3));
     }
     if (p.stress >= L.target_stress) {
       run.target_reached = true;
