@@ -11,9 +11,13 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
   cmd.add_option("-o,--out", o.out, "results folder")->capture_default_str();
   cmd.add_flag("--force", o.force, "replace the files of an existing results folder");
   cmd.add_option("--seed", o.seed, "random seed")->capture_default_str();
-  cmd.add_option("--set", o.set, "override a config key: --set walls.platen.velocity=0.05")
+  cmd.add_option("--set", o.set,
+                 "override a config key KEY=VALUE (a TOML value), e.g. --set "
+                 "compression.rate=\"0.05 m/s\" for samples/compress/ci.toml")
       ->take_all();
-  cmd.add_option("--threads", o.threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+  cmd.add_option("--threads", o.threads, "OpenMP threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4096));
 }
 
 void apply_threads(int threads) {

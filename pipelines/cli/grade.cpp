@@ -4,8 +4,8 @@
 
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/config.hpp"
-#include "pipelines/compress/grading.hpp"
 #include "pipelines/common/output.hpp"
+#include "pipelines/compress/grading.hpp"
 
 namespace pipelines {
 namespace {
@@ -28,6 +28,7 @@ void run_grade(const GradeArgs& a) {
   Grading g;
   g.n = a.n;
   g.d_max = size_arg(a.d_max, "--dmax");
+  g.sieves.clear();  // Grading's default sieves are not these
   std::size_t start = 0;
   while (start <= a.sieves.size()) {
     const std::size_t comma = a.sieves.find(',', start);
@@ -45,8 +46,11 @@ void run_grade(const GradeArgs& a) {
         (n_bad ? "--n " + std::to_string(a.n) : "--sieves '" + a.sieves + "' --dmax " + a.d_max) +
         ": " + e.what());
   }
-  prepare_output_dir(a.common.out, a.common.force);
-  write_file_atomic(a.common.out / "grading.json", grading_json(g));
+  // A calculator: it prints; it writes grading.json only where --out asks for it.
+  if (!a.common.out.empty()) {
+    prepare_output_dir(a.common.out, a.common.force);
+    write_file_atomic(a.common.out / "grading.json", grading_json(g));
+  }
   std::cout << grading_table_text(g);
 }
 
@@ -60,7 +64,7 @@ void register_grade_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--sieves", args->sieves, "sieve apertures, ascending [mm]")
       ->capture_default_str();
-  add_common_options(*cmd, args->common, "out/grade");
+  add_common_options(*cmd, args->common, "");  // no folder unless --out is given
   cmd->callback([args] { run_grade(*args); });
 }
 
