@@ -91,17 +91,18 @@ TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
   EXPECT_NE(slurp(log).find("nodisc.pgm: --marker disc:25: no outline looks like the disc"),
             std::string::npos)
       << slurp(log);
-  // Bad marker text and the marker with --mm-per-px are refused before anything is written.
+  // Bad marker text and the marker with --mm-per-px are refused (exit 2: bad input) before
+  // anything is written.
   std::ofstream(log, std::ios::trunc).close();
   EXPECT_EQ(wait_for(spawn({GANGUE_BIN, "shape", (dir / "grains.pgm").string(), "--marker",
                             "disk:25", "--out", (dir / "out3").string()},
                            log)),
-            1);
+            2);
   EXPECT_NE(slurp(log).find("disk:25"), std::string::npos) << slurp(log);
   EXPECT_EQ(wait_for(spawn({GANGUE_BIN, "shape", (dir / "grains.pgm").string(), "--marker",
                             "disc:25", "--mm-per-px", "0.3", "--out", (dir / "out4").string()},
                            log)),
-            1);
+            2);
   EXPECT_FALSE(fs::exists(dir / "out3"));
   EXPECT_FALSE(fs::exists(dir / "out4"));
   fs::remove_all(dir);
