@@ -1,0 +1,75 @@
+#pragma once
+/// \file The confined compression test: factory -> deposition under gravity -> loading by the
+/// top platen under displacement control, recording the stress-strain curve, quasi-static
+/// checks (inertial number, kinetic / elastic energy) and states for the micro analysis.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/system.hpp"
+#include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/compress/run_records.hpp"
+
+namespace pipelines {
+
+/// Receives progress lines (the library never prints).
+using ProgressFn = std::function<void(const std::string&)>;
+
+/// Checkpointing and interruption of a run. Checkpoints are taken between deposition checks
+/// and between curve rows, every spec.checkpoint interval, and when stop_requested() is true
+/// (then the run throws RunInterrupted after writing it).
+struct RunControl {
+  std::filesystem::path checkpoint_file;  ///< empty: never write a checkpoint
+  RunIdentity identity;
+  std::function<bool()> stop_requested;  ///< polled at every checkpoint opportunity
+};
+
+/// Thrown after the checkpoint was written because stop_requested() returned true.
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(const std::string& what, std::filesystem::path checkpoint)
+      : std::runtime_error(what), checkpoint(std::move(checkpoint)) {}
+  std::filesystem::path checkpoint;
+};
+
+struct CompressCheckpoint;
+
+/// A deposited bed: the system (platen still parked at the top) and the run so far.
+struct DepositedBed {
+  dem::System system;
+  CompressionRun run;
+};
+
+/// Factory, placement and deposition until the rms speed is below settle_speed.
+/// \throws std::runtime_error (placement impossible, deposition never settles),
+/// dem::SimulationError (numerical failure).
+DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed,
+                         const ProgressFn& progress = {}, const RunControl* control = nullptr);
+
+/// Loads a deposited bed (a copy may be loaded several times, e.g. at two rates) with
+/// spec.loading. \throws dem::SimulationError.
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec,
+                        const ProgressFn& progress = {}, const RunControl* control = nullptr);
+
+/// deposit_bed then load_bed.
+CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
+                               const ProgressFn& progress = {},
+                               const RunControl* control = nullptr);
+
+/// Continues a run from a checkpoint: rebuilds the particles and the system from `spec` and
+/// the checkpoint's seed, restores the saved state and goes on where it stopped. With the
+/// same thread count the result is bitwise the uninterrupted run's.
+/// \throws std::runtime_error (the checkpoint does not match the system), RunInterrupted.
+CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckpoint& ck,
+                                  const ProgressFn& progress = {},
+                                  const RunControl* control = nullptr);
+
+/// Bed height by the column rule of BedState::height [m].
+double bed_height_columns(const std::vector<dem::Vec3>& sphere_pos,
+                          const std::vector<double>& sphere_radius, double drum_radius);
+
+}  // namespace pipelines
