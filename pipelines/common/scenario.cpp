@@ -105,14 +105,35 @@ std::vector<dem::Wall> read_walls(const Config& cfg, const dem::MaterialTable& m
       w.normal = to_vec(cfg.vec3(k + ".normal", Unit::kNone));
       w.radius = cfg.number_or(k + ".radius", Unit::kLength, 0.0);
       w.velocity = to_vec(cfg.vec3_or(k + ".velocity", Unit::kVelocity, {0, 0, 0}));
+      if (cfg.has(k + ".servo_force")) {
+        w.servo.enabled = true;
+        w.servo.target_force = cfg.number(k + ".servo_force", Unit::kForce);
+        w.servo.max_speed = cfg.number(k + ".servo_max_speed", Unit::kVelocity);
+        w.servo.relaxation = cfg.number_or(k + ".servo_relaxation", Unit::kNone, 0.5);
+      }
     } else if (type == "cylinder") {
       w.kind = dem::WallKind::kCylinder;
       w.point = to_vec(cfg.vec3_or(k + ".point", Unit::kLength, {0, 0, 0}));
       w.normal = to_vec(cfg.vec3_or(k + ".axis", Unit::kNone, {0, 0, 1}));
       w.radius = cfg.number(k + ".radius", Unit::kLength);
       w.length = cfg.number_or(k + ".length", Unit::kLength, 0.0);
+      w.velocity = to_vec(cfg.vec3_or(k + ".velocity", Unit::kVelocity, {0, 0, 0}));
+      const std::string side = cfg.string_or(k + ".side", "inner");
+      if (side == "inner")
+        w.side = dem::CylinderSide::kInner;
+      else if (side == "outer")
+        w.side = dem::CylinderSide::kOuter;
+      else
+        cfg.fail(k + ".side", "expected \"inner\" (default) or \"outer\"");
     } else {
       cfg.fail(k + ".type", "expected \"plane\" or \"cylinder\"");
+    }
+    w.mass = cfg.number_or(k + ".mass", Unit::kMass, 0.0);
+    const std::size_t n_prog = cfg.array_size(k + ".program");
+    for (std::size_t i = 0; i < n_prog; ++i) {
+      const std::string pk = k + ".program." + std::to_string(i);
+      w.program.push_back({cfg.number(pk + ".until", Unit::kTime),
+                           to_vec(cfg.vec3(pk + ".velocity", Unit::kVelocity))});
     }
     const double len = dem::norm(w.normal);
     if (!(len > 0)) cfg.fail(k + (type == "plane" ? ".normal" : ".axis"), "must not be zero");
@@ -285,6 +306,7 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     if (!(sp.radius > 0)) cfg.fail(k + ".radius", "a radius must be > 0 m");
     sp.material = material_of(cfg, s.materials, k + ".material");
     sp.state = read_state(cfg, k);
+    sp.fixed = cfg.boolean_or(k + ".fixed", false);
     s.spheres.push_back(sp);
   }
 
@@ -349,6 +371,7 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     c.tmpl = static_cast<int>(it - template_names.begin());
     c.material = material_of(cfg, s.materials, k + ".material");
     c.state = read_state(cfg, k);
+    c.fixed = cfg.boolean_or(k + ".fixed", false);
     s.clumps.push_back(c);
   }
   if (s.spheres.empty() && s.clumps.empty())
@@ -361,8 +384,14 @@ dem::System build_system(const DemScenario& s) {
   dem::System sys(s.settings, s.materials);
   for (const dem::Wall& w : s.walls) sys.add_wall(w);
   for (const dem::BodyTemplate& t : s.templates) sys.add_template(t);
-  for (const SphereSpec& sp : s.spheres) sys.add_sphere(sp.radius, sp.material, sp.state);
-  for (const ClumpSpec& c : s.clumps) sys.add_clump(c.tmpl, c.material, c.state);
+  for (const SphereSpec& sp : s.spheres) {
+    const int b = sys.add_sphere(sp.radius, sp.material, sp.state);
+    if (sp.fixed) sys.fix_body(b);
+  }
+  for (const ClumpSpec& c : s.clumps) {
+    const int b = sys.add_clump(c.tmpl, c.material, c.state);
+    if (c.fixed) sys.fix_body(b);
+  }
   sys.initialize();
   return sys;
 }

@@ -28,11 +28,13 @@ struct SphereSpec {
   double radius = 0;  ///< [m]
   int material = 0;
   dem::BodyState state;
+  bool fixed = false;  ///< a fixed particle (never moves, has contacts)
 };
 struct ClumpSpec {
   int tmpl = 0;
   int material = 0;
   dem::BodyState state;
+  bool fixed = false;
 };
 
 /// Everything a `gangue dem` run needs, validated.

@@ -1,5 +1,6 @@
 add_executable(test_pipelines
   common/config_test.cpp
+  common/scenario_test.cpp
   compress/grading_test.cpp
   compress/shape_templates_test.cpp
   compress/particle_factory_test.cpp

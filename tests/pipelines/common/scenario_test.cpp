@@ -1,0 +1,106 @@
+// Scenario keys of the DEM core's walls and particles (issue 14): cylinder face, wall mass,
+// velocity program, servo platen, fixed particles, read, validated and built into a System.
+#include "pipelines/common/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include "pipelines/common/config.hpp"
+
+namespace pipelines {
+namespace {
+
+const char* kScenario = R"(
+[simulation]
+duration = "0.01 s"
+output_interval = "0.01 s"
+
+[materials.gangue]
+density = "2700 kg/m^3"
+youngs_modulus = "15 GPa"
+poisson_ratio = 0.19
+
+[[interactions]]
+materials = ["gangue", "gangue"]
+restitution = 0.5
+static_friction = 0.4
+
+[walls.floor]
+type = "plane"
+material = "gangue"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+
+[walls.platen]
+type = "plane"
+material = "gangue"
+point = [0.0, 0.0, "20 mm"]
+normal = [0.0, 0.0, -1.0]
+radius = "15 mm"
+mass = "0.5 kg"
+servo_force = "20 N"
+servo_max_speed = "0.05 m/s"
+
+[walls.post]
+type = "cylinder"
+material = "gangue"
+radius = "3 mm"
+length = "40 mm"
+side = "outer"
+[[walls.post.program]]
+until = "5 ms"
+velocity = [0.0, 0.0, "0.1 m/s"]
+[[walls.post.program]]
+until = "8 ms"
+velocity = [0.0, 0.0, 0.0]
+
+[[spheres]]
+radius = "2 mm"
+material = "gangue"
+position = ["8 mm", 0.0, "2 mm"]
+fixed = true
+
+[[spheres]]
+radius = "2 mm"
+material = "gangue"
+position = ["8 mm", 0.0, "6.1 mm"]
+)";
+
+TEST(Scenario, WallAndParticleKeysOfTheCoreAreReadAndBuilt) {
+  const Config cfg = Config::parse(kScenario, "s.toml", {});
+  const DemScenario s = read_dem_scenario(cfg, 1);
+  ASSERT_EQ(s.walls.size(), 3u);
+  const dem::Wall& platen = s.walls[1];
+  EXPECT_TRUE(platen.servo.enabled);
+  EXPECT_DOUBLE_EQ(platen.servo.target_force, 20.0);
+  EXPECT_DOUBLE_EQ(platen.servo.max_speed, 0.05);
+  EXPECT_DOUBLE_EQ(platen.servo.relaxation, 0.5);
+  EXPECT_DOUBLE_EQ(platen.mass, 0.5);
+  const dem::Wall& post = s.walls[2];
+  EXPECT_EQ(post.side, dem::CylinderSide::kOuter);
+  ASSERT_EQ(post.program.size(), 2u);
+  EXPECT_DOUBLE_EQ(post.program[0].until, 0.005);
+  EXPECT_DOUBLE_EQ(post.program[0].velocity.z, 0.1);
+  ASSERT_EQ(s.spheres.size(), 2u);
+  EXPECT_TRUE(s.spheres[0].fixed);
+  EXPECT_FALSE(s.spheres[1].fixed);
+  dem::System sys = build_system(s);
+  EXPECT_TRUE(sys.body_fixed(0));
+  sys.step(2000);
+  EXPECT_EQ(sys.body_position()[0].z, 0.002);  // the fixed sphere stays
+  EXPECT_GT(sys.walls()[2].point.z, 0.0);      // the post is lifted
+}
+
+TEST(Scenario, ABadCylinderSideIsRefusedNamingTheKey) {
+  std::string text = kScenario;
+  text.replace(text.find("side = \"outer\""), 14, "side = \"outr\"");
+  const Config cfg = Config::parse(text, "s.toml", {});
+  try {
+    read_dem_scenario(cfg, 1);
+    FAIL() << "no exception";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("walls.post.side"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pipelines
