@@ -253,15 +253,18 @@ TEST(CalibrateCli, IdentifiabilityOfStiffnessAndFrictionOnTheTinySampleSlow) {
   const double f_best = j["objective"].get<double>();
   EXPECT_LE(f_best, f_true) << "the optimizer did not reach the packing-noise floor";
   EXPECT_NEAR(e_best / 50e6, 1.0, 0.3) << "E = " << e_best;
-  // Flatness in mu: the evaluations that fit at least as well as the truth.
-  double mu_lo = 1, mu_hi = 0;
+  // mu is not identified by this target: an evaluation whose friction is at least 0.1 from
+  // the true 0.44 fits the curve at least as well as the true parameters do (packing noise
+  // outweighs friction's effect on the curve; docs/calibration.md).
+  double mu_lo = 1, mu_hi = 0, mu_far = 0;
   for (const Evaluation& e : read_evaluations_csv(out / "evaluations.csv", spec))
     if (e.status == "ok" && e.objective <= f_true) {
       mu_lo = std::min(mu_lo, e.values[1]);
       mu_hi = std::max(mu_hi, e.values[1]);
+      mu_far = std::max(mu_far, std::abs(e.values[1] - 0.44));
     }
-  EXPECT_GE(mu_hi - mu_lo, 0.15) << "mu in [" << mu_lo << ", " << mu_hi << "] fits as well as the "
-                                 << "truth (f_true = " << f_true << ")";
+  EXPECT_GE(mu_far, 0.1) << "mu in [" << mu_lo << ", " << mu_hi << "] fits as well as the "
+                         << "truth (f_true = " << f_true << ")";
   std::cout << "identifiability: E = " << e_best * 1e-6 << " MPa (true 50), mu = " << mu_best
             << " (true 0.44), objective " << f_best << " vs " << f_true << " at the truth; mu in ["
             << mu_lo << ", " << mu_hi << "] fits as well as the truth\n";

@@ -182,7 +182,7 @@ TEST(GangueShape, EverySegmenterSettingIsSettableAndChecked) {
            {{"--set", "segment.packed.min_area_px=-1"}, "min_area_px"},
            {{"--set", "segment.split_touching=maybe"}, "segment.split_touching = 'maybe'"},
            {{"--bed", "gravel"}, "gravel"}}) {
-    EXPECT_EQ(run(extra, "bad"), 1) << expect;
+    EXPECT_EQ(run(extra, "bad"), 2) << expect;  // bad input (README "Exit codes")
     EXPECT_NE(slurp(log).find(expect), std::string::npos) << slurp(log);
     EXPECT_FALSE(fs::exists(dir / "bad")) << expect;
   }
