@@ -104,7 +104,8 @@ double peak_rss_mib() {
 int main(int argc, char** argv) {
   try {
     if (argc < 3) {
-      std::cerr << "usage: gangue_dem_bench b1|b2 INPUT [--steps N] [--threads N] [--rolling 0|1]\n";
+      std::cerr
+          << "usage: gangue_dem_bench b1|b2 INPUT [--steps N] [--threads N] [--rolling 0|1]\n";
       return 2;
     }
     const std::string which = argv[1], input = argv[2];
@@ -113,10 +114,14 @@ int main(int argc, char** argv) {
     double rolling = 0.0;
     for (int a = 3; a + 1 < argc; a += 2) {
       const std::string k = argv[a];
-      if (k == "--steps") steps = std::atol(argv[a + 1]);
-      else if (k == "--threads") threads = std::atoi(argv[a + 1]);
-      else if (k == "--rolling") rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
-      else throw std::invalid_argument("unknown option " + k);
+      if (k == "--steps")
+        steps = std::atol(argv[a + 1]);
+      else if (k == "--threads")
+        threads = std::atoi(argv[a + 1]);
+      else if (k == "--rolling")
+        rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
+      else
+        throw std::invalid_argument("unknown option " + k);
     }
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
@@ -136,8 +141,7 @@ int main(int argc, char** argv) {
     if (!clumps) {
       std::vector<dem::Vec3> p;
       for (const Row& r : rows) p.push_back(r.x);
-      for (int i : spatial_order(p, 0.009))
-        sys.add_sphere(rows[i].r, 0, {rows[i].x, {}, {}, {}});
+      for (int i : spatial_order(p, 0.009)) sys.add_sphere(rows[i].r, 0, {rows[i].x, {}, {}, {}});
     } else {
       std::map<int, std::vector<Row>> by_clump;
       for (const Row& r : rows) by_clump[r.id].push_back(r);
@@ -175,8 +179,8 @@ int main(int argc, char** argv) {
     const int n = sys.n_bodies();
     std::printf("code=gangue\nbench=%s\nthreads=%d\nrolling=%g\nsteps=%ld\nbodies=%d\nspheres=%d\n",
                 which.c_str(), threads, rolling, steps, n, sys.n_spheres());
-    std::printf("wall_s=%.4f\nsetup_s=%.4f\nparticle_steps_per_s=%.6g\nsphere_steps_per_s=%.6g\n", wall,
-                setup, n * double(steps) / wall, sys.n_spheres() * double(steps) / wall);
+    std::printf("wall_s=%.4f\nsetup_s=%.4f\nparticle_steps_per_s=%.6g\nsphere_steps_per_s=%.6g\n",
+                wall, setup, n * double(steps) / wall, sys.n_spheres() * double(steps) / wall);
     std::printf("Z_pp=%.4f\nke_J=%.6g\nerot_J=%.6g\nzave_m=%.6f\nrebuilds=%ld\n",
                 2.0 * sys.n_pair_contacts() / n, e.kinetic_translational, e.kinetic_rotational,
                 zsum / n, sys.n_rebuilds());

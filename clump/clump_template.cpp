@@ -51,7 +51,7 @@ core::ClumpTemplateRecord to_record(const ClumpTemplate& t) {
     x.sphericity_mesh = q.sphericity_mesh, x.sphericity_clump = q.sphericity_clump;
     r.metrics = x;
   }
-  r.fill = core::TemplateFill{t.fill.resolution, t.fill.n_candidates, t.fill.grid_iou,
+  r.fill = core::TemplateFill{t.fill.resolution, t.fill.n_candidates,   t.fill.grid_iou,
                               t.fill.grid_spill, t.fill.grid_uncovered, t.build_seconds};
   r.source = t.source;
   return r;

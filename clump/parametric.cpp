@@ -118,7 +118,6 @@ TriMesh rounded_extrusion(const Core& core, double l, double rho, bool taper, in
 
 }  // namespace
 
-
 TriMesh make_icosphere(int subdivisions) {
   if (subdivisions < 0 || subdivisions > 8)
     throw std::invalid_argument("icosphere: subdivisions must be in [0, 8]");

@@ -22,7 +22,8 @@ Eigen3x3 symmetric_eigen(const Mat3& in) {
       for (int q = p + 1; q < 3; ++q) {
         if (a[p][q] == 0.0) continue;
         const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double t =
+            (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
         const double c = 1.0 / std::sqrt(t * t + 1), s = t * c;
         for (int k = 0; k < 3; ++k) {  // A <- A J
           const double akp = a[k][p], akq = a[k][q];
@@ -80,8 +81,8 @@ void check_spheres(const std::vector<Vec3>& centers, const std::vector<double>& 
     throw std::invalid_argument("mass properties: centres and radii differ in count");
   for (std::size_t k = 0; k < radii.size(); ++k)
     if (!(radii[k] > 0.0))
-      throw std::invalid_argument("mass properties: sphere " + std::to_string(k) +
-                                  " has radius " + std::to_string(radii[k]) + " m; must be > 0");
+      throw std::invalid_argument("mass properties: sphere " + std::to_string(k) + " has radius " +
+                                  std::to_string(radii[k]) + " m; must be > 0");
   if (!(density > 0.0))
     throw std::invalid_argument("mass properties: density " + std::to_string(density) +
                                 " kg/m^3; must be > 0");
@@ -162,7 +163,7 @@ MassProperties from_moments(const Moments& m, double density) {
   const double cxy = m.xy / m.m0 - g.x * g.y, cxz = m.xz / m.m0 - g.x * g.z,
                cyz = m.yz / m.m0 - g.y * g.z;
   const double M = p.mass;
-  p.inertia = {M * (cyy + czz), -M * cxy, -M * cxz, -M * cxy, M * (cxx + czz),
+  p.inertia = {M * (cyy + czz), -M * cxy, -M * cxz, -M * cxy,       M * (cxx + czz),
                -M * cyz,        -M * cxz, -M * cyz, M * (cxx + cyy)};
   return p;
 }

@@ -14,8 +14,8 @@ using Mat3 = std::array<double, 9>;
 
 /// Eigen-decomposition of a symmetric 3x3 matrix by cyclic Jacobi rotations.
 struct Eigen3x3 {
-  Vec3 values;     ///< ascending eigenvalues
-  Quat rotation;   ///< maps the eigenvector frame to the input frame (columns = eigenvectors)
+  Vec3 values;    ///< ascending eigenvalues
+  Quat rotation;  ///< maps the eigenvector frame to the input frame (columns = eigenvectors)
 };
 /// \pre a symmetric; the returned frame is right-handed.
 Eigen3x3 symmetric_eigen(const Mat3& a);

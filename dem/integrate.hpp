@@ -17,8 +17,8 @@
 namespace dem {
 
 /// Half kick with bodies.force/torque, drift by dt [s], rotation and sphere placement, in
-/// one pass over the bodies (fixed bodies are skipped). Returns the largest squared displacement [m^2] of a sphere from
-/// `reference` (positions at the last neighbour build; empty: 0).
+/// one pass over the bodies (fixed bodies are skipped). Returns the largest squared displacement
+/// [m^2] of a sphere from `reference` (positions at the last neighbour build; empty: 0).
 double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
                   const std::vector<Vec3>& reference);
 /// Second half kick with bodies.force/torque: v += dt/2 F/m, omega (or L) += dt/2 tau.

@@ -20,7 +20,8 @@ namespace {
 Material resolved(const Material& m) {
   const std::string what = "material '" + m.name + "'";
   Material r = m;
-  if (!(m.density > 0.0) || !std::isfinite(m.density)) bad(what, "density", m.density, "> 0 kg/m^3");
+  if (!(m.density > 0.0) || !std::isfinite(m.density))
+    bad(what, "density", m.density, "> 0 kg/m^3");
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
     bad(what, "poisson_ratio", m.poisson_ratio, "a value in (-1, 0.5)");
   if (m.youngs_modulus < 0.0 || !std::isfinite(m.youngs_modulus))
@@ -32,8 +33,9 @@ Material resolved(const Material& m) {
     const double g_from_e = m.youngs_modulus / k;
     if (std::abs(g_from_e - m.shear_modulus) > 0.01 * m.shear_modulus) {
       std::ostringstream s;
-      s << what << ": youngs_modulus = " << m.youngs_modulus << " Pa and shear_modulus = "
-        << m.shear_modulus << " Pa disagree with poisson_ratio = " << m.poisson_ratio
+      s << what << ": youngs_modulus = " << m.youngs_modulus
+        << " Pa and shear_modulus = " << m.shear_modulus
+        << " Pa disagree with poisson_ratio = " << m.poisson_ratio
         << " (E / (2 (1 + nu)) = " << g_from_e << " Pa); give one of them";
       throw std::invalid_argument(s.str());
     }
@@ -121,8 +123,8 @@ int MaterialTable::index(std::string_view name) const {
     if (materials_[i].name == name) return i;
     known += (i ? ", " : "") + materials_[i].name;
   }
-  throw std::invalid_argument("unknown material '" + std::string(name) + "' (defined: " +
-                              (known.empty() ? "none" : known) + ")");
+  throw std::invalid_argument("unknown material '" + std::string(name) +
+                              "' (defined: " + (known.empty() ? "none" : known) + ")");
 }
 
 const Interaction& MaterialTable::interaction(int a, int b) const {

@@ -51,8 +51,8 @@ BoundingRect min_area_rect(const Outline& p);
 /// small change of the outline moves them a little, never by a jump (unlike the sides of the
 /// minimum-area rectangle, whose orientation can flip between two near-equal fits).
 struct Feret {
-  double max = 0;         ///< largest distance between two vertices (Feret length) [unit]
-  double min = 0;         ///< smallest width between two parallel support lines [unit]
+  double max = 0;            ///< largest distance between two vertices (Feret length) [unit]
+  double min = 0;            ///< smallest width between two parallel support lines [unit]
   double min_angle_rad = 0;  ///< direction of the calipers giving `min`, from +x [rad]
   /// Extent of the outline along the calipers giving `min`, i.e. orthogonal to the minimum
   /// width: with `min`, the sides of the minimum-width box [unit].

@@ -25,12 +25,12 @@ Zingg zingg_class(double elongation, double flatness);
 
 /// Indices of a plan-view outline. Lengths are in the outline's unit (u), areas in u^2.
 struct ShapeIndices {
-  double area = 0;                  ///< A [u^2]
-  double perimeter = 0;             ///< P [u]
-  double equivalent_diameter = 0;   ///< d_eq = sqrt(4 A / pi) [u]
+  double area = 0;                 ///< A [u^2]
+  double perimeter = 0;            ///< P [u]
+  double equivalent_diameter = 0;  ///< d_eq = sqrt(4 A / pi) [u]
   /// L: extent orthogonal to the minimum Feret width, i.e. along the calipers giving I [u]
   double length = 0;
-  double width = 0;  ///< I: minimum Feret width (rotating calipers) [u]
+  double width = 0;                 ///< I: minimum Feret width (rotating calipers) [u]
   double thickness = 0;             ///< S [u]; NaN when not known (plan view only)
   double feret_max = 0;             ///< largest caliper diameter [u]
   double feret_min = 0;             ///< smallest caliper diameter [u]

@@ -32,10 +32,10 @@ ScaleMarker parse_scale_marker(std::string_view text);
 
 /// The particle taken for the marker and the scale it gives.
 struct MarkerMatch {
-  int index = -1;         ///< into the outlines given
-  double mm_per_px = 0;   ///< [mm/px]
-  double score = 0;       ///< shape likeness in [0, 1] (1 = perfect disc / square)
-  double runner_up = 0;   ///< score of the next best outline
+  int index = -1;        ///< into the outlines given
+  double mm_per_px = 0;  ///< [mm/px]
+  double score = 0;      ///< shape likeness in [0, 1] (1 = perfect disc / square)
+  double runner_up = 0;  ///< score of the next best outline
 };
 
 /// Shape likeness of an outline to the marker's kind, in [0, 1]:

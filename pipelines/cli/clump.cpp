@@ -9,14 +9,14 @@
 #include <sstream>
 
 #include "clump/clump_template.hpp"
-#include "core/file_names.hpp"
-#include "core/shape_library.hpp"
-#include "core/template_library.hpp"
-#include "core/units.hpp"
 #include "clump/library.hpp"
 #include "clump/mesh_io.hpp"
 #include "clump/parametric.hpp"
 #include "clump/template_io.hpp"
+#include "core/file_names.hpp"
+#include "core/shape_library.hpp"
+#include "core/template_library.hpp"
+#include "core/units.hpp"
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/output.hpp"
 
@@ -49,7 +49,7 @@ struct ClumpArgs {
 struct Job {
   std::string name;
   std::optional<core::TemplateCell> cell;  // the library cell it stands for, if any
-  clump::TriMesh mesh;  // in source units
+  clump::TriMesh mesh;                     // in source units
   clump::TemplateSource source;
   double number_share = 1;  // particles of this shape and size class by number (library count)
 };
@@ -72,8 +72,8 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
     Job j;
     j.mesh = clump::load_mesh(f, ro);
     j.name = core::file_stem(a.meshes.size() == 1 && !a.name.empty()
-                          ? a.name
-                          : std::filesystem::path(f).stem().string());
+                                 ? a.name
+                                 : std::filesystem::path(f).stem().string());
     j.source.kind = "mesh";
     j.source.file = f;
     j.source.mesh_unit = a.mesh_unit;
@@ -87,8 +87,8 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
     std::sort(d, d + 3, std::greater<double>());
     Job j;
     j.mesh = clump::make_parametric_mesh(cls, d[0], d[1], d[2], po);
-    j.name = core::file_stem(!a.name.empty() ? a.name
-                                      : clump::to_string(cls) + "_" + fmt_dims(d[0], d[1], d[2]));
+    j.name = core::file_stem(
+        !a.name.empty() ? a.name : clump::to_string(cls) + "_" + fmt_dims(d[0], d[1], d[2]));
     j.source.kind = "parametric";
     j.source.shape_class = clump::to_string(cls);
     j.source.mesh_unit = "mm";
@@ -204,11 +204,10 @@ void run_clump(const ClumpArgs& a) {
     write_file_atomic(out / (j.name + "_clump.vtk"), clump::template_to_vtk(t));
     write_file_atomic(out / (j.name + "_clump.obj"), clump::template_to_obj(t));
     // The source surface in the template's body frame and metres, for overlaying.
-    const clump::TriMesh body =
-        clump::transformed(clump::transformed(j.mesh, Eigen::Matrix3d::Identity(),
-                                              Eigen::Vector3d::Zero(), t.source.unit_to_m),
-                           clump::to_eigen(t.source.rotation), clump::to_eigen(t.source.origin_m),
-                           1.0);
+    const clump::TriMesh body = clump::transformed(
+        clump::transformed(j.mesh, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                           t.source.unit_to_m),
+        clump::to_eigen(t.source.rotation), clump::to_eigen(t.source.origin_m), 1.0);
     write_file_atomic(out / (j.name + "_surface.stl"), clump::encode_mesh(body, "stl"));
     const clump::ClumpMetrics& m = t.metrics;
     table << "| " << j.name << " | " << t.source.kind << " | " << t.source.mesh_unit << " | "
@@ -267,8 +266,7 @@ void register_clump_command(CLI::App& app) {
   cmd->add_option("--mesh-unit", a->mesh_unit,
                   "length unit of the mesh files: m, cm, mm, um, in, ft, unitless")
       ->capture_default_str();
-  cmd->add_option("--class", a->shape_class,
-                  "parametric class: " + core::shape_class_list());
+  cmd->add_option("--class", a->shape_class, "parametric class: " + core::shape_class_list());
   cmd->add_option("--dims", a->dims_mm, "L,I,S of --class [mm]")->delimiter(',')->expected(3);
   cmd->add_option("--library", a->library, "library.json from gangue shape")
       ->check(CLI::ExistingFile);

@@ -5,14 +5,14 @@
 #include <iostream>
 #include <memory>
 
-#include "pipelines/compress/checkpoint.hpp"
 #include "pipelines/cli/commands.hpp"
-#include "pipelines/compress/compress_report.hpp"
-#include "pipelines/compress/compress_spec.hpp"
-#include "pipelines/compress/compression.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/hash.hpp"
 #include "pipelines/common/output.hpp"
+#include "pipelines/compress/checkpoint.hpp"
+#include "pipelines/compress/compress_report.hpp"
+#include "pipelines/compress/compress_spec.hpp"
+#include "pipelines/compress/compression.hpp"
 
 namespace pipelines {
 namespace {
@@ -60,7 +60,8 @@ class SignalGuard {
   SignalGuard& operator=(const SignalGuard&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::uint64_t hash_of(const std::string& text) {
@@ -106,8 +107,7 @@ void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& ou
     if (fresh_dir) fs::remove(out, ec);  // only if empty
     throw std::runtime_error(identity.config_file + ": " + e.what());
   }
-  const CompressReport report =
-      write_compress_results(spec, run, identity.config_file, out);
+  const CompressReport report = write_compress_results(spec, run, identity.config_file, out);
   std::error_code ec;
   fs::remove(out / kCheckpointName, ec);  // the results are complete: nothing to resume
   if (!a.quiet) std::cout << report.text;

@@ -91,7 +91,8 @@ void run_dem(const DemArgs& a) {
   j["time_s"] = sys.time();
   j["threads"] = threads;
   j["stepping_wall_s"] = stepping_s;
-  j["particle_steps_per_s"] = stepping_s > 0 ? sys.n_bodies() * double(total_steps) / stepping_s : 0.0;
+  j["particle_steps_per_s"] =
+      stepping_s > 0 ? sys.n_bodies() * double(total_steps) / stepping_s : 0.0;
   j["neighbour_rebuilds"] = sys.n_rebuilds();
   j["pair_contacts"] = sys.n_pair_contacts();
   j["memory_bytes"] = sys.memory_bytes();

@@ -167,8 +167,8 @@ std::string compression_tables(const CompressSummary& s) {
     for (const SummaryTable4Row& t : s.table4)
       r << "| " << t.point << " | " << fmt(t.stress_MPa) << " | " << fmt(t.strain) << " | "
         << t.contacts << " | " << t.particle_pairs << " | " << fmt(t.max_contact_force_N, 4)
-        << " | " << t.strong << " | " << t.weak << " | " << t.strong_mean << " | "
-        << t.weak_mean << " |\n";
+        << " | " << t.strong << " | " << t.weak << " | " << t.strong_mean << " | " << t.weak_mean
+        << " |\n";
     r << "\n";
   }
   if (s.study) {
@@ -178,8 +178,8 @@ std::string compression_tables(const CompressSummary& s) {
     for (const SummaryStudyPoint& p : c.points)
       r << "| " << fmt(p.stress_MPa) << " | " << fmt(p.strain_study) << " | " << fmt(p.strain)
         << " | " << fmt(p.E_R) << " |\n";
-    r << "| mean | | | " << fmt(c.mean_E_R) << " (the study's own simulation vs lab: "
-      << fmt(c.study_own_mean_E_R) << ") |\n\n";
+    r << "| mean | | | " << fmt(c.mean_E_R)
+      << " (the study's own simulation vs lab: " << fmt(c.study_own_mean_E_R) << ") |\n\n";
     r << "| stress MPa | contacts (study) | contacts (ours) | max contact force N (study) | "
          "max contact force N (ours) |\n|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < c.contacts.size() && k < c.max_contact_force_N.size(); ++k)

@@ -1,11 +1,12 @@
 #include "pipelines/common/config.hpp"
 
+#include <toml++/toml.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/units.hpp"
 
@@ -45,8 +46,7 @@ std::string describe(const toml::node& n) {
     char buf[64];
     const auto r = std::to_chars(buf, buf + sizeof buf, n.as_floating_point()->get());
     s << std::string_view(buf, static_cast<std::size_t>(r.ptr - buf));
-  }
-  else
+  } else
     n.visit([&](auto&& v) { s << v; });
   return s.str();
 }
@@ -55,7 +55,8 @@ void collect_keys(const toml::node& n, const std::string& prefix, std::vector<st
   if (const toml::table* t = n.as_table()) {
     if (t->empty() && !prefix.empty()) out.push_back(prefix);
     for (auto&& [k, v] : *t)
-      collect_keys(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+      collect_keys(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()),
+                   out);
   } else if (const toml::array* a = n.as_array()) {
     bool any_table = false;
     for (std::size_t i = 0; i < a->size(); ++i)
@@ -180,14 +181,19 @@ namespace {
 double node_number(const Config& c, const toml::node& n, std::string_view key, Unit unit) {
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
   if (n.is_floating_point()) return n.as_floating_point()->get();
-  if (n.is_string()) return pipelines::parse_quantity(n.as_string()->get(), unit, c.origin() + ": key '" + std::string(key) + "'");
-  c.fail(key, std::string("expected ") + unit_kind(unit) + " (a number in SI units or a string with a unit)");
+  if (n.is_string())
+    return pipelines::parse_quantity(n.as_string()->get(), unit,
+                                     c.origin() + ": key '" + std::string(key) + "'");
+  c.fail(key, std::string("expected ") + unit_kind(unit) +
+                  " (a number in SI units or a string with a unit)");
 }
 }  // namespace
 
 double Config::number(std::string_view key, Unit unit) const {
   const toml::node* n = impl_->find(key);
-  if (!n) throw ConfigError(origin_ + ": missing key '" + std::string(key) + "' (" + unit_kind(unit) + ")");
+  if (!n)
+    throw ConfigError(origin_ + ": missing key '" + std::string(key) + "' (" + unit_kind(unit) +
+                      ")");
   used_.insert(std::string(key));
   const double v = node_number(*this, *n, key, unit);
   if (!std::isfinite(v)) fail(key, "must be finite");

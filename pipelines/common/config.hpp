@@ -54,7 +54,8 @@ class Config {
   double number_or(std::string_view key, Unit unit, double fallback) const;
   /// Three numbers (each may carry a unit).
   std::array<double, 3> vec3(std::string_view key, Unit unit) const;
-  std::array<double, 3> vec3_or(std::string_view key, Unit unit, std::array<double, 3> fallback) const;
+  std::array<double, 3> vec3_or(std::string_view key, Unit unit,
+                                std::array<double, 3> fallback) const;
   /// A list of numbers.
   std::vector<double> numbers(std::string_view key, Unit unit) const;
   long integer(std::string_view key) const;

@@ -26,10 +26,8 @@ inline void csv_field(std::ostream& o, const dem::Vec3& v) {
 }
 inline void csv_field(std::ostream& o, std::string_view s) { o << s; }
 template <class T>
-  requires std::is_integral_v<T>
-void csv_field(std::ostream& o, T v) {
-  o << v;
-}
+requires std::is_integral_v<T>
+void csv_field(std::ostream& o, T v) { o << v; }
 
 /// Writes the fields separated by commas and ends the line.
 template <class First, class... Rest>

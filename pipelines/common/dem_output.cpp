@@ -27,9 +27,7 @@ void write_contacts_rows(std::ostream& out, const dem::System& sys) {
             c.overlap, c.normal_force, c.tangential_force, c.force, c.point);
 }
 
-void write_walls_header(std::ostream& out) {
-  out << "time_s,wall,x_m,y_m,z_m,fx_N,fy_N,fz_N\n";
-}
+void write_walls_header(std::ostream& out) { out << "time_s,wall,x_m,y_m,z_m,fx_N,fy_N,fz_N\n"; }
 
 void write_walls_rows(std::ostream& out, const dem::System& sys) {
   for (int w = 0; w < sys.n_walls(); ++w)

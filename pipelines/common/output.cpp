@@ -1,9 +1,10 @@
 #include "pipelines/common/output.hpp"
 
-#include <stdexcept>
-#include <system_error>
 #include <fcntl.h>
 #include <unistd.h>
+
+#include <stdexcept>
+#include <system_error>
 
 namespace pipelines {
 
@@ -40,11 +41,14 @@ void AtomicFile::commit() {
   out_.flush();
   if (!out_) throw std::runtime_error(path_.string() + ": write failed (disk full?)");
   out_.close();
-  if (out_.fail()) throw std::runtime_error(path_.string() + ": write failed on close (disk full?)");
+  if (out_.fail())
+    throw std::runtime_error(path_.string() + ": write failed on close (disk full?)");
   sync_path(tmp_);
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw std::runtime_error(path_.string() + ": cannot move the finished file into place: " + ec.message());
+  if (ec)
+    throw std::runtime_error(path_.string() +
+                             ": cannot move the finished file into place: " + ec.message());
   sync_path(path_.parent_path().empty() ? std::filesystem::path(".") : path_.parent_path());
   committed_ = true;
 }
@@ -67,7 +71,8 @@ void prepare_output_dir(const std::filesystem::path& dir, bool force) {
     return;
   }
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir.string() + ": cannot create the results folder: " + ec.message());
+  if (ec)
+    throw std::runtime_error(dir.string() + ": cannot create the results folder: " + ec.message());
 }
 
 }  // namespace pipelines

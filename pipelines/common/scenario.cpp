@@ -85,7 +85,8 @@ dem::MaterialTable read_materials(const Config& cfg) {
     try {
       table.set_interaction(a, b, c);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(cfg.origin() + ": [[interactions]] #" + std::to_string(i) + ": " + e.what());
+      throw ConfigError(cfg.origin() + ": [[interactions]] #" + std::to_string(i) + ": " +
+                        e.what());
     }
   }
   return table;
@@ -154,7 +155,8 @@ dem::Settings read_settings(const Config& cfg, const std::string& p) {
   s.dt = cfg.number_or(p + ".dt", Unit::kTime, 0.0);
   if (s.dt < 0) cfg.fail(p + ".dt", "must be > 0 s (or omitted for the Rayleigh estimate)");
   s.dt_fraction = cfg.number_or(p + ".dt_fraction", Unit::kNone, 0.2);
-  if (!(s.dt_fraction > 0 && s.dt_fraction <= 1)) cfg.fail(p + ".dt_fraction", "expected a value in (0, 1]");
+  if (!(s.dt_fraction > 0 && s.dt_fraction <= 1))
+    cfg.fail(p + ".dt_fraction", "expected a value in (0, 1]");
   s.skin = cfg.number_or(p + ".skin", Unit::kLength, 0.0);
   if (s.skin < 0) cfg.fail(p + ".skin", "must be >= 0 m");
   const std::string rolling = cfg.string_or(p + ".rolling_model", "edem");
@@ -167,16 +169,18 @@ dem::Settings read_settings(const Config& cfg, const std::string& p) {
   return s;
 }
 
-std::vector<dem::Vec3> place_spheres_in_cylinder(const std::vector<double>& radii,
-                                                 dem::Vec3 base, double cyl_r, double z_min,
-                                                 double z_max, std::uint64_t seed) {
+std::vector<dem::Vec3> place_spheres_in_cylinder(const std::vector<double>& radii, dem::Vec3 base,
+                                                 double cyl_r, double z_min, double z_max,
+                                                 std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double r_max = 0;
   for (double r : radii) r_max = std::max(r_max, r);
   const double h = 2.0 * r_max;
   std::unordered_map<long long, std::vector<int>> grid;
-  auto key = [&](int a, int b, int c) { return ((long long)a * 73856093LL) ^ ((long long)b * 19349663LL) ^ ((long long)c * 83492791LL); };
+  auto key = [&](int a, int b, int c) {
+    return ((long long)a * 73856093LL) ^ ((long long)b * 19349663LL) ^ ((long long)c * 83492791LL);
+  };
   auto cell = [&](double v) { return static_cast<int>(std::floor(v / h)); };
   std::vector<dem::Vec3> pos;
   pos.reserve(radii.size());
@@ -217,8 +221,9 @@ std::vector<dem::Vec3> place_spheres_in_cylinder(const std::vector<double>& radi
     }
     if (!ok) {
       std::ostringstream s;
-      s << "could not place " << radii.size() << " spheres without overlap in the cylinder of radius "
-        << cyl_r << " m between z = " << z_min << " and " << z_max << " m; raise z_max";
+      s << "could not place " << radii.size()
+        << " spheres without overlap in the cylinder of radius " << cyl_r
+        << " m between z = " << z_min << " and " << z_max << " m; raise z_max";
       throw std::runtime_error(s.str());
     }
   }
@@ -305,7 +310,8 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     ClumpSpec c;
     const std::string name = cfg.string(k + ".template");
     auto it = std::find(template_names.begin(), template_names.end(), name);
-    if (it == template_names.end()) cfg.fail(k + ".template", "no [templates." + name + "] defined");
+    if (it == template_names.end())
+      cfg.fail(k + ".template", "no [templates." + name + "] defined");
     c.tmpl = static_cast<int>(it - template_names.begin());
     c.material = material_of(cfg, s.materials, k + ".material");
     c.state = read_state(cfg, k);

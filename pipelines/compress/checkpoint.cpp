@@ -18,9 +18,8 @@ constexpr char kMagic[8] = {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'};
 constexpr std::uint32_t kVersion = 1;
 
 std::vector<std::uint32_t> record_sizes() {
-  return {sizeof(dem::Vec3),    sizeof(dem::Quat),         sizeof(BedState),
-          sizeof(CurvePoint),   sizeof(dem::ContactRecord), sizeof(RunCursor),
-          sizeof(long),         sizeof(std::size_t)};
+  return {sizeof(dem::Vec3),          sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
+          sizeof(dem::ContactRecord), sizeof(RunCursor), sizeof(long),     sizeof(std::size_t)};
 }
 
 class Writer {
@@ -214,7 +213,8 @@ CompressCheckpoint read_checkpoint(const std::filesystem::path& file) {
   const std::size_t start = head.offset();
   if (bytes.size() < start + sizeof(std::uint64_t))
     throw std::runtime_error(file.string() + ": checkpoint is truncated (no checksum)");
-  const std::string_view payload(bytes.data() + start, bytes.size() - start - sizeof(std::uint64_t));
+  const std::string_view payload(bytes.data() + start,
+                                 bytes.size() - start - sizeof(std::uint64_t));
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
   Hash h;

@@ -24,8 +24,8 @@ namespace pipelines {
 struct RunCursor {
   enum class Phase : std::uint8_t { kDeposition = 0, kLoading = 1 };
   Phase phase = Phase::kDeposition;
-  double next_snapshot = 0;      ///< strain of the next stored state [-]
-  std::uint64_t next_user = 0;   ///< index of the next analysis.stresses state
+  double next_snapshot = 0;            ///< strain of the next stored state [-]
+  std::uint64_t next_user = 0;         ///< index of the next analysis.stresses state
   double deposition_wall_seconds = 0;  ///< wall time spent so far, over all sessions [s]
   double loading_wall_seconds = 0;     ///< [s]
   bool seated = false;   ///< the platen has carried the seating stress (the curve started)

@@ -110,9 +110,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
         notes.reference.push_back({p.strain_study, p.stress_MPa * 1e6});
       notes.reference_name = "source study";
     }
-    rep.summary.plot_files = write_compression_plots(run, rep.macro, state_idx, state_names,
-                                                     spec.analysis.strong_fraction, slab, out,
-                                                     notes);
+    rep.summary.plot_files = write_compression_plots(
+        run, rep.macro, state_idx, state_names, spec.analysis.strong_fraction, slab, out, notes);
   }
   if (spec.output.vtk)
     rep.summary.vtk_files = write_vtk_series(

@@ -121,9 +121,9 @@ void validate(const CompressSpec& s) {
       list_bad |= !(g.sieves[q] > 0) || (q > 0 && !(g.sieves[q] > g.sieves[q - 1]));
     // The checks of validate(Grading), in its order; a last sieve unlike D names D.
     const char* key = !(g.n > 0 && g.n <= 1) ? "grading.n"
-                      : !(g.d_max > 0)        ? "grading.d_max"
-                      : list_bad              ? "grading.sieves"
-                                              : "grading.d_max";
+                      : !(g.d_max > 0)       ? "grading.d_max"
+                      : list_bad             ? "grading.sieves"
+                                             : "grading.d_max";
     throw SpecError(key, e.what());
   }
   require(f.cutoff > 0 && f.cutoff < f.grading.d_max, "grading.cutoff",
@@ -144,8 +144,7 @@ void validate(const CompressSpec& s) {
   require(fill.min_radius_ratio > 0 && fill.min_radius_ratio <= 1, "shapes.min_radius_ratio",
           "expected a value in (0, 1]");
   require(fill.prism_sides >= 3, "shapes.prism_sides", "must be >= 3");
-  require(fill.rounding > 0 && fill.rounding <= 1, "shapes.rounding",
-          "expected a value in (0, 1]");
+  require(fill.rounding > 0 && fill.rounding <= 1, "shapes.rounding", "expected a value in (0, 1]");
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
     require(f.shapes[k].elongation >= 1, key + ".elongation", "L/I must be >= 1");
@@ -172,8 +171,8 @@ void validate(const CompressSpec& s) {
   require(l.platen_diameter >= 0 && l.platen_diameter <= s.drum.diameter,
           "compression.platen_diameter",
           "must be in (0, drum.diameter] (0 or absent = the drum's diameter)");
-  require(l.seating_stress > 0 && l.seating_stress < l.target_stress,
-          "compression.seating_stress", "must be > 0 and below compression.target_stress");
+  require(l.seating_stress > 0 && l.seating_stress < l.target_stress, "compression.seating_stress",
+          "must be > 0 and below compression.target_stress");
   require(l.target_stress > 0, "compression.target_stress", "must be > 0");
   require(l.max_strain > 0 && l.max_strain < 1, "compression.max_strain",
           "expected a value in (0, 1)");

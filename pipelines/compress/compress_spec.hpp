@@ -57,7 +57,7 @@ struct AnalysisSpec {
   int height_bins = 10;
   /// Set the run beside the source study's published points (compress/study.hpp) in
   /// summary.json (`comparison.study`), the terminal report, report.md and the curve plot.
-  bool compare_study = false;                ///< porosity-by-height slices [-]
+  bool compare_study = false;  ///< porosity-by-height slices [-]
 };
 
 /// Files written besides stress_strain.csv and summary.json.

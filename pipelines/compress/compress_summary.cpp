@@ -254,7 +254,8 @@ void head_to_json(const CompressSummary& s, json& j) {
                  {"mass_kg", sa.mass_kg},           {"solid_volume_m3", sa.solid_volume_m3},
                  {"mean_size_mm", sa.mean_size_mm}, {"largest_length_mm", sa.largest_length_mm}};
   for (int k = 0; k < core::kNumShapeClasses; ++k)
-    j["sample"]["shape_count"][std::string(core::shape_name(core::ShapeClass(k)))] = sa.shape_count[k];
+    j["sample"]["shape_count"][std::string(core::shape_name(core::ShapeClass(k)))] =
+        sa.shape_count[k];
   for (const SummaryClass& c : sa.classes)
     j["sample"]["classes"].push_back({{"resolved_mm", c.resolved_mm},
                                       {"table_percent", c.table_percent},

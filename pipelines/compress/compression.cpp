@@ -1,7 +1,5 @@
 #include "pipelines/compress/compression.hpp"
 
-#include "pipelines/compress/checkpoint.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+
+#include "pipelines/compress/checkpoint.hpp"
 
 namespace pipelines {
 namespace {
@@ -90,9 +90,9 @@ class Checkpointer {
     last_step_ = sys.step_count();
     last_wall_ = Clock::now();
     if (stop)
-      throw RunInterrupted("interrupted during " + where + "; checkpoint written to " +
-                               c_->checkpoint_file.string(),
-                           c_->checkpoint_file);
+      throw RunInterrupted(
+          "interrupted during " + where + "; checkpoint written to " + c_->checkpoint_file.string(),
+          c_->checkpoint_file);
     if (say) say("checkpoint at " + where + ": " + c_->checkpoint_file.string());
   }
 
@@ -380,7 +380,8 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     }
     if (cursor.seat_rows == kSeatRows) {
       ++cursor.seat_rows;
-      say(fmt("loading: the platen carries the seating stress from %.2f mm below the highest "
+      say(
+          fmt("loading: the platen carries the seating stress from %.2f mm below the highest "
               "grain: strain 0 there, bed height H0 = %.1f mm",
               (run.bed.top_max - cursor.seating_z) * 1e3, h0 * 1e3));
     }

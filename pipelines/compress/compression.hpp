@@ -52,8 +52,8 @@ DepositedBed deposit_bed(const CompressSpec& spec, std::uint64_t seed,
 
 /// Loads a deposited bed (a copy may be loaded several times, e.g. at two rates) with
 /// spec.loading. \throws dem::SimulationError.
-CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec,
-                        const ProgressFn& progress = {}, const RunControl* control = nullptr);
+CompressionRun load_bed(DepositedBed bed, const CompressSpec& spec, const ProgressFn& progress = {},
+                        const RunControl* control = nullptr);
 
 /// deposit_bed then load_bed.
 CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,

@@ -9,8 +9,8 @@ namespace pipelines {
 
 /// A Talbol grading curve and its sieves.
 struct Grading {
-  double n = 0.4;              ///< Talbol exponent [-], in (0, 1]
-  double d_max = 0.040;        ///< D, largest particle size [m], > 0
+  double n = 0.4;        ///< Talbol exponent [-], in (0, 1]
+  double d_max = 0.040;  ///< D, largest particle size [m], > 0
   /// Sieve apertures [m], ascending, > 0, last == D; default the study's 10, 20, 30, 40 mm.
   std::vector<double> sieves{0.010, 0.020, 0.030, 0.040};
 };

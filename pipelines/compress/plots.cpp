@@ -179,7 +179,8 @@ void drum_outline(plstream& pls, double R_mm, double H_mm) {
 /// Vertical section (x-z plane) of the force-chain network of one state.
 void force_chain_plot(const CompressionRun& run, const StateSnapshot& s, const std::string& name,
                       double strong_fraction, double slab, const fs::path& file) {
-  const double R = run.drum_radius * 1e3, H = std::max(run.initial_height, run.bed.top_max) * 1.05e3;  // [mm]
+  const double R = run.drum_radius * 1e3,
+               H = std::max(run.initial_height, run.bed.top_max) * 1.05e3;  // [mm]
   const double bottom = -0.14 * H;                                          // room for the bar
   double fmax = 0;
   for (const dem::ContactRecord& c : s.contacts)
@@ -245,7 +246,8 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
                      double slab, const fs::path& file) {
   const StateSnapshot& a = *st.front();
   const StateSnapshot& b = *st.back();
-  const double R = run.drum_radius * 1e3, H = std::max(run.initial_height, run.bed.top_max) * 1.05e3;  // [mm]
+  const double R = run.drum_radius * 1e3,
+               H = std::max(run.initial_height, run.bed.top_max) * 1.05e3;  // [mm]
   const double bottom = -0.14 * H;
   const double dt = b.time - a.time;
   std::vector<double> height, disp, omega;

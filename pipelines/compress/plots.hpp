@@ -19,9 +19,9 @@ namespace pipelines {
 /// What the curve plot says besides the curve: which sample and platen, and reference points
 /// (e.g. the source study's) drawn on it.
 struct CurveNotes {
-  std::string caption;                                  ///< "ci.toml, full platen 60 mm"
-  std::vector<std::pair<double, double>> reference;     ///< (strain [-], stress [Pa])
-  std::string reference_name;                           ///< legend of the reference points
+  std::string caption;                               ///< "ci.toml, full platen 60 mm"
+  std::vector<std::pair<double, double>> reference;  ///< (strain [-], stress [Pa])
+  std::string reference_name;                        ///< legend of the reference points
 };
 
 /// Writes stress_strain.png, force_chains_<state>.png (one per analysis state) and

@@ -145,8 +145,9 @@ TEST(Clump, TumblingClumpOnAPlaneConservesEnergyWhenElasticAndFrictionless) {
   System sys(s, study_materials(1.0, 0.0, 0.0, 1.0, 0.0, 0.0));
   sys.add_wall(floor_plane());
   const int t = sys.add_template(asymmetric_template());
-  sys.add_clump(t, 0, {{0, 0, 0.006}, quat_from_rotation_vector({0.4, 0.1, -0.3}), {0.05, 0, -0.1},
-                       {30, -50, 10}});
+  sys.add_clump(
+      t, 0,
+      {{0, 0, 0.006}, quat_from_rotation_vector({0.4, 0.1, -0.3}), {0.05, 0, -0.1}, {30, -50, 10}});
   sys.initialize();
   const double e0 = sys.energy().total();
   double worst = 0;

@@ -1,10 +1,11 @@
 #include "dem/contact_hertz_mindlin.hpp"
-#include "dem/rolling_friction.hpp"
-#include "dem/time_step.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "dem/rolling_friction.hpp"
+#include "dem/time_step.hpp"
 
 namespace dem {
 namespace {
@@ -15,8 +16,8 @@ PairParams params(double e = 0.5, double mu = 0.4) {
 
 TEST(HertzMindlin, ElasticNormalForceAtKnownOverlap) {
   // F = 4/3 E* sqrt(R*) d^1.5 with R* = 1 mm, d = 1 um: 4/3 * 7.7809e9 * sqrt(1e-3) * 1e-9.
-  EXPECT_NEAR(hertz_normal_force(1e-6, 1e-3, 7.7809e9), 4.0 / 3.0 * 7.7809e9 * std::sqrt(1e-3) * 1e-9,
-              1e-9);
+  EXPECT_NEAR(hertz_normal_force(1e-6, 1e-3, 7.7809e9),
+              4.0 / 3.0 * 7.7809e9 * std::sqrt(1e-3) * 1e-9, 1e-9);
   EXPECT_DOUBLE_EQ(hertz_normal_force(0.0, 1e-3, 7.7809e9), 0.0);
 }
 

@@ -66,7 +66,11 @@ ImpactResult head_on(double e, double v0, double dt) {
 }
 
 TEST(Validation, ElasticHeadOnImpactMatchesHertzDurationAndOverlap) {
-  const MaterialTable m = [] { MaterialTable t = study_materials(); t.mix(); return t; }();
+  const MaterialTable m = [] {
+    MaterialTable t = study_materials();
+    t.mix();
+    return t;
+  }();
   const double e_star = m.pair(0, 0).e_star;
   const double m_star = 0.5 * sphere_mass(kRadius), r_star = 0.5 * kRadius, v0 = 1.0;
   const double tc = hertz_contact_time(m_star, r_star, e_star, v0);
@@ -110,9 +114,13 @@ class Restitution : public ::testing::TestWithParam<double> {};
 
 TEST_P(Restitution, DampedHeadOnImpactReturnsTheInputRestitution) {
   const double e = GetParam();
-  const MaterialTable m = [] { MaterialTable t = study_materials(); t.mix(); return t; }();
-  const double tc = hertz_contact_time(0.5 * sphere_mass(kRadius), 0.5 * kRadius,
-                                       m.pair(0, 0).e_star, 1.0);
+  const MaterialTable m = [] {
+    MaterialTable t = study_materials();
+    t.mix();
+    return t;
+  }();
+  const double tc =
+      hertz_contact_time(0.5 * sphere_mass(kRadius), 0.5 * kRadius, m.pair(0, 0).e_star, 1.0);
   const ImpactResult r = head_on(e, 1.0, tc / 1000);
   EXPECT_NEAR(r.rebound_speed / e, 1.0, 0.02) << "measured e = " << r.rebound_speed;
 }
@@ -128,8 +136,8 @@ INSTANTIATE_TEST_SUITE_P(StudyRange, Restitution, ::testing::Values(0.16, 0.3, 0
 // times the *repulsive* normal impulse J_n+, a few per cent above mu J_n at e = 0.5.
 struct Oblique {
   double vt_out, w_out, vn_out;
-  double impulse_ratio;           ///< tangential impulse / repulsive normal impulse
-  double repulsive_over_total;    ///< J_n+ / J_n
+  double impulse_ratio;         ///< tangential impulse / repulsive normal impulse
+  double repulsive_over_total;  ///< J_n+ / J_n
 };
 
 Oblique oblique_impact(double angle_deg, double e, double mu) {
@@ -227,7 +235,7 @@ TEST(Validation, RollingFrictionDeceleratesARollingSphereAtFiveSeventhsMuRG) {
 std::vector<Wall> box_walls(double side) {
   std::vector<Wall> w;
   const Vec3 normals[6] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
-  const Vec3 points[6] = {{0, 0, 0}, {0, 0, side}, {-side / 2, 0, 0},
+  const Vec3 points[6] = {{0, 0, 0},        {0, 0, side},      {-side / 2, 0, 0},
                           {side / 2, 0, 0}, {0, -side / 2, 0}, {0, side / 2, 0}};
   for (int k = 0; k < 6; ++k) {
     Wall x;

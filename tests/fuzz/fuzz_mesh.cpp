@@ -1,7 +1,7 @@
 // libFuzzer target: arbitrary bytes as a mesh file. The first byte picks the format (OBJ, OFF,
-// PLY, STL; all through assimp, PLY and OFF after our pre-checks), the rest is the file. Every input must be read
-// and checked (validate_mesh, with the CGAL repair on small meshes) or refused with one of our
-// exceptions; nothing may crash, hang or leak.
+// PLY, STL; all through assimp, PLY and OFF after our pre-checks), the rest is the file. Every
+// input must be read and checked (validate_mesh, with the CGAL repair on small meshes) or refused
+// with one of our exceptions; nothing may crash, hang or leak.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>

@@ -62,7 +62,7 @@ TEST(Library, CountsRatiosMeansAndOutlines) {
   ASSERT_EQ(e.outlines_mm[0].size(), 64u);
   Outline o(64, 2);  // [mm]
   for (int i = 0; i < 64; ++i) o.row(i) << e.outlines_mm[0][i][0], e.outlines_mm[0][i][1];
-  EXPECT_NEAR(centroid(o).norm(), 0, 1e-3);                         // centred
+  EXPECT_NEAR(centroid(o).norm(), 0, 1e-3);                        // centred
   EXPECT_NEAR(o.col(0).maxCoeff() - o.col(0).minCoeff(), 8, 0.1);  // long axis on x
 }
 

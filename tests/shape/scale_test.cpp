@@ -1,16 +1,16 @@
 #include "shape/scale.hpp"
 
-#include "shape/segment.hpp"
-#include "shape/synthetic.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <string>
+
+#include "shape/segment.hpp"
+#include "shape/synthetic.hpp"
 
 namespace shape {
 namespace {
@@ -83,8 +83,8 @@ TEST(ScaleMarker, ParsesKindAndSizeAndRefusesTheRest) {
   EXPECT_DOUBLE_EQ(d.size_mm, 24.25);
   EXPECT_EQ(parse_scale_marker(" square : 20 mm ").kind, ScaleMarker::Kind::kSquare);
   EXPECT_DOUBLE_EQ(parse_scale_marker("coin:23.25").size_mm, 23.25);
-  for (const char* bad : {"disc", "disc:", "disc:-3", "disc:0", "disc:2 cm", "hexagon:5",
-                          "square:abc", "disc:nan"}) {
+  for (const char* bad :
+       {"disc", "disc:", "disc:-3", "disc:0", "disc:2 cm", "hexagon:5", "square:abc", "disc:nan"}) {
     try {
       parse_scale_marker(bad);
       ADD_FAILURE() << bad << " accepted";
@@ -113,7 +113,8 @@ TEST(ScaleMarker, LikenessOfAnalyticShapes) {
 }
 
 TEST(ScaleMarker, FindsTheMarkerAndItsScaleOrSaysWhyNot) {
-  const std::vector<Outline> set = {ellipse(0, 0, 50, 30), polygon({{0, 0}, {60, 0}, {60, 60}, {0, 60}}),
+  const std::vector<Outline> set = {ellipse(0, 0, 50, 30),
+                                    polygon({{0, 0}, {60, 0}, {60, 60}, {0, 60}}),
                                     ellipse(200, 0, 30, 30), polygon({{0, 0}, {60, 0}, {30, 52}})};
   const MarkerMatch disc = find_scale_marker(set, parse_scale_marker("disc:20"));
   EXPECT_EQ(disc.index, 2);
@@ -169,7 +170,8 @@ TEST(ScaleMarker, RecoversTheScaleOnSyntheticPhotos) {
             in += std::hypot(x - 0.5 + (sx + 0.5) / 8 - cx, y - 0.5 + (sy + 0.5) / 8 - cy) < r;
         const double a = in / 64.0;
         for (int ch = 0; ch < img.channels; ++ch) {
-          std::uint8_t& v = img.data[(static_cast<std::size_t>(y) * img.width + x) * img.channels + ch];
+          std::uint8_t& v =
+              img.data[(static_cast<std::size_t>(y) * img.width + x) * img.channels + ch];
           v = static_cast<std::uint8_t>(std::lround(v * (1 - a) + fg * a));
         }
       }

@@ -13,11 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "core/shape_library.hpp"
-
 #include "clump/mesh_io.hpp"
-#include "pipelines/compress/compress_spec.hpp"
+#include "core/shape_library.hpp"
 #include "pipelines/common/config.hpp"
+#include "pipelines/compress/compress_spec.hpp"
 #include "shape/image.hpp"
 
 namespace pipelines {
@@ -198,8 +197,9 @@ TEST_F(BadInput, EmptyPhotoListOfAProjectIsRefused) {
 TEST_F(BadInput, ABadCompressionValueStopsGangueRunBeforeTheShapeStage) {
   write("photos/a.png", "x");
   const fs::path cfg = write("tiny.toml", kTinyCompress);
-  const fs::path project = write(
-      "project.toml", "[shape]\nphotos = [\"photos\"]\n[compress]\nconfig = \"" + cfg.string() + "\"\n");
+  const fs::path project =
+      write("project.toml",
+            "[shape]\nphotos = [\"photos\"]\n[compress]\nconfig = \"" + cfg.string() + "\"\n");
   const Result r = gangue({"run", project.string(), "--out", out().string(), "--set",
                            "compress.compression.max_strain=1.5"});
   expect_refused(r, {"tiny.toml", "compression.max_strain", "1.5", "(0, 1)"}, out());
@@ -360,7 +360,8 @@ TEST_F(BadInput, TargetStressNeverReachedEndsClearlyAndKeepsTheResults) {
 // A deposition that cannot settle in the time allowed: the message names the config file and
 // the keys to change, and no half-made results folder is left behind.
 TEST_F(BadInput, DepositionThatNeverSettlesNamesTheConfigAndLeavesNoFolder) {
-  const Result r = compress({"deposition.max_time=\"0.03 s\"", "deposition.settle_speed=\"0.1 mm/s\""});
+  const Result r =
+      compress({"deposition.max_time=\"0.03 s\"", "deposition.settle_speed=\"0.1 mm/s\""});
   expect_refused(r, {"tiny.toml", "deposition.max_time", "settle_speed"}, out());
 }
 

@@ -35,13 +35,13 @@ struct TinyProject {
       fs::copy_file(kSamples / "photos" / f, dir / "photos" / f);
     project = dir / "project.toml";
     std::ofstream(project) << "[shape]\nphotos = [\"photos\"]\n[clump]\nspheres = 4\n"
-                           << "[compress]\nconfig = \"" << (kSamples / "compress" / "ci.toml").string()
-                           << "\"\n";
+                           << "[compress]\nconfig = \""
+                           << (kSamples / "compress" / "ci.toml").string() << "\"\n";
   }
   ~TinyProject() { fs::remove_all(dir); }
   std::vector<std::string> args(const fs::path& out) const {
-    std::vector<std::string> a = {GANGUE_BIN, "run", project.string(), "--out", out.string(),
-                                  "--threads", "1", "--set"};
+    std::vector<std::string> a = {GANGUE_BIN,  "run", project.string(), "--out", out.string(),
+                                  "--threads", "1",   "--set"};
     for (const char* s :
          {"compress.sample.mass=\"0.1 kg\"", "compress.drum.diameter=\"30 mm\"",
           "compress.grading.d_max=\"10 mm\"",
@@ -117,8 +117,8 @@ TEST(GangueRun, TinyProjectReportSkipAndResumeSlow) {
   std::ofstream(log, std::ios::trunc).close();
   ASSERT_EQ(wait_for(spawn(p.args(straight), log)), 0) << slurp(log);
   const std::string again = slurp(log);
-  for (const char* s : {"[shape] inputs unchanged", "[clump] inputs unchanged",
-                        "[compress] inputs unchanged"})
+  for (const char* s :
+       {"[shape] inputs unchanged", "[clump] inputs unchanged", "[compress] inputs unchanged"})
     EXPECT_NE(again.find(s), std::string::npos) << again;
 
   // Interrupted in the compress stage (after its first checkpoint), then re-run: it resumes.

@@ -47,10 +47,10 @@ TEST(Config, MissingKeyAndWrongTypeNameTheKey) {
 }
 
 TEST(Config, OverridesReplaceAndAddKeysIncludingArrayElements) {
-  const Config c = Config::parse("[walls.platen]\nvelocity = [0, 0, -0.01]\n[[spheres]]\nradius = 1\n",
-                                 "t.toml",
-                                 {"walls.platen.velocity=[0,0,-0.05]", "spheres.0.radius=\"2 mm\"",
-                                  "simulation.duration=0.5", "name=word"});
+  const Config c =
+      Config::parse("[walls.platen]\nvelocity = [0, 0, -0.01]\n[[spheres]]\nradius = 1\n", "t.toml",
+                    {"walls.platen.velocity=[0,0,-0.05]", "spheres.0.radius=\"2 mm\"",
+                     "simulation.duration=0.5", "name=word"});
   EXPECT_DOUBLE_EQ(c.vec3("walls.platen.velocity", Unit::kVelocity)[2], -0.05);
   EXPECT_DOUBLE_EQ(c.number("spheres.0.radius", Unit::kLength), 0.002);
   EXPECT_DOUBLE_EQ(c.number("simulation.duration", Unit::kTime), 0.5);

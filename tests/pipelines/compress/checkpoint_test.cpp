@@ -16,9 +16,9 @@
 #include <sstream>
 #include <thread>
 
+#include "pipelines/common/config.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/compress/compression.hpp"
-#include "pipelines/common/config.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
 
 namespace pipelines {
@@ -32,19 +32,23 @@ using test_subprocess::wait_for;
 const fs::path kCiSample = fs::path(GANGUE_SOURCE_DIR) / "samples" / "compress" / "ci.toml";
 
 // ~46 particles in a 30 mm drum, loaded fast to 0.3 MPa: a few seconds, real contacts.
-const std::vector<std::string> kTiny = {
-    "sample.mass=\"0.1 kg\"",        "drum.diameter=\"30 mm\"",
-    "grading.d_max=\"10 mm\"",       "grading.sieves=[\"5 mm\",\"7.5 mm\",\"10 mm\"]",
-    "grading.cutoff=\"5 mm\"",       "compression.target_stress=\"0.3 MPa\"",
-    "analysis.stresses=[\"0.1 MPa\"]", "output.vtk=false",
-    "output.plots=false",            "deposition.settle_speed=\"0.02 m/s\"",
-    "compression.rate=\"0.3 m/s\""};
+const std::vector<std::string> kTiny = {"sample.mass=\"0.1 kg\"",
+                                        "drum.diameter=\"30 mm\"",
+                                        "grading.d_max=\"10 mm\"",
+                                        "grading.sieves=[\"5 mm\",\"7.5 mm\",\"10 mm\"]",
+                                        "grading.cutoff=\"5 mm\"",
+                                        "compression.target_stress=\"0.3 MPa\"",
+                                        "analysis.stresses=[\"0.1 MPa\"]",
+                                        "output.vtk=false",
+                                        "output.plots=false",
+                                        "deposition.settle_speed=\"0.02 m/s\"",
+                                        "compression.rate=\"0.3 m/s\""};
 
 CompressSpec tiny_spec() { return read_compress_spec(Config::load(kCiSample, kTiny)); }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gangue_ckpt_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("gangue_ckpt_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -259,8 +263,9 @@ TEST(CompressCheckpoint, IntervalKeysAreCheckedWithUnits) {
 // --- the command line -----------------------------------------------------------------------
 
 std::vector<std::string> compress_args(const fs::path& out, bool periodic) {
-  std::vector<std::string> a = {GANGUE_BIN, "compress", kCiSample.string(), "--out", out.string(),
-                                "--threads", "1", "-q", "--seed", "5", "--set"};
+  std::vector<std::string> a = {
+      GANGUE_BIN, "compress", kCiSample.string(), "--out", out.string(), "--threads",
+      "1",        "-q",       "--seed",           "5",     "--set"};
   a.insert(a.end(), kTiny.begin(), kTiny.end());
   if (periodic) a.push_back("checkpoint.step_interval=4000");
   return a;
@@ -302,12 +307,11 @@ TEST(CompressCheckpoint, CliSurvivesSigintAndSigkillAndResumesToTheSameResultsSl
           << slurp(log);
     }
     // --resume refuses --set and a config beside it.
-    EXPECT_NE(wait_for(spawn({GANGUE_BIN, "compress", "--resume", out.string(), "--set", "a=1"},
-                             log)),
-              0);
-    ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "compress", "--resume", out.string(), "--threads", "1",
-                              "-q"},
-                             log)),
+    EXPECT_NE(
+        wait_for(spawn({GANGUE_BIN, "compress", "--resume", out.string(), "--set", "a=1"}, log)),
+        0);
+    ASSERT_EQ(wait_for(spawn(
+                  {GANGUE_BIN, "compress", "--resume", out.string(), "--threads", "1", "-q"}, log)),
               0)
         << slurp(log);
     EXPECT_EQ(slurp(out / "stress_strain.csv"), expected) << "signal " << sig;
@@ -327,8 +331,9 @@ TEST(CompressCheckpoint, ResumeRefusesAChangedConfiguration) {
   const fs::path cfg = dir / "ci.toml";
   fs::copy_file(kCiSample, cfg);
   const fs::path log = dir / "log.txt";
-  std::vector<std::string> args = {GANGUE_BIN, "compress", cfg.string(), "--out",
-                                   (dir / "out").string(), "--threads", "1", "-q", "--set"};
+  std::vector<std::string> args = {
+      GANGUE_BIN,  "compress", cfg.string(), "--out", (dir / "out").string(),
+      "--threads", "1",        "-q",         "--set"};
   args.insert(args.end(), kTiny.begin(), kTiny.end());
   args.push_back("checkpoint.step_interval=4000");
   const pid_t pid = spawn(args, log);

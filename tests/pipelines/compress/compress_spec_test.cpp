@@ -61,8 +61,7 @@ TEST(CompressSpec, ShapesLibraryTakesTheLibrarysShapeRatio) {
   std::ofstream(lib) << core::library_to_json(l);
   std::string text = sample_text();  // shapes.library instead of the sample's shapes.ratio
   text.replace(text.find("ratio = [3, 1.2"), 5, "#atio");
-  const Config cfg =
-      Config::parse(text, "n04.toml", {"shapes.library=\"" + lib.string() + "\""});
+  const Config cfg = Config::parse(text, "n04.toml", {"shapes.library=\"" + lib.string() + "\""});
   const CompressSpec s = read_compress_spec(cfg);
   EXPECT_EQ(s.factory.shape_ratio, l.shape_ratio);
   std::ofstream(lib) << R"({"shape_ratio": [1, 2, 3, 4, 5]})";  // not a gangue library
@@ -134,8 +133,7 @@ TEST(CompressSpec, TheStudysIndenterAndTheLabsPlatenAreBothSamples) {
   const CompressSpec lab = read_compress_spec(
       Config::load(std::string(GANGUE_SOURCE_DIR) + "/samples/compress/n04_lab.toml", {}));
   EXPECT_DOUBLE_EQ(lab.loading.platen_diameter, lab.drum.diameter);
-  expect_refused("compression.platen_diameter=\"130 mm\"", "compression.platen_diameter",
-                 "130 mm");
+  expect_refused("compression.platen_diameter=\"130 mm\"", "compression.platen_diameter", "130 mm");
   expect_refused("compression.seating_stress=\"5 MPa\"", "compression.seating_stress", "5 MPa");
 }
 

@@ -126,12 +126,12 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
 // what the drum wall takes by friction, over the whole section.
 TEST(Compression, IndenterStressIsItsForceOverItsAreaSlow) {
   const CompressSpec spec = spec_of(
-      "ci.toml", {"sample.mass=\"0.02 kg\"", "drum.diameter=\"30 mm\"", "grading.d_max=\"8 mm\"",
-                  "grading.sieves=[\"4 mm\",\"8 mm\"]", "grading.cutoff=\"5 mm\"",
-                  "shapes.ratio=[1,0,0,0,0]", "deposition.settle_speed=\"0.02 m/s\"",
-                  "compression.rate=\"0.2 m/s\"", "compression.target_stress=\"0.5 MPa\"",
-                  "compression.platen_diameter=\"15 mm\"", "analysis.stresses=[]",
-                  "output.plots=false", "output.vtk=false"});
+      "ci.toml",
+      {"sample.mass=\"0.02 kg\"", "drum.diameter=\"30 mm\"", "grading.d_max=\"8 mm\"",
+       "grading.sieves=[\"4 mm\",\"8 mm\"]", "grading.cutoff=\"5 mm\"", "shapes.ratio=[1,0,0,0,0]",
+       "deposition.settle_speed=\"0.02 m/s\"", "compression.rate=\"0.2 m/s\"",
+       "compression.target_stress=\"0.5 MPa\"", "compression.platen_diameter=\"15 mm\"",
+       "analysis.stresses=[]", "output.plots=false", "output.vtk=false"});
   const CompressionRun run = run_compression(spec, 7);
   ASSERT_TRUE(run.target_reached) << run.stop_reason;
   EXPECT_DOUBLE_EQ(run.platen_radius, 0.0075);
