@@ -3,9 +3,10 @@
 # sources it exercises (plus the DEM core), so the fuzz build stays small.
 add_executable(fuzz_config fuzz_config.cpp
   ${PROJECT_SOURCE_DIR}/pipelines/common/config.cpp
-  ${PROJECT_SOURCE_DIR}/pipelines/common/scenario.cpp)
+  ${PROJECT_SOURCE_DIR}/pipelines/common/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/pipelines/common/body_template.cpp)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fuzz_config PRIVATE gangue::dem gangue_warnings tomlplusplus::tomlplusplus
+target_link_libraries(fuzz_config PRIVATE gangue::core gangue::dem gangue_warnings tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
