@@ -8,7 +8,6 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "shape/overlay.hpp"
 #include "shape/photo_pipeline.hpp"
 #include "shape/segment.hpp"
+#include "shape/segmentation_score.hpp"
 #include "shape/synthetic.hpp"
 
 namespace fs = std::filesystem;
@@ -65,38 +65,6 @@ void bed_section(const fs::path& photos) {
         "separate");
 }
 
-// Packed-bed figures of one tile against its hand mask, on grains of >= 20 px equivalent
-// diameter: truth/detections counted at that size, matched one-to-one at IoU >= 0.5.
-struct TileScore {
-  int truth = 0, det = 0, match = 0;
-  std::vector<double> deq_err;  // (d_det - d_truth) / d_truth of matched grains
-};
-
-TileScore score_tile(const LabelImage& truth, const LabelImage& det) {
-  std::map<int, long> nt, nd;
-  std::map<std::pair<int, int>, long> both;
-  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
-    const int t = truth.labels[i], d = det.labels[i];
-    if (t > 0) ++nt[t];
-    if (d > 0) ++nd[d];
-    if (t > 0 && d > 0) ++both[{t, d}];
-  }
-  auto deq = [](long n) { return std::sqrt(4.0 * n / std::numbers::pi); };
-  TileScore s;
-  for (const auto& [t, n] : nt) s.truth += deq(n) >= 20;
-  for (const auto& [d, n] : nd) s.det += deq(n) >= 20;
-  // IoU >= 0.5 pairs are unique by construction (each side can have only one).
-  for (const auto& [key, n] : both) {
-    const double iou = double(n) / (nt[key.first] + nd[key.second] - n);
-    if (iou < 0.5) continue;
-    const double dt = deq(nt[key.first]), dd = deq(nd[key.second]);
-    if (dt < 20 && dd < 20) continue;
-    ++s.match;
-    s.deq_err.push_back(dd / dt - 1);
-  }
-  return s;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -109,7 +77,8 @@ void packed_section(const PackedBedSettings& base, const std::string& overlay_di
       "\n== packed beds: samples/shape/packed_bed (imagegrains FH tiles), IoU >= 0.5, "
       "grains >= 20 px d_eq\n");
   std::printf("   training split 1, 2, 3, 5; held out 6, 7 (scripts/train_packed_model.sh)\n");
-  TileScore held, train;
+  // Grains of >= 20 px equivalent diameter, matched one to one at IoU >= 0.5.
+  SegmentationScore held, train;
   for (const fs::path& p : images_in(dir)) {
     const LabelImage truth = read_label_image(dir / (p.stem().string() + "_mask.png"));
     PackedBedSettings st = base;
@@ -125,30 +94,25 @@ void packed_section(const PackedBedSettings& base, const std::string& overlay_di
           .write(reinterpret_cast<const char*>(png.data()),
                  static_cast<std::streamsize>(png.size()));
     }
-    const TileScore t = score_tile(truth, seg.labels);
+    const SegmentationScore t = score_segmentation(truth, seg.labels);
     const bool is_held = p.filename().string()[0] == '6' || p.filename().string()[0] == '7';
-    TileScore& acc = is_held ? held : train;
-    acc.truth += t.truth;
-    acc.det += t.det;
-    acc.match += t.match;
-    acc.deq_err.insert(acc.deq_err.end(), t.deq_err.begin(), t.deq_err.end());
-    const double pr = t.det ? double(t.match) / t.det : 0,
-                 rc = t.truth ? double(t.match) / t.truth : 0;
+    (is_held ? held : train) += t;
+    const double pr = t.precision(), rc = t.recall();
     std::printf(
         "%-8s %-18s hand %3d found %3d matched %3d precision %.3f recall %.3f F1 %.3f "
         "d_eq err median %+.3f count err %+.3f\n",
-        is_held ? "held-out" : "train", p.filename().string().c_str(), t.truth, t.det, t.match, pr,
-        rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0, median(t.deq_err),
-        t.truth ? double(t.det) / t.truth - 1 : 0);
+        is_held ? "held-out" : "train", p.filename().string().c_str(), t.truth, t.detected,
+        t.matched, pr, rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0, median(t.deq_error),
+        t.truth ? double(t.detected) / t.truth - 1 : 0);
   }
   for (const auto& [name, t] :
-       {std::pair<const char*, const TileScore&>{"held-out", held}, {"train", train}}) {
-    const double pr = t.det ? double(t.match) / t.det : 0,
-                 rc = t.truth ? double(t.match) / t.truth : 0;
+       {std::pair<const char*, const SegmentationScore&>{"held-out", held}, {"train", train}}) {
+    const double pr = t.precision(), rc = t.recall();
     std::printf(
         "%s total: precision %.3f recall %.3f, d_eq err median %+.3f, count %d vs hand %d "
         "(%+.3f)\n",
-        name, pr, rc, median(t.deq_err), t.det, t.truth, t.truth ? double(t.det) / t.truth - 1 : 0);
+        name, pr, rc, median(t.deq_error), t.detected, t.truth,
+        t.truth ? double(t.detected) / t.truth - 1 : 0);
   }
 }
 
@@ -217,25 +181,11 @@ void separate_section() {
     const SyntheticScene sc = make_synthetic_scene(ss, i);
     const Segmentation seg = segment(sc.plan);
     packed += detect_bed(seg).kind == BedKind::kPacked;
-    const TileScore t = [&] {
-      TileScore r;
-      std::map<int, long> nt, nd;
-      std::map<std::pair<int, int>, long> both;
-      for (std::size_t k = 0; k < sc.plan_labels.labels.size(); ++k) {
-        const int a = sc.plan_labels.labels[k], b = seg.labels.labels[k];
-        if (a > 0) ++nt[a];
-        if (b > 0) ++nd[b];
-        if (a > 0 && b > 0) ++both[{a, b}];
-      }
-      r.truth = static_cast<int>(nt.size());
-      r.det = static_cast<int>(seg.particles.size());
-      for (const auto& [key, n] : both)
-        r.match += double(n) / (nt[key.first] + nd[key.second] - n) >= 0.5;
-      return r;
-    }();
+    // Every particle counts here (no size floor): the synthetic set's own rule.
+    const SegmentationScore t = score_segmentation(sc.plan_labels, seg.labels, 0.0);
     truth += t.truth;
-    det += t.det;
-    match += t.match;
+    det += static_cast<int>(seg.particles.size());
+    match += t.matched;
   }
   std::printf(
       "\n== separate particles: synthetic set, %d particles: recall %.4f precision %.4f; "

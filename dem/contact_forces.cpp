@@ -51,6 +51,39 @@ inline double wall_effective_mass(double m, double wall_mass) {
   return wall_mass > 0.0 ? m * wall_mass / (m + wall_mass) : m;
 }
 
+/// Calls f(i, j, k, d, dist, sum) for every pair k = (i, j) of the list whose spheres overlap
+/// (d = x_i - x_j, dist = |d| < sum = R_i + R_j [m]), in list order. For the diagnostics
+/// (records, energy, time-step check), never for the force kernel.
+template <class F>
+void for_each_touching_pair(const NeighbourList& nl, const SphereArrays& spheres, F&& f) {
+  const int n = spheres.size();
+  const std::vector<int32_t>& start = nl.pair_start();
+  for (int i = 0; i < n; ++i)
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      const int j = nl.pair_j()[k];
+      const Vec3 d = spheres.position[i] - spheres.position[j];
+      const double sum = spheres.radius[i] + spheres.radius[j];
+      const double dist = norm(d);
+      if (dist >= sum) continue;
+      f(i, j, k, d, dist, sum);
+    }
+}
+
+/// Calls f(s, slot, w, gap) for every wall candidate `slot` (wall w) that sphere s overlaps,
+/// in list order.
+template <class F>
+void for_each_touching_wall(const NeighbourList& nl, const SphereArrays& spheres,
+                            const std::vector<Wall>& walls, F&& f) {
+  const std::vector<int32_t>& wall_start = nl.wall_start();
+  for (int s = 0; s < spheres.size(); ++s)
+    for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
+      const int w = nl.wall_id()[slot];
+      const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
+      if (gap.overlap <= 0.0) continue;
+      f(s, slot, w, gap);
+    }
+}
+
 template <class Model>
 void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
                  bool liggghts_rolling) {
@@ -301,46 +334,34 @@ std::vector<ContactRecord> ContactForces::records(const NeighbourList& nl,
                                                   const SphereArrays& spheres,
                                                   const std::vector<Wall>& walls) const {
   std::vector<ContactRecord> out;
-  const int n = spheres.size();
-  const std::vector<int32_t>& start = nl.pair_start();
-  for (int i = 0; i < n; ++i)
-    for (int k = start[i]; k < start[i + 1]; ++k) {
-      const int j = nl.pair_j()[k];
-      const Vec3 d = spheres.position[i] - spheres.position[j];
-      const double sum = spheres.radius[i] + spheres.radius[j];
-      const double dist = norm(d);
-      if (dist >= sum) continue;
-      ContactRecord c;
-      c.body_i = spheres.body[i];
-      c.body_j = spheres.body[j];
-      c.sphere_i = i;
-      c.sphere_j = j;
-      c.normal = (1.0 / dist) * d;
-      c.overlap = sum - dist;
-      c.point = spheres.position[j] + (spheres.radius[j] - 0.5 * c.overlap) * c.normal;
-      c.force = -jside_force_[pair_slot_[k]];
-      c.normal_force = dot(c.force, c.normal);
-      c.tangential_force = norm(c.force - c.normal_force * c.normal);
-      out.push_back(c);
-    }
-  const std::vector<int32_t>& wall_start = nl.wall_start();
-  for (int s = 0; s < n; ++s)
-    for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
-      const int w = nl.wall_id()[slot];
-      const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
-      if (gap.overlap <= 0.0) continue;
-      ContactRecord c;
-      c.body_i = spheres.body[s];
-      c.wall = w;
-      c.sphere_i = s;
-      c.normal = gap.normal;
-      c.overlap = gap.overlap;
-      c.point = spheres.position[s] - (spheres.radius[s] - 0.5 * gap.overlap) * gap.normal;
-      c.force = wall_contact_force_[slot];
-      c.normal_force = dot(c.force, c.normal);
-      c.tangential_force = norm(c.force - c.normal_force * c.normal);
-      out.push_back(c);
-    }
+  for_each_touching_pair(
+      nl, spheres, [&](int i, int j, int k, const Vec3& d, double dist, double sum) {
+        ContactRecord c;
+        c.body_i = spheres.body[i];
+        c.body_j = spheres.body[j];
+        c.sphere_i = i;
+        c.sphere_j = j;
+        c.normal = (1.0 / dist) * d;
+        c.overlap = sum - dist;
+        c.point = spheres.position[j] + (spheres.radius[j] - 0.5 * c.overlap) * c.normal;
+        c.force = -jside_force_[pair_slot_[k]];
+        c.normal_force = dot(c.force, c.normal);
+        c.tangential_force = norm(c.force - c.normal_force * c.normal);
+        out.push_back(c);
+      });
+  for_each_touching_wall(nl, spheres, walls, [&](int s, int slot, int w, const WallGap& gap) {
+    ContactRecord c;
+    c.body_i = spheres.body[s];
+    c.wall = w;
+    c.sphere_i = s;
+    c.normal = gap.normal;
+    c.overlap = gap.overlap;
+    c.point = spheres.position[s] - (spheres.radius[s] - 0.5 * gap.overlap) * gap.normal;
+    c.force = wall_contact_force_[slot];
+    c.normal_force = dot(c.force, c.normal);
+    c.tangential_force = norm(c.force - c.normal_force * c.normal);
+    out.push_back(c);
+  });
   return out;
 }
 
@@ -350,32 +371,21 @@ double ContactForces::elastic_energy(const NeighbourList& nl, const SphereArrays
   return with_contact_model(setup_.law, [&](auto model) {
     using Model = decltype(model);
     double e = 0.0;
-    const int n = spheres.size();
-    const std::vector<int32_t>& start = nl.pair_start();
-    for (int i = 0; i < n; ++i)
-      for (int k = start[i]; k < start[i + 1]; ++k) {
-        const int j = nl.pair_j()[k];
-        const double sum = spheres.radius[i] + spheres.radius[j];
-        const double dist = norm(spheres.position[i] - spheres.position[j]);
-        if (dist >= sum) continue;
-        const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
-        const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
-        const ContactEnergy ce = Model::energy(sum - dist, r_star, p, nl.pair_spring()[k]);
-        e += ce.normal;
-        e += ce.tangential;
-      }
-    const std::vector<int32_t>& wall_start = nl.wall_start();
-    for (int s = 0; s < n; ++s)
-      for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
-        const Wall& w = walls[nl.wall_id()[slot]];
-        const WallGap gap = wall_gap(w, spheres.position[s], spheres.radius[s]);
-        if (gap.overlap <= 0.0) continue;
-        const PairParams& p = materials.pair(spheres.material[s], w.material);
-        const ContactEnergy ce =
-            Model::energy(gap.overlap, spheres.radius[s], p, nl.wall_spring()[slot]);
-        e += ce.normal;
-        e += ce.tangential;
-      }
+    for_each_touching_pair(
+        nl, spheres, [&](int i, int j, int k, const Vec3&, double dist, double sum) {
+          const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
+          const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
+          const ContactEnergy ce = Model::energy(sum - dist, r_star, p, nl.pair_spring()[k]);
+          e += ce.normal;
+          e += ce.tangential;
+        });
+    for_each_touching_wall(nl, spheres, walls, [&](int s, int slot, int w, const WallGap& gap) {
+      const PairParams& p = materials.pair(spheres.material[s], walls[w].material);
+      const ContactEnergy ce =
+          Model::energy(gap.overlap, spheres.radius[s], p, nl.wall_spring()[slot]);
+      e += ce.normal;
+      e += ce.tangential;
+    });
     return e;
   });
 }
@@ -398,36 +408,24 @@ StiffestContact ContactForces::stiffest_contact(const NeighbourList& nl,
       best_ratio = k / m;
       best = {true, k, m, overlap, i, j, w};
     };
-    const int n = spheres.size();
-    const std::vector<int32_t>& start = nl.pair_start();
-    for (int i = 0; i < n; ++i)
-      for (int k = start[i]; k < start[i + 1]; ++k) {
-        const int j = nl.pair_j()[k];
-        const double sum = spheres.radius[i] + spheres.radius[j];
-        const double dist = norm(spheres.position[i] - spheres.position[j]);
-        if (dist >= sum) continue;
-        const int bi = spheres.body[i], bj = spheres.body[j];
-        if (bodies.fixed[bi] && bodies.fixed[bj]) continue;  // nothing moves
-        const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
-        const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
-        offer(Model::normal_stiffness(sum - dist, r_star, p),
-              pair_effective_mass(bodies.mass[bi], bodies.mass[bj], bodies.fixed[bi],
-                                  bodies.fixed[bj]),
-              sum - dist, i, j, -1);
-      }
-    const std::vector<int32_t>& wall_start = nl.wall_start();
-    for (int s = 0; s < n; ++s) {
+    for_each_touching_pair(
+        nl, spheres, [&](int i, int j, int, const Vec3&, double dist, double sum) {
+          const int bi = spheres.body[i], bj = spheres.body[j];
+          if (bodies.fixed[bi] && bodies.fixed[bj]) return;  // nothing moves
+          const PairParams& p = materials.pair(spheres.material[i], spheres.material[j]);
+          const double r_star = spheres.radius[i] * spheres.radius[j] / sum;
+          offer(Model::normal_stiffness(sum - dist, r_star, p),
+                pair_effective_mass(bodies.mass[bi], bodies.mass[bj], bodies.fixed[bi],
+                                    bodies.fixed[bj]),
+                sum - dist, i, j, -1);
+        });
+    for_each_touching_wall(nl, spheres, walls, [&](int s, int, int w, const WallGap& gap) {
       const int b = spheres.body[s];
-      if (bodies.fixed[b]) continue;
-      for (int slot = wall_start[s]; slot < wall_start[s + 1]; ++slot) {
-        const int w = nl.wall_id()[slot];
-        const WallGap gap = wall_gap(walls[w], spheres.position[s], spheres.radius[s]);
-        if (gap.overlap <= 0.0) continue;
-        const PairParams& p = materials.pair(spheres.material[s], walls[w].material);
-        offer(Model::normal_stiffness(gap.overlap, spheres.radius[s], p),
-              wall_effective_mass(bodies.mass[b], walls[w].mass), gap.overlap, s, -1, w);
-      }
-    }
+      if (bodies.fixed[b]) return;
+      const PairParams& p = materials.pair(spheres.material[s], walls[w].material);
+      offer(Model::normal_stiffness(gap.overlap, spheres.radius[s], p),
+            wall_effective_mass(bodies.mass[b], walls[w].mass), gap.overlap, s, -1, w);
+    });
     return best;
   });
 }

@@ -15,6 +15,7 @@ add_library(shape
   photo_pipeline.cpp
   grain_classifier.cpp
   segment_packed.cpp
+  segmentation_score.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/grain_model_data.cpp
 )
 # The packed-bed pixel classifier (scripts/train_packed_model.sh) is compiled in as text.

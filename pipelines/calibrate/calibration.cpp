@@ -276,8 +276,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
     throw ConfigError(cfg.origin() +
                       ": missing key 'calibration.config' (the compression test "
                       "configuration to calibrate)");
-  s.config = cfg.string("calibration.config");
-  if (s.config.is_relative()) s.config = fs::path(cfg.origin()).parent_path() / s.config;
+  s.config = cfg.path("calibration.config");
   if (!fs::exists(s.config)) cfg.fail("calibration.config", "file not found: " + s.config.string());
   if (cfg.has("calibration.set")) s.set = cfg.strings("calibration.set");
   s.budget = static_cast<int>(cfg.integer_or("calibration.budget", s.budget));
@@ -359,9 +358,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
     if (cfg.has(k + ".csv")) {
       if (cfg.has(k + ".stress") || cfg.has(k + ".strain"))
         cfg.fail(k + ".csv", "give either csv or stress and strain, not both");
-      fs::path f = cfg.string(k + ".csv");
-      if (f.is_relative()) f = fs::path(cfg.origin()).parent_path() / f;
-      t.points = read_experimental_csv(f);
+      t.points = read_experimental_csv(cfg.path(k + ".csv"));
     } else {
       const std::vector<double> sig = cfg.numbers(k + ".stress", Unit::kPressure);
       const std::vector<double> eps = cfg.numbers(k + ".strain", Unit::kNone);

@@ -255,6 +255,14 @@ std::string Config::string(std::string_view key) const {
   return n->as_string()->get();
 }
 
+std::filesystem::path Config::path(std::string_view key) const {
+  return relative_to_file(string(key));
+}
+
+std::filesystem::path Config::relative_to_file(const std::filesystem::path& p) const {
+  return p.is_relative() ? std::filesystem::path(origin_).parent_path() / p : p;
+}
+
 std::string Config::string_or(std::string_view key, std::string fallback) const {
   return has(key) ? string(key) : fallback;
 }

@@ -63,6 +63,11 @@ class Config {
   bool boolean_or(std::string_view key, bool fallback) const;
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
+  /// A file path: string `key`, taken relative to the folder of the configuration file when
+  /// it is relative. \throws ConfigError if missing or not a string.
+  std::filesystem::path path(std::string_view key) const;
+  /// `p` as path() resolves it (relative to the configuration file's folder).
+  std::filesystem::path relative_to_file(const std::filesystem::path& p) const;
   std::vector<std::string> strings(std::string_view key) const;
   /// Names of the sub-keys of a table (empty if absent).
   std::vector<std::string> table_keys(std::string_view key) const;

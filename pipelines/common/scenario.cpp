@@ -293,8 +293,7 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
   std::vector<std::string> template_names;
   for (const std::string& name : cfg.table_keys("templates")) {
     const std::string k = "templates." + name;
-    std::filesystem::path file = cfg.string(k + ".file");
-    if (file.is_relative()) file = std::filesystem::path(cfg.origin()).parent_path() / file;
+    const std::filesystem::path file = cfg.path(k + ".file");
     try {
       dem::BodyTemplate t = read_body_template(file);
       t.name = name;

@@ -14,12 +14,6 @@
 namespace pipelines {
 namespace {
 
-std::filesystem::path relative_to(const Config& cfg, const std::string& p) {
-  std::filesystem::path f = p;
-  if (f.is_relative()) f = std::filesystem::path(cfg.origin()).parent_path() / f;
-  return f;
-}
-
 /// Fills the factory's measured sieve classes, totals and mean proportions from a
 /// templates.json (core/template_library.hpp); template files relative to it.
 void read_template_library_into(const std::filesystem::path& file, FactorySpec& f) {
@@ -246,7 +240,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
                                    " numbers: " + core::shape_class_list());
     std::copy(r.begin(), r.end(), f.shape_ratio.begin());
   } else if (cfg.has("shapes.library")) {
-    const std::filesystem::path lib = relative_to(cfg, cfg.string("shapes.library"));
+    const std::filesystem::path lib = cfg.path("shapes.library");
     try {
       f.shape_ratio = core::read_library(lib).shape_ratio;
     } catch (const std::exception& e) {
@@ -254,7 +248,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     }
   }
   if (cfg.has("shapes.templates")) {
-    const std::filesystem::path file = relative_to(cfg, cfg.string("shapes.templates"));
+    const std::filesystem::path file = cfg.path("shapes.templates");
     try {
       read_template_library_into(file, f);
     } catch (const std::exception& e) {
@@ -269,7 +263,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
   fill.rounding = cfg.number_or("shapes.rounding", Unit::kNone, fill.rounding);
   fill.cache_dir = cfg.has("shapes.cache") ? std::filesystem::path(cfg.string("shapes.cache"))
                                            : default_template_cache();
-  if (!fill.cache_dir.empty()) fill.cache_dir = relative_to(cfg, fill.cache_dir.string());
+  if (!fill.cache_dir.empty()) fill.cache_dir = cfg.relative_to_file(fill.cache_dir);
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
     const std::string key = "shapes." + std::string(core::shape_name(core::ShapeClass(k)));
     ShapeSpec& sh = f.shapes[k];
@@ -277,8 +271,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     sh.flatness = cfg.number_or(key + ".flatness", Unit::kNone, sh.flatness);
     if (cfg.has(key + ".template")) {
       try {
-        sh.file_template =
-            core::read_template_json(relative_to(cfg, cfg.string(key + ".template")));
+        sh.file_template = core::read_template_json(cfg.path(key + ".template"));
         unit_template(*sh.file_template, f.density);  // refuses a template without extent
       } catch (const std::exception& e) {
         cfg.fail(key + ".template", e.what());
@@ -314,7 +307,7 @@ CompressSpec read_compress_spec(const Config& cfg) {
     a.moduli_breaks = cfg.numbers("analysis.moduli_breaks", Unit::kPressure);
   a.typical_points = static_cast<int>(cfg.integer_or("analysis.typical_points", a.typical_points));
   if (cfg.has("analysis.experimental")) {
-    a.experimental = relative_to(cfg, cfg.string("analysis.experimental"));
+    a.experimental = cfg.path("analysis.experimental");
     if (!std::filesystem::exists(a.experimental))
       cfg.fail("analysis.experimental", "file not found: " + a.experimental.string());
   }

@@ -14,6 +14,7 @@ add_executable(test_shape
   bed_test.cpp
   grain_classifier_test.cpp
   segment_packed_test.cpp
+  segmentation_score_test.cpp
   photo_pipeline_test.cpp
 )
 target_link_libraries(test_shape PRIVATE gangue::shape gangue_warnings GTest::gtest_main)
