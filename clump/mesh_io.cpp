@@ -7,12 +7,14 @@
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 namespace clump {
@@ -88,6 +90,32 @@ bool parse_count(std::string_view tok, unsigned long long& n) {
   return true;
 }
 
+/// An ASCII PLY value: a decimal number as strtod reads it, nan and inf included (check_finite
+/// refuses those later, by vertex). assimp 5.2.5 leaks the mesh it was building when a value is
+/// not a number (assimp/assimp#5717, fixed in 5.4.3), so such a file is refused here.
+bool is_number(std::string_view tok) {
+  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  return !tok.empty() && ec == std::errc() && end == tok.data() + tok.size();
+}
+/// `tok` for a message: at most 20 characters, bytes outside printable ASCII as \xHH.
+std::string printable(std::string_view tok) {
+  std::string out;
+  for (std::size_t i = 0; i < tok.size() && i < 20; ++i) {
+    const auto c = static_cast<unsigned char>(tok[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* kHex = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (tok.size() > 20) out += "...";
+  return out;
+}
 /// Bytes of a PLY scalar type, 0 when the name is not one.
 int ply_type_size(const std::string& t) {
   static const std::map<std::string, int> kSizes = {
@@ -204,8 +232,11 @@ std::string precheck_ply(std::string_view s, const std::string& name) {
           unsigned long long len = 1;
           if (p.count_size > 0 && !(token(t) && parse_count(t, len)))
             bad(name, where() + ": bad or missing list length (truncated file?)");
-          for (unsigned long long k = 0; k < len; ++k)
+          for (unsigned long long k = 0; k < len; ++k) {
             if (!token(t)) bad(name, where() + ": the file ends early (truncated file?)");
+            if (!is_number(t))
+              bad(name, where() + ": '" + printable(t) + "' is not a number (corrupt file?)");
+          }
         }
     }
     return rewritten;

@@ -15,6 +15,9 @@ export OPENCV_IO_MAX_IMAGE_PIXELS=${OPENCV_IO_MAX_IMAGE_PIXELS:-16777216}
 targets=$(ls tests/fuzz/fuzz_*.cpp | xargs -n1 basename | sed 's/\.cpp$//')
 cmake --build "$dir" -j"$(nproc 2>/dev/null || echo 2)" --target $targets
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
+# Leaks inside third-party libraries are suppressed by library name only (.ci/lsan.supp says
+# which and why); a leak with none of them on its allocation stack still fails the run.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$(pwd)/.ci/lsan.supp}
 for t in $targets; do
   corpus_seed="tests/fuzz/corpus/${t#fuzz_}"
   work=$(mktemp -d)

@@ -204,6 +204,12 @@ TEST(MeshIo, LyingCountsTruncationAndCorruptIndicesAreRefusedQuickly) {
   EXPECT_NE(refusal("header.ply", "ply\nformat ascii 1.0\nelement vertex 2\n").find("end_header"),
             std::string::npos);
   EXPECT_NE(refusal("empty.stl", "").find("empty file"), std::string::npos);
+  // assimp 5.2.5 leaks the mesh it was building on a value that is not a number (#5717): the
+  // fuzzer's input, one corrupt byte in an x coordinate.
+  const std::string garbled = with(ply_file(box, "ascii", "\n"), "\n0 0 0 ", "\n\xff 0 0 ");
+  EXPECT_NE(refusal("garbled.ply", garbled).find("vertex 0 of 8: '\\xff' is not a number"),
+            std::string::npos)
+      << refusal("garbled.ply", garbled);
   EXPECT_NE(refusal("nan.ply", with(ply_file(box, "ascii", "\n"), "\n0 0 0 ", "\nnan 0 0 "))
                 .find("non-finite"),
             std::string::npos);
