@@ -11,12 +11,22 @@
 ///   a stocky box a prism; triangular -> cone; oval -> ellipsoid;
 /// * side view (if given): the same three outline memberships from the side silhouette's
 ///   rectangularity, averaged with the plan ones;
+/// * plan Fourier harmonics (if given): Bowman et al.'s (2001) triangularity |Z_-2|/|Z_1| and
+///   squareness |Z_-3|/|Z_1| (shape/fourier_descriptors.hpp; an equilateral triangle has 1/4, a
+///   square 1/9, an ellipse 0 for both) give a second triangular/oval/box membership:
+///   triangular from 0 at 0.08 to 1 at 0.16, box from 0 at 0.012 to 1 at 0.03 (of what is not
+///   triangular), oval the rest. It joins the rectangularity membership with weight 1/3, so it
+///   decides where rectangularity sits between its ramps and cannot overturn a clear
+///   rectangularity alone. The ramps lie between the classes' medians on the synthetic set
+///   (shape/synthetic.hpp, a seed other than the test's): triangularity 0.22 for cones, <= 0.013
+///   for the others; squareness 0.10 for prisms, 0.04 for cylinders, 0.006 for ellipsoids;
 /// * sheet from flatness S/I (1 at <= 0.45, 0 at >= 0.60), scaling every other score by
 ///   (1 - sheet). Without a thickness, sheet cannot be scored: the result names it in
 ///   cannot_tell_apart instead of guessing.
 /// Confidence = best score / sum of scores.
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -35,6 +45,8 @@ struct ClassifierInput {
   double rectangularity = 0;       ///< plan A / (L I) [-]
   double flatness = 0;             ///< S/I [-]; NaN without thickness or side view
   double side_rectangularity = 0;  ///< side-view silhouette A / (L I) [-]; NaN without side view
+  double triangularity = std::nan("");  ///< plan |Z_-2| / |Z_1| [-]; NaN: not used
+  double squareness = std::nan("");     ///< plan |Z_-3| / |Z_1| [-]; NaN: not used
 };
 
 /// Result for one particle.
@@ -49,7 +61,7 @@ struct Classification {
 };
 
 /// Applies the rules above. \throws std::invalid_argument if elongation or rectangularity is
-/// not finite.
+/// not finite, or if only one of triangularity and squareness is given.
 Classification classify(const ClassifierInput& in);
 
 }  // namespace shape

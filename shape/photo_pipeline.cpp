@@ -311,6 +311,8 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
     ci.rectangularity = q.m.indices_px.rectangularity;
     ci.flatness = q.m.indices_px.flatness;
     ci.side_rectangularity = q.side_rectangularity;
+    ci.triangularity = q.m.complex.minus(2);
+    ci.squareness = q.m.complex.minus(3);
     q.cls = classify(ci);
     items.push_back({p.outline_px, p.id,
                      to_string(q.cls.shape) + (q.cls.cannot_tell_apart.empty() ? "" : "?"),

@@ -24,6 +24,36 @@ TEST(Classify, PlanViewPrototypes) {
   EXPECT_EQ(classify({0.33, 0.95, kNaN, kNaN}).shape, ShapeClass::kCylinder);
 }
 
+ClassifierInput with_harmonics(double elongation, double rectangularity, double triangularity,
+                               double squareness) {
+  ClassifierInput in{elongation, rectangularity, kNaN, kNaN};
+  in.triangularity = triangularity;
+  in.squareness = squareness;
+  return in;
+}
+
+// Where rectangularity sits between its ramps the Fourier harmonics decide, at the values of
+// the regular outlines (triangle |Z_-2|/|Z_1| = 1/4, square |Z_-3|/|Z_1| = 1/9, ellipse 0 for
+// both; tests/shape/fourier_descriptors_test.cpp); a clear rectangularity is not overturned.
+TEST(Classify, FourierHarmonicsDecideBetweenTheRamps) {
+  // rho 0.66: half triangular, half oval by rectangularity.
+  EXPECT_EQ(classify(with_harmonics(0.8, 0.66, 0.25, 0.0)).shape, ShapeClass::kCone);
+  EXPECT_EQ(classify(with_harmonics(0.8, 0.66, 0.0, 0.0)).shape, ShapeClass::kEllipsoid);
+  // rho 0.85: half oval, half box.
+  EXPECT_EQ(classify(with_harmonics(0.8, 0.85, 0.0, 1.0 / 9)).shape, ShapeClass::kPrism);
+  EXPECT_EQ(classify(with_harmonics(0.3, 0.85, 0.0, 1.0 / 9)).shape, ShapeClass::kCylinder);
+  EXPECT_EQ(classify(with_harmonics(0.8, 0.85, 0.0, 0.0)).shape, ShapeClass::kEllipsoid);
+  // A clear triangle by rectangularity stays a cone whatever the harmonics say.
+  const Classification c = classify(with_harmonics(0.8, 0.52, 0.0, 0.0));
+  EXPECT_EQ(c.shape, ShapeClass::kCone);
+  EXPECT_NEAR(c.scores[static_cast<int>(ShapeClass::kCone)], 2.0 / 3, 1e-12);
+  EXPECT_NE(c.reason.find("triangularity 0.000, squareness 0.000"), std::string::npos);
+  // Without harmonics nothing changes; one without the other is refused.
+  EXPECT_NEAR(classify({0.8, 0.66, kNaN, kNaN}).scores[static_cast<int>(ShapeClass::kCone)], 0.5,
+              1e-12);
+  EXPECT_THROW(classify(with_harmonics(0.8, 0.66, 0.25, kNaN)), std::invalid_argument);
+}
+
 TEST(Classify, PlanViewOnlySaysSheetIsUnknown) {
   const Classification c = classify({0.7, 0.78, kNaN, kNaN});
   EXPECT_TRUE(lists(c, ShapeClass::kSheet));

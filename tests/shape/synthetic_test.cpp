@@ -43,6 +43,7 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
   std::vector<double> deq_err;
   int conf_plan[5][5] = {}, conf_two[5][5] = {};
   int n_two = 0, n_two_ok = 0, n_plan = 0, n_plan_ok = 0, n_sheet_flagged = 0;
+  int n_two_ok_rules = 0, n_plan_ok_rules = 0;  // the index rules without the Fourier harmonics
   for (int i = 0; i < n_synthetic_scenes(s); ++i) {
     const SyntheticScene sc = make_synthetic_scene(s, i);
     const Segmentation seg = segment(sc.plan);
@@ -68,12 +69,17 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
       const double deq_d = std::sqrt(4 * d.area_px / std::numbers::pi);
       deq_err.push_back(std::abs(deq_d - deq_t) / deq_t);
       const ParticleMeasurement pm = measure_particle(d);
-      const Classification c = classify(
-          {pm.indices_px.elongation, pm.indices_px.rectangularity, std::nan(""), std::nan("")});
+      const ClassifierInput rules{pm.indices_px.elongation, pm.indices_px.rectangularity,
+                                  std::nan(""), std::nan("")};
+      ClassifierInput in = rules;
+      in.triangularity = pm.complex.minus(2);
+      in.squareness = pm.complex.minus(3);
+      const Classification c = classify(in);
       ++conf_plan[static_cast<int>(t.shape)][static_cast<int>(c.shape)];
       if (t.shape != ShapeClass::kSheet) {
         ++n_plan;
         n_plan_ok += c.shape == t.shape;
+        n_plan_ok_rules += classify(rules).shape == t.shape;
       } else {
         n_sheet_flagged += std::count(c.cannot_tell_apart.begin(), c.cannot_tell_apart.end(),
                                       ShapeClass::kSheet) > 0;
@@ -101,11 +107,16 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
       if (k < 0) continue;
       const SideView& v = sv[pair[k]];
       const ParticleMeasurement pm = measure_particle(seg.particles[k], v.height_px);
-      const Classification c = classify({pm.indices_px.elongation, pm.indices_px.rectangularity,
-                                         pm.indices_px.flatness, v.rectangularity});
+      const ClassifierInput rules{pm.indices_px.elongation, pm.indices_px.rectangularity,
+                                  pm.indices_px.flatness, v.rectangularity};
+      ClassifierInput in = rules;
+      in.triangularity = pm.complex.minus(2);
+      in.squareness = pm.complex.minus(3);
+      const Classification c = classify(in);
       const ShapeClass truth = sc.particles[t - 1].shape;
       ++conf_two[static_cast<int>(truth)][static_cast<int>(c.shape)];
       n_two_ok += c.shape == truth;
+      n_two_ok_rules += classify(rules).shape == truth;
     }
   }
   std::sort(deq_err.begin(), deq_err.end());
@@ -122,7 +133,9 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
             << ", max " << deq_err.back() << "\n  plan view only: accuracy " << acc_plan << " on "
             << n_plan << " non-sheet particles; sheets flagged 'cannot tell apart' "
             << n_sheet_flagged << "\n"
-            << "  two views: accuracy " << acc_two << " on " << n_two << " particles\n";
+            << "  two views: accuracy " << acc_two << " on " << n_two << " particles\n"
+            << "  without the Fourier harmonics: plan view " << double(n_plan_ok_rules) / n_plan
+            << ", two views " << double(n_two_ok_rules) / n_two << "\n";
   auto print = [](const char* title, int m[5][5]) {
     std::cout << "  confusion (" << title
               << "), rows truth, columns predicted: ellipsoid cone sheet prism cylinder\n";
@@ -139,6 +152,9 @@ TEST(Synthetic, SegmentationAndClassificationFloors) {
   EXPECT_GE(precision, 0.98);
   EXPECT_LT(mean_err, 0.02);
   EXPECT_GE(acc_two, 0.90);
+  // Issue 12: the harmonics join the rules without costing accuracy in either setting.
+  EXPECT_GE(n_plan_ok, n_plan_ok_rules);
+  EXPECT_GE(n_two_ok, n_two_ok_rules);
 }
 
 }  // namespace
