@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (address + UB sanitizers) and runs each for
-# FUZZ_SECONDS (default 60) from its seed corpus. Exits non-zero on any crash, leak or hang.
+# FUZZ_SECONDS (default 60) from its seed corpus, with a fixed seed (FUZZ_SEED). Exits non-zero
+# on any crash, leak or hang.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
+# A fixed seed makes CI's bounded run the same mutation sequence on every machine (a finding
+# is reproducible, and a pass does not depend on luck); FUZZ_SEED=0 lets libFuzzer pick one,
+# for longer campaigns.
+seed=${FUZZ_SEED:-20261219}
 dir=build-fuzz
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DGANGUE_FUZZ=ON -DGANGUE_BUILD_TESTS=OFF -DGANGUE_WITH_OPENMP=OFF >/dev/null
@@ -24,7 +29,7 @@ for t in $targets; do
   cp -r "$corpus_seed"/. "$work"/ 2>/dev/null || true
   echo "fuzz: $t for ${seconds}s"
   status=0
-  "$dir/bin/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=65536 \
+  "$dir/bin/$t" -seed="$seed" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=65536 \
     -artifact_prefix="$dir/" -print_final_stats=1 "$work" >"$work.log" 2>&1 || status=$?
   # The statistics on success; the report and stack (the input is in $dir/) on a finding.
   if [ "$status" -eq 0 ]; then tail -5 "$work.log"; else tail -80 "$work.log"; fi
