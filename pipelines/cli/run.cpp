@@ -157,6 +157,19 @@ std::string compression_tables(const CompressSummary& s) {
         << fmt(m.coordination_number) << " |\n";
     r << "\n";
   }
+  if (!s.states.empty()) {
+    r << "Force on particles (over the particles with a contact: |Σ F| is the norm of the "
+         "vector sum of a particle's contact forces, about its weight at rest; Σ |F| the sum "
+         "of their magnitudes, which grows with the load it carries):\n\n"
+         "| state | stress MPa | particles in contact | max abs(Σ F) N | mean abs(Σ F) N | "
+         "max Σ abs(F) N | mean Σ abs(F) N |\n|---|---|---|---|---|---|---|\n";
+    for (const SummaryState& m : s.states)
+      r << "| " << m.state << " | " << fmt(m.stress_MPa) << " | " << m.particles_in_contact << " | "
+        << fmt(m.particle_vector_sum_max_N, 4) << " | " << fmt(m.particle_vector_sum_mean_N, 4)
+        << " | " << fmt(m.particle_magnitude_sum_max_N, 5) << " | "
+        << fmt(m.particle_magnitude_sum_mean_N, 4) << " |\n";
+    r << "\n";
+  }
   if (!s.table4.empty()) {
     r << "Table 4 (sphere–sphere contacts in compression, as EDEM counts them; strong / weak: "
          "above / below 1/3 of the state's largest particle–particle force, and above / below "
@@ -186,8 +199,34 @@ std::string compression_tables(const CompressSummary& s) {
       r << "| " << fmt(c.contacts[k].stress_MPa) << " | " << fmt(c.contacts[k].study, 6) << " | "
         << fmt(c.contacts[k].ours, 6) << " | " << fmt(c.max_contact_force_N[k].study, 5) << " | "
         << fmt(c.max_contact_force_N[k].ours, 5) << " |\n";
+    if (!c.particle_force_N.empty()) {
+      r << "\n| stress MPa | force on particles N (study, Fig. 5) | max Σ abs(F) N (ours) | "
+           "max abs(Σ F) N (ours) |\n|---|---|---|---|\n";
+      for (const SummaryStudyParticleForce& v : c.particle_force_N)
+        r << "| " << fmt(v.stress_MPa) << " | " << fmt(v.study, 5) << " | "
+          << fmt(v.magnitude_sum_max, 5) << " | " << fmt(v.vector_sum_max, 4) << " |\n";
+    }
+    r << "\nMotion range (largest displacement of a tracked particle, Fig. 7): upper third "
+      << fmt(c.motion_upper_mm) << " mm (study " << fmt(c.motion_upper_study_mm)
+      << " mm), lower third " << fmt(c.motion_lower_mm) << " mm (study "
+      << fmt(c.motion_lower_study_mm) << " mm).\n";
     r << "\nPorosity (ours; the study gives none): bed " << fmt(c.porosity_bed) << ", final "
       << fmt(c.porosity_final) << ". The curve plot draws the study's points.\n\n";
+  }
+  if (s.motion_range) {
+    const SummaryMotionRange& m = *s.motion_range;
+    auto thirds3 = [](const Thirds& t) {
+      return fmt(t[0]) + " \\| " + fmt(t[1]) + " \\| " + fmt(t[2]);
+    };
+    r << "Motion range from seating to the final state, by third of H0 (lower | middle | "
+         "upper), of "
+      << m.particles << " tracked particles sampled every " << m.interval_steps << " steps ("
+      << m.file << ", trajectories.png) and of all particles:\n\n"
+      << "| | max displacement mm | mean displacement mm |\n|---|---|---|\n"
+      << "| tracked | " << thirds3(m.max_displacement_mm) << " | "
+      << thirds3(m.mean_displacement_mm) << " |\n"
+      << "| all particles | " << thirds3(m.all_max_displacement_mm) << " | "
+      << thirds3(m.all_mean_displacement_mm) << " |\n\n";
   }
   if (!s.motion.empty()) {
     r << "Motion between states (mean displacement / mean angular speed, lower | middle | upper "

@@ -213,6 +213,75 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vec
   return m;
 }
 
+ParticleForces particle_forces(const std::vector<dem::ContactRecord>& contacts, int n_bodies) {
+  ParticleForces p;
+  p.resultant.assign(n_bodies, dem::Vec3{});
+  p.magnitude_sum.assign(n_bodies, 0.0);
+  p.contacts.assign(n_bodies, 0);
+  for (const dem::ContactRecord& c : contacts) {
+    const double f = dem::norm(c.force);
+    // c.force acts on i; its reaction -c.force on j (a wall has no body).
+    p.resultant[c.body_i] += c.force;
+    p.magnitude_sum[c.body_i] += f;
+    ++p.contacts[c.body_i];
+    if (c.body_j >= 0) {
+      p.resultant[c.body_j] -= c.force;
+      p.magnitude_sum[c.body_j] += f;
+      ++p.contacts[c.body_j];
+    }
+  }
+  return p;
+}
+
+TrackedMotion tracked_motion(const std::vector<TrajectorySample>& samples, double h0) {
+  TrackedMotion m;
+  // First and last sample of each body (samples are in step order).
+  std::vector<std::pair<std::int32_t, std::pair<dem::Vec3, dem::Vec3>>> ends;
+  std::vector<std::int32_t> index;  // body id -> position in `ends`, -1 if absent
+  for (const TrajectorySample& s : samples) {
+    if (s.body >= static_cast<std::int32_t>(index.size())) index.resize(s.body + 1, -1);
+    if (index[s.body] < 0) {
+      index[s.body] = static_cast<std::int32_t>(ends.size());
+      ends.push_back({s.body, {s.position, s.position}});
+    }
+    ends[index[s.body]].second.second = s.position;
+  }
+  for (const auto& [body, e] : ends) {
+    const int t = third_of(e.first.z, h0);
+    const dem::Vec3 d = e.second - e.first;
+    ++m.count[t];
+    m.max_displacement[t] = std::max(m.max_displacement[t], dem::norm(d));
+    m.mean_displacement[t] += dem::norm(d);
+    m.mean_vertical_displacement[t] += d.z;
+  }
+  for (int t = 0; t < 3; ++t)
+    if (m.count[t]) {
+      m.mean_displacement[t] /= m.count[t];
+      m.mean_vertical_displacement[t] /= m.count[t];
+    }
+  return m;
+}
+
+std::vector<std::int32_t> choose_tracked(const std::vector<dem::Vec3>& pos, int count,
+                                         double slab) {
+  std::vector<std::int32_t> cand;
+  for (std::size_t b = 0; b < pos.size(); ++b)
+    if (std::abs(pos[b].y) <= 0.5 * slab) cand.push_back(static_cast<std::int32_t>(b));
+  std::stable_sort(cand.begin(), cand.end(),
+                   [&](std::int32_t a, std::int32_t b) { return pos[a].z < pos[b].z; });
+  std::vector<std::int32_t> out;
+  const std::size_t m = cand.size();
+  if (count <= 0) return out;
+  if (m <= static_cast<std::size_t>(count)) {
+    out = cand;
+  } else {
+    // The middles of `count` equal runs of the height ranks.
+    for (int k = 0; k < count; ++k) out.push_back(cand[(2 * k + 1) * m / (2 * count)]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, double strong_fraction,
                          int height_bins) {
   MicroState m;
@@ -272,6 +341,20 @@ MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, doub
     m.resultant_mean_abs_cos += std::abs(f.z) / mag;
     if (std::abs(f.z) > std::abs(fr)) m.resultant_vertical_fraction += 1;
     if (fr > 0) m.resultant_outward_fraction += 1;
+  }
+  const ParticleForces pf = particle_forces(s.contacts, nb);
+  for (int b = 0; b < nb; ++b) {
+    if (pf.contacts[b] == 0) continue;
+    const double r = dem::norm(pf.resultant[b]);
+    ++m.particles_in_contact;
+    m.particle_resultant_max = std::max(m.particle_resultant_max, r);
+    m.particle_resultant_mean += r;
+    m.particle_magnitude_sum_max = std::max(m.particle_magnitude_sum_max, pf.magnitude_sum[b]);
+    m.particle_magnitude_sum_mean += pf.magnitude_sum[b];
+  }
+  if (m.particles_in_contact) {
+    m.particle_resultant_mean /= m.particles_in_contact;
+    m.particle_magnitude_sum_mean /= m.particles_in_contact;
   }
   if (n_res) {
     m.resultant_mean /= n_res;

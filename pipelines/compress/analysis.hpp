@@ -91,7 +91,14 @@ struct MicroState {
   /// the fractions mostly vertical (|Fz| > |F_radial|) and pointing outward radially.
   double resultant_mean_abs_cos = 0, resultant_vertical_fraction = 0,
          resultant_outward_fraction = 0;
-  double resultant_mean = 0;               ///< mean magnitude [N]
+  double resultant_mean = 0;  ///< mean magnitude [N]
+  /// Force on particles (particle_forces), over the particles with at least one contact: the
+  /// largest and the mean norm of the vector sum of their contact forces (about the weight
+  /// for a particle at rest), and of the sum of their contact forces' magnitudes (which grows
+  /// with the load the particle carries) [N].
+  long particles_in_contact = 0;
+  double particle_resultant_max = 0, particle_resultant_mean = 0;
+  double particle_magnitude_sum_max = 0, particle_magnitude_sum_mean = 0;
   std::vector<double> porosity_by_height;  ///< bottom to top, equal slices of the height
 };
 
@@ -105,6 +112,35 @@ struct MotionStats {
   double max_rotation[3] = {0, 0, 0}, mean_rotation[3] = {0, 0, 0};
   double mean_angular_speed[3] = {0, 0, 0};
 };
+
+/// Contact forces summed per particle (body) over its particle-particle and particle-wall
+/// contacts: the vector sum Σ F (the resultant; at rest it balances the weight) and the sum of
+/// magnitudes Σ |F| (how much force passes through the particle). Σ |F| >= |Σ F|, with
+/// equality for a particle with one contact.
+struct ParticleForces {
+  std::vector<dem::Vec3> resultant;   ///< Σ F per body [N]
+  std::vector<double> magnitude_sum;  ///< Σ |F| per body [N]
+  std::vector<int> contacts;          ///< number of contacts per body
+};
+
+/// \pre every contact's body_i (and body_j >= 0) is < n_bodies.
+ParticleForces particle_forces(const std::vector<dem::ContactRecord>& contacts, int n_bodies);
+
+/// Motion of the tracked particles (trajectories.csv) from their first to their last sample,
+/// by third of the bed height h0 at the first sample (lower, middle, upper).
+struct TrackedMotion {
+  long count[3] = {0, 0, 0};
+  double max_displacement[3] = {0, 0, 0};            ///< |p_last - p_first| [m]
+  double mean_displacement[3] = {0, 0, 0};           ///< [m]
+  double mean_vertical_displacement[3] = {0, 0, 0};  ///< z_last - z_first [m]
+};
+TrackedMotion tracked_motion(const std::vector<TrajectorySample>& samples, double h0);
+
+/// The particles whose paths are recorded: of those with |y| <= slab / 2 (the vertical section
+/// the plots draw), `count` evenly spread over their rank by height (all of them if fewer);
+/// ids ascending. Deterministic in its inputs.
+std::vector<std::int32_t> choose_tracked(const std::vector<dem::Vec3>& body_pos, int count,
+                                         double slab);
 
 /// Statistics of one snapshot. body_volume: solid volume per body [m^3].
 MicroState analyse_state(const StateSnapshot& s, const CompressionRun& run, double strong_fraction,

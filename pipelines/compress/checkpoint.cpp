@@ -15,11 +15,12 @@ namespace {
 // Layout: magic, version, record sizes (a different build refuses the file), the payload,
 // then the FNV-1a hash of the payload (a truncated or damaged file is refused).
 constexpr char kMagic[8] = {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: tracked particles and their paths
 
 std::vector<std::uint32_t> record_sizes() {
-  return {sizeof(dem::Vec3),          sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
-          sizeof(dem::ContactRecord), sizeof(RunCursor), sizeof(long),     sizeof(std::size_t)};
+  return {sizeof(dem::Vec3),  sizeof(dem::Quat),          sizeof(BedState),
+          sizeof(CurvePoint), sizeof(dem::ContactRecord), sizeof(RunCursor),
+          sizeof(long),       sizeof(std::size_t),        sizeof(TrajectorySample)};
 }
 
 class Writer {
@@ -126,6 +127,9 @@ void fields(IO& io, Ck& ck) {
   io.put_or_get(ck.initial_height);
   io.put_or_get(ck.curve);
   io.put_or_get(ck.warnings);
+  io.put_or_get(ck.tracked);
+  io.put_or_get(ck.trajectory);
+  io.put_or_get(ck.tracked_max_speed);
   io.count_snapshots(ck.snapshots);
   for (auto& s : ck.snapshots) {
     io.put_or_get(s.label);

@@ -41,6 +41,9 @@ struct CompressCheckpoint {
   double initial_height = 0;  ///< [m] (loading phase)
   std::vector<CurvePoint> curve;
   std::vector<StateSnapshot> snapshots;
+  std::vector<std::int32_t> tracked;         ///< tracked particles (CompressionRun::tracked)
+  std::vector<TrajectorySample> trajectory;  ///< their paths so far
+  std::vector<double> tracked_max_speed;     ///< running speed maxima [m/s]
   std::vector<std::string> warnings;
 };
 

@@ -66,6 +66,17 @@ void write_stress_strain_csv(const std::filesystem::path& file, const Compressio
   f.commit();
 }
 
+void write_trajectories_csv(const std::filesystem::path& file, const CompressionRun& run) {
+  AtomicFile f(file);
+  std::ostream& o = f.stream();
+  o << "particle_id,step,time_s,strain,x_m,y_m,z_m,omega_x_rad_s,omega_y_rad_s,omega_z_rad_s,"
+       "max_speed_m_s\n";
+  for (const TrajectorySample& t : run.trajectory)
+    csv_row(o, t.body, t.step, t.time, t.strain, t.position.x, t.position.y, t.position.z,
+            t.angular_velocity.x, t.angular_velocity.y, t.angular_velocity.z, t.max_speed);
+  f.commit();
+}
+
 CompressReport write_compress_results(const CompressSpec& spec, const CompressionRun& run,
                                       const std::string& config_name,
                                       const std::filesystem::path& out) {
@@ -75,6 +86,7 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     rep.macro.experiment =
         compare_with_experiment(run.curve, read_experimental_csv(spec.analysis.experimental));
   write_stress_strain_csv(out / "stress_strain.csv", run, rep.macro);
+  if (!run.trajectory.empty()) write_trajectories_csv(out / "trajectories.csv", run);
 
   // Micro analysis at the analysis states.
   const auto states = analysis_states(run, rep.macro);
@@ -95,8 +107,7 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
     state_names.push_back(name);
   }
   if (spec.output.plots) {
-    const double slab =
-        spec.analysis.section_thickness > 0 ? spec.analysis.section_thickness : 2.0 * run.mean_size;
+    const double slab = section_slab(spec.analysis, run.mean_size);
     CurveNotes notes;
     char cap[160];
     std::snprintf(cap, sizeof cap, "%s: %zu particles; %s %.0f mm in the %.0f mm drum",

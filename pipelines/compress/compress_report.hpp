@@ -25,6 +25,11 @@ struct CompressReport {
 void write_stress_strain_csv(const std::filesystem::path& file, const CompressionRun& run,
                              const MacroAnalysis& macro);
 
+/// trajectories.csv: one row per sample of a tracked particle's path (run.trajectory, by step
+/// then particle): particle_id, step, time_s, strain, x_m, y_m, z_m, omega_{x,y,z}_rad_s,
+/// max_speed_m_s. \throws std::runtime_error on I/O failure.
+void write_trajectories_csv(const std::filesystem::path& file, const CompressionRun& run);
+
 /// Analyses `run` and writes every result file into `out` (which must exist), each through
 /// AtomicFile. \throws std::runtime_error on I/O failure.
 CompressReport write_compress_results(const CompressSpec& spec, const CompressionRun& run,

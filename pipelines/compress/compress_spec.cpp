@@ -185,6 +185,10 @@ void validate(const CompressSpec& s) {
           "expected (0, 1)");
   require(a.section_thickness >= 0, "analysis.section_thickness", "must be >= 0 (0 = automatic)");
   require(a.height_bins >= 1 && a.height_bins <= 100, "analysis.height_bins", "expected 1..100");
+  require(a.trajectory_particles >= 0 && a.trajectory_particles <= 100000,
+          "analysis.trajectory_particles", "expected 0..100000 (0 = no trajectories)");
+  require(a.trajectory_interval_steps >= 1, "analysis.trajectory_interval_steps",
+          "expected an integer >= 1");
   require(s.checkpoint.wall_interval >= 0, "checkpoint.wall_interval",
           "must be >= 0 (0 = no periodic checkpoints)");
   require(s.checkpoint.step_interval >= 0, "checkpoint.step_interval",
@@ -316,6 +320,10 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.number_or("analysis.section_thickness", Unit::kLength, a.section_thickness);
   a.height_bins = static_cast<int>(cfg.integer_or("analysis.height_bins", a.height_bins));
   a.compare_study = cfg.boolean_or("analysis.compare_study", a.compare_study);
+  a.trajectory_particles =
+      static_cast<int>(cfg.integer_or("analysis.trajectory_particles", a.trajectory_particles));
+  a.trajectory_interval_steps =
+      cfg.integer_or("analysis.trajectory_interval_steps", a.trajectory_interval_steps);
   s.output.plots = cfg.boolean_or("output.plots", s.output.plots);
   s.output.vtk = cfg.boolean_or("output.vtk", s.output.vtk);
   s.output.vtk_contacts = cfg.boolean_or("output.vtk_contacts", s.output.vtk_contacts);

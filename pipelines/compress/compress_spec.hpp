@@ -58,7 +58,17 @@ struct AnalysisSpec {
   /// Set the run beside the source study's published points (compress/study.hpp) in
   /// summary.json (`comparison.study`), the terminal report, report.md and the curve plot.
   bool compare_study = false;  ///< porosity-by-height slices [-]
+  /// Tracked particles whose paths are sampled (trajectories.csv, trajectories.png): this
+  /// many of the section's particles, spread over the bed height; 0 = none.
+  int trajectory_particles = 40;
+  long trajectory_interval_steps = 1000;  ///< loading steps between path samples, >= 1
 };
+
+/// Thickness of the vertical section |y| < slab / 2 that the plots draw and the tracked
+/// particles are chosen from [m]: analysis.section_thickness, or 2 x the mean size if 0.
+inline double section_slab(const AnalysisSpec& a, double mean_size) {
+  return a.section_thickness > 0 ? a.section_thickness : 2.0 * mean_size;
+}
 
 /// Files written besides stress_strain.csv and summary.json.
 struct OutputSpec {

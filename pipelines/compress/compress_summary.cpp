@@ -74,6 +74,11 @@ void add_micro(const std::vector<MicroState>& micro, const std::vector<MotionSta
     st.resultant_mostly_vertical_fraction = m.resultant_vertical_fraction;
     st.resultant_radially_outward_fraction = m.resultant_outward_fraction;
     st.porosity_by_height = m.porosity_by_height;
+    st.particles_in_contact = m.particles_in_contact;
+    st.particle_vector_sum_max_N = m.particle_resultant_max;
+    st.particle_vector_sum_mean_N = m.particle_resultant_mean;
+    st.particle_magnitude_sum_max_N = m.particle_magnitude_sum_max;
+    st.particle_magnitude_sum_mean_N = m.particle_magnitude_sum_mean;
     s.states.push_back(st);
   }
   bool any_stress_state = false;
@@ -197,6 +202,36 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     s.experiment = x;
   }
   add_micro(micro, motion, s);
+  if (!run.tracked.empty() && !run.trajectory.empty()) {
+    SummaryMotionRange r;
+    r.rule =
+        "tracked particles (analysis.trajectory_particles of the section |y| < slab/2, spread "
+        "over the bed height) from seating to the final state; thirds of H0 by initial height; "
+        "displacement = |p_final - p_initial|";
+    r.file = "trajectories.csv";
+    r.particles = static_cast<long>(run.tracked.size());
+    r.interval_steps = run.trajectory_interval;
+    r.interval_s = run.trajectory_interval * run.dt;
+    r.samples_per_particle = static_cast<long>(run.trajectory.size() / run.tracked.size());
+    const TrackedMotion t = tracked_motion(run.trajectory, run.initial_height);
+    // Every particle, initial to final state, by the same rule.
+    std::vector<TrajectorySample> ends;
+    const StateSnapshot &a = run.snapshots.front(), &b = run.snapshots.back();
+    for (std::size_t k = 0; k < a.body_pos.size(); ++k) {
+      ends.push_back({a.step, a.time, a.strain, std::int32_t(k), a.body_pos[k], {}, 0});
+      ends.push_back({b.step, b.time, b.strain, std::int32_t(k), b.body_pos[k], {}, 0});
+    }
+    const TrackedMotion all = tracked_motion(ends, run.initial_height);
+    for (int k = 0; k < 3; ++k) {
+      r.count[k] = t.count[k];
+      r.max_displacement_mm[k] = t.max_displacement[k] * 1e3;
+      r.mean_displacement_mm[k] = t.mean_displacement[k] * 1e3;
+      r.mean_vertical_displacement_mm[k] = t.mean_vertical_displacement[k] * 1e3;
+      r.all_max_displacement_mm[k] = all.max_displacement[k] * 1e3;
+      r.all_mean_displacement_mm[k] = all.mean_displacement[k] * 1e3;
+    }
+    s.motion_range = r;
+  }
   if (spec.analysis.compare_study) s.study = compare_with_study(s, run);
   return s;
 }
@@ -239,6 +274,19 @@ SummaryStudy compare_with_study(const CompressSummary& s, const CompressionRun& 
     c.max_contact_force_N.push_back(
         {p.stress * 1e-6, p.value, st ? st->max_contact_force_N : kNaN});
   }
+  for (const StudyPoint& p : ref.particle_force) {
+    const SummaryState* st = state_at(p.stress);
+    c.particle_force_N.push_back({p.stress * 1e-6, p.value,
+                                  st ? st->particle_magnitude_sum_max_N : kNaN,
+                                  st ? st->particle_vector_sum_max_N : kNaN});
+  }
+  c.motion_upper_study_mm = ref.motion_upper * 1e3;
+  c.motion_lower_study_mm = ref.motion_lower * 1e3;
+  const bool tracked = s.motion_range.has_value();
+  c.motion_upper_mm =
+      tracked && s.motion_range->count[2] ? s.motion_range->max_displacement_mm[2] : kNaN;
+  c.motion_lower_mm =
+      tracked && s.motion_range->count[0] ? s.motion_range->max_displacement_mm[0] : kNaN;
   c.porosity_bed = s.bed.porosity;
   c.porosity_final = s.loading.final_porosity;
   return c;
@@ -363,7 +411,13 @@ void tables_to_json(const CompressSummary& s, json& j) {
                              {"mean_abs_cos_to_vertical", m.resultant_mean_abs_cos_to_vertical},
                              {"mostly_vertical_fraction", m.resultant_mostly_vertical_fraction},
                              {"radially_outward_fraction", m.resultant_radially_outward_fraction}}},
-                           {"porosity_by_height", m.porosity_by_height}});
+                           {"porosity_by_height", m.porosity_by_height},
+                           {"particle_force",
+                            {{"particles_in_contact", m.particles_in_contact},
+                             {"vector_sum_max_N", m.particle_vector_sum_max_N},
+                             {"vector_sum_mean_N", m.particle_vector_sum_mean_N},
+                             {"magnitude_sum_max_N", m.particle_magnitude_sum_max_N},
+                             {"magnitude_sum_mean_N", m.particle_magnitude_sum_mean_N}}}});
   for (const SummaryTable4Row& r : s.table4)
     j["table4"].push_back({{"point", r.point},
                            {"stress_MPa", r.stress_MPa},
@@ -385,6 +439,22 @@ void tables_to_json(const CompressSummary& s, json& j) {
          {"mean_vertical_displacement_mm", thirds(m.mean_vertical_displacement_mm)},
          {"max_rotation_deg", thirds(m.max_rotation_deg)},
          {"mean_angular_speed_rad_s", thirds(m.mean_angular_speed_rad_s)}});
+  if (s.motion_range) {
+    const SummaryMotionRange& r = *s.motion_range;
+    j["motion_range"] = {{"rule", r.rule},
+                         {"file", r.file},
+                         {"tracked_particles", r.particles},
+                         {"interval_steps", r.interval_steps},
+                         {"interval_s", r.interval_s},
+                         {"samples_per_particle", r.samples_per_particle},
+                         {"count", thirds(r.count)},
+                         {"max_displacement_mm", thirds(r.max_displacement_mm)},
+                         {"mean_displacement_mm", thirds(r.mean_displacement_mm)},
+                         {"mean_vertical_displacement_mm", thirds(r.mean_vertical_displacement_mm)},
+                         {"all_particles",
+                          {{"max_displacement_mm", thirds(r.all_max_displacement_mm)},
+                           {"mean_displacement_mm", thirds(r.all_mean_displacement_mm)}}}};
+  }
 }
 
 /// comparison.study and files.
@@ -408,6 +478,14 @@ void study_and_files_to_json(const CompressSummary& s, json& j) {
     for (const SummaryStudyValue& v : c.max_contact_force_N)
       o["max_contact_force_N"].push_back(
           {{"stress_MPa", v.stress_MPa}, {"study", v.study}, {"ours", num(v.ours)}});
+    for (const SummaryStudyParticleForce& v : c.particle_force_N)
+      o["particle_force_N"].push_back({{"stress_MPa", v.stress_MPa},
+                                       {"study", v.study},
+                                       {"magnitude_sum_max", num(v.magnitude_sum_max)},
+                                       {"vector_sum_max", num(v.vector_sum_max)}});
+    o["motion_range_mm"] = {
+        {"upper", {{"study", c.motion_upper_study_mm}, {"ours", num(c.motion_upper_mm)}}},
+        {"lower", {{"study", c.motion_lower_study_mm}, {"ours", num(c.motion_lower_mm)}}}};
     o["porosity"] = {{"bed", c.porosity_bed}, {"final", c.porosity_final}, {"study", nullptr}};
   }
   if (s.plot_files) j["files"]["plots"] = *s.plot_files;
@@ -531,6 +609,12 @@ void tables_from_json(const json& j, CompressSummary& s) {
     st.resultant_mostly_vertical_fraction = get_num(r, "mostly_vertical_fraction");
     st.resultant_radially_outward_fraction = get_num(r, "radially_outward_fraction");
     st.porosity_by_height = m.at("porosity_by_height").get<std::vector<double>>();
+    const json& pf = m.at("particle_force");
+    st.particles_in_contact = pf.at("particles_in_contact").get<long>();
+    st.particle_vector_sum_max_N = get_num(pf, "vector_sum_max_N");
+    st.particle_vector_sum_mean_N = get_num(pf, "vector_sum_mean_N");
+    st.particle_magnitude_sum_max_N = get_num(pf, "magnitude_sum_max_N");
+    st.particle_magnitude_sum_mean_N = get_num(pf, "magnitude_sum_mean_N");
     s.states.push_back(st);
   }
   for (const json& r : j.value("table4", json::array()))
@@ -547,6 +631,24 @@ void tables_from_json(const json& j, CompressSummary& s) {
                         get_thirds<double>(m.at("mean_vertical_displacement_mm")),
                         get_thirds<double>(m.at("max_rotation_deg")),
                         get_thirds<double>(m.at("mean_angular_speed_rad_s"))});
+  if (j.contains("motion_range")) {
+    const json& m = j.at("motion_range");
+    SummaryMotionRange r;
+    r.rule = m.at("rule").get<std::string>();
+    r.file = m.at("file").get<std::string>();
+    r.particles = m.at("tracked_particles").get<long>();
+    r.interval_steps = m.at("interval_steps").get<long>();
+    r.interval_s = get_num(m, "interval_s");
+    r.samples_per_particle = m.at("samples_per_particle").get<long>();
+    r.count = get_thirds<long>(m.at("count"));
+    r.max_displacement_mm = get_thirds<double>(m.at("max_displacement_mm"));
+    r.mean_displacement_mm = get_thirds<double>(m.at("mean_displacement_mm"));
+    r.mean_vertical_displacement_mm = get_thirds<double>(m.at("mean_vertical_displacement_mm"));
+    r.all_max_displacement_mm = get_thirds<double>(m.at("all_particles").at("max_displacement_mm"));
+    r.all_mean_displacement_mm =
+        get_thirds<double>(m.at("all_particles").at("mean_displacement_mm"));
+    s.motion_range = r;
+  }
 }
 
 void study_and_files_from_json(const json& j, CompressSummary& s) {
@@ -567,6 +669,14 @@ void study_and_files_from_json(const json& j, CompressSummary& s) {
     for (const json& v : o.at("max_contact_force_N"))
       c.max_contact_force_N.push_back(
           {get_num(v, "stress_MPa"), get_num(v, "study"), get_num(v, "ours")});
+    for (const json& v : o.value("particle_force_N", json::array()))
+      c.particle_force_N.push_back({get_num(v, "stress_MPa"), get_num(v, "study"),
+                                    get_num(v, "magnitude_sum_max"), get_num(v, "vector_sum_max")});
+    const json& mr = o.at("motion_range_mm");
+    c.motion_upper_study_mm = get_num(mr.at("upper"), "study");
+    c.motion_upper_mm = get_num(mr.at("upper"), "ours");
+    c.motion_lower_study_mm = get_num(mr.at("lower"), "study");
+    c.motion_lower_mm = get_num(mr.at("lower"), "ours");
     c.porosity_bed = get_num(o.at("porosity"), "bed");
     c.porosity_final = get_num(o.at("porosity"), "final");
     s.study = c;
@@ -636,6 +746,24 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
     std::snprintf(buf, sizeof buf, "  %-10s %.4f   %9.3f  %6ld  %6ld  %12.1f  %.2f\n",
                   m.state.c_str(), m.strain, m.stress_MPa, m.force_chains, m.strong_chains,
                   m.max_contact_force_N, m.coordination_number);
+    t << buf;
+  }
+  t << "  force on particles [N]: state, largest / mean |sum F| (vector sum), largest / mean "
+       "sum |F| (magnitudes)\n";
+  for (const SummaryState& m : s.states) {
+    std::snprintf(buf, sizeof buf, "  %-10s %9.1f %9.1f   %9.1f %9.1f\n", m.state.c_str(),
+                  m.particle_vector_sum_max_N, m.particle_vector_sum_mean_N,
+                  m.particle_magnitude_sum_max_N, m.particle_magnitude_sum_mean_N);
+    t << buf;
+  }
+  if (s.motion_range) {
+    const SummaryMotionRange& r = *s.motion_range;
+    std::snprintf(buf, sizeof buf,
+                  "  motion range of %ld tracked particles (lower | middle | upper third): max "
+                  "%.2f | %.2f | %.2f mm, mean %.2f | %.2f | %.2f mm\n",
+                  r.particles, r.max_displacement_mm[0], r.max_displacement_mm[1],
+                  r.max_displacement_mm[2], r.mean_displacement_mm[0], r.mean_displacement_mm[1],
+                  r.mean_displacement_mm[2]);
     t << buf;
   }
   if (s.study) {

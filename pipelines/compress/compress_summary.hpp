@@ -132,6 +132,22 @@ struct SummaryState {
   double resultant_mean_N = 0, resultant_mean_abs_cos_to_vertical = 0,
          resultant_mostly_vertical_fraction = 0, resultant_radially_outward_fraction = 0;
   std::vector<double> porosity_by_height;
+  /// Force on particles over those with a contact (MicroState): |Σ F| and Σ |F| [N].
+  long particles_in_contact = 0;
+  double particle_vector_sum_max_N = 0, particle_vector_sum_mean_N = 0;
+  double particle_magnitude_sum_max_N = 0, particle_magnitude_sum_mean_N = 0;
+};
+
+/// Motion range of the tracked particles (trajectories.csv) from seating to the final state,
+/// by third of the initial bed height H0, and of all particles beside it.
+struct SummaryMotionRange {
+  std::string rule;
+  std::string file;  ///< "trajectories.csv"
+  long particles = 0, interval_steps = 0, samples_per_particle = 0;
+  double interval_s = 0;
+  std::array<long, 3> count{};  ///< tracked particles per third
+  Thirds max_displacement_mm{}, mean_displacement_mm{}, mean_vertical_displacement_mm{};
+  Thirds all_max_displacement_mm{}, all_mean_displacement_mm{};  ///< every particle
 };
 
 /// A row of Table 4 (the study's micro table): at the analysis.stresses states when there
@@ -165,6 +181,12 @@ struct SummaryStudyPoint {
   double stress_MPa = 0, strain_study = 0, strain = 0, E_R = 0;
 };
 
+/// Fig. 5 "force on particles" beside ours: the largest Σ |F| and |Σ F| of a particle.
+struct SummaryStudyParticleForce {
+  double stress_MPa = 0;
+  double study = 0, magnitude_sum_max = 0, vector_sum_max = 0;  ///< [N]; ours NaN if absent
+};
+
 /// `comparison.study`: the run beside the source study (analysis.compare_study).
 struct SummaryStudy {
   std::string source;
@@ -173,6 +195,11 @@ struct SummaryStudy {
   double mean_E_R = 0, max_E_R = 0;                      ///< over the points reached (NaN if none)
   double study_own_mean_E_R = 0, study_own_max_E_R = 0;  ///< the study's simulation vs lab
   std::vector<SummaryStudyValue> contacts, max_contact_force_N;
+  std::vector<SummaryStudyParticleForce> particle_force_N;
+  /// Fig. 7's motion range (largest displacement of a tracked particle) of the upper and the
+  /// lower third [mm]: the study's and ours (NaN: no tracked particle there).
+  double motion_upper_study_mm = 0, motion_lower_study_mm = 0;
+  double motion_upper_mm = 0, motion_lower_mm = 0;
   double porosity_bed = 0, porosity_final = 0;  ///< ours (the study gives none) [-]
 };
 
@@ -190,7 +217,8 @@ struct CompressSummary {
   std::vector<SummaryState> states;
   std::vector<SummaryTable4Row> table4;
   std::vector<SummaryMotion> motion;
-  std::optional<SummaryStudy> study;                              ///< comparison.study
+  std::optional<SummaryMotionRange> motion_range;  ///< absent without tracked particles
+  std::optional<SummaryStudy> study;               ///< comparison.study
   std::optional<std::vector<std::string>> plot_files, vtk_files;  ///< files.plots / files.vtk
 
   /// strain_at for `stress_MPa`; NaN if absent or not reached.

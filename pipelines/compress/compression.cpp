@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/checkpoint.hpp"
 
 namespace pipelines {
@@ -51,6 +52,25 @@ StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, lo
   return s;
 }
 
+/// Appends one sample of every tracked particle's path and restarts their running speed maxima.
+void sample_tracked(const dem::System& sys, CompressionRun& run, long step, double time,
+                    double strain) {
+  const auto& pos = sys.body_position();
+  const auto& omega = sys.body_angular_velocity();
+  for (std::size_t k = 0; k < run.tracked.size(); ++k) {
+    const std::int32_t b = run.tracked[k];
+    run.trajectory.push_back({step, time, strain, b, pos[b], omega[b], run.tracked_max_speed[k]});
+    run.tracked_max_speed[k] = 0.0;
+  }
+}
+
+/// The running speed maximum of each tracked particle, after a step.
+void update_tracked_speed(const dem::System& sys, CompressionRun& run) {
+  const auto& vel = sys.body_velocity();
+  for (std::size_t k = 0; k < run.tracked.size(); ++k)
+    run.tracked_max_speed[k] = std::max(run.tracked_max_speed[k], dem::norm(vel[run.tracked[k]]));
+}
+
 /// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
 /// a stop request into RunInterrupted once the checkpoint is on disk.
 class Checkpointer {
@@ -82,6 +102,9 @@ class Checkpointer {
     ck.initial_height = run.initial_height;
     ck.curve = run.curve;
     ck.snapshots = run.snapshots;
+    ck.tracked = run.tracked;
+    ck.trajectory = run.trajectory;
+    ck.tracked_max_speed = run.tracked_max_speed;
     ck.warnings = run.warnings;
     for (const std::string& w : sys.warnings())
       if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
@@ -305,12 +328,23 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   double counted = 0;  // wall seconds of this session already added to the cursor
   last_print = t_load;
   double last_print_stress = 0, last_print_wall = 0;
+  // Paths of the tracked particles: sampled every trajectory_interval steps from seating on.
+  run.trajectory_interval = spec.analysis.trajectory_interval_steps;
+  const double slab = section_slab(spec.analysis, run.mean_size);
+  auto strain_now = [&] {
+    return cursor.seated ? (cursor.seating_z - sys.walls()[run.platen_wall].point.z) / h0 : 0.0;
+  };
   while (true) {
     double fp = 0, ff = 0;
     for (long k = 0; k < record_every; ++k) {
       sys.step(1);
       fp += sys.wall_force(run.platen_wall).z;
       ff -= sys.wall_force(run.floor_wall).z;
+      if (run.tracked.empty()) continue;
+      update_tracked_speed(sys, run);
+      const long step = sys.step_count() - step0;
+      if ((step - run.trajectory.front().step) % run.trajectory_interval == 0)
+        sample_tracked(sys, run, step, sys.time() - time0, strain_now());
     }
     if (!cursor.seated) {
       if (fp / record_every / run.platen_area < L.seating_stress) {
@@ -335,6 +369,11 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       const CurvePoint& p0 = run.curve.back();
       run.snapshots.push_back(
           take_snapshot(sys, "initial", p0.step, p0.time, 0, p0.stress, p0.platen_z));
+      run.tracked = choose_tracked(sys.body_position(), spec.analysis.trajectory_particles, slab);
+      run.trajectory.clear();
+      run.tracked_max_speed.assign(run.tracked.size(), 0.0);
+      update_tracked_speed(sys, run);
+      sample_tracked(sys, run, p0.step, p0.time, 0.0);
       next_snapshot = L.snapshot_strain;
       next_user = 0;
       continue;
@@ -349,6 +388,9 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         cursor.seat_rows = 0;
         run.curve.clear();
         run.snapshots.clear();
+        run.tracked.clear();
+        run.trajectory.clear();
+        run.tracked_max_speed.clear();
         next_user = 0;
         continue;
       }
@@ -406,6 +448,8 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   const CurvePoint& last = run.curve.back();
   run.snapshots.push_back(
       take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
+  if (!run.tracked.empty() && run.trajectory.back().step != last.step)
+    sample_tracked(sys, run, last.step, last.time, last.strain);
   run.loading_steps = sys.step_count() - step0;
   run.loading_wall_seconds = cursor.loading_wall_seconds;
   run.walls = sys.walls();
@@ -464,6 +508,9 @@ CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckp
   run.seating_z = saved.cursor.seating_z;
   run.curve = saved.curve;
   run.snapshots = saved.snapshots;
+  run.tracked = saved.tracked;
+  run.trajectory = saved.trajectory;
+  run.tracked_max_speed = saved.tracked_max_speed;
   run.warnings = saved.warnings;
   RunCursor cursor = saved.cursor;
   say(fmt("resumed at step %.0f, t = %.4f s", double(bed.system.step_count()), bed.system.time()));

@@ -241,7 +241,10 @@ void force_chain_plot(const CompressionRun& run, const StateSnapshot& s, const s
   });
 }
 
-/// Trajectories of the particles of the section, and displacement and angular speed by height.
+/// The study's Fig. 7: the sampled paths of the tracked particles (run.trajectory) in the
+/// vertical section, magnified about their starting points, with the thirds of H0 and their
+/// motion range; beside it displacement and angular speed of every particle against height
+/// between the first and the last analysis state.
 void trajectory_plot(const CompressionRun& run, const std::vector<const StateSnapshot*>& st,
                      double slab, const fs::path& file) {
   const StateSnapshot& a = *st.front();
@@ -251,14 +254,27 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
   const double bottom = -0.14 * H;
   const double dt = b.time - a.time;
   std::vector<double> height, disp, omega;
-  double omax = 0, dmax = 0;
   for (std::size_t k = 0; k < a.body_pos.size(); ++k) {
     height.push_back(a.body_pos[k].z * 1e3);
     disp.push_back(dem::norm(b.body_pos[k] - a.body_pos[k]) * 1e3);
     omega.push_back(dt > 0 ? rotation_angle(a.body_quat[k], b.body_quat[k]) / dt : 0.0);
-    omax = std::max(omax, omega.back());
-    dmax = std::max(dmax, disp.back());
   }
+  // The tracked paths, per particle in sample order [mm], and their mean |omega| [rad/s].
+  std::vector<std::vector<dem::Vec3>> path(run.tracked.size());
+  std::vector<double> path_omega(run.tracked.size(), 0.0);
+  for (std::size_t k = 0; k < run.trajectory.size(); ++k) {
+    const std::size_t p = k % std::max<std::size_t>(1, run.tracked.size());
+    path[p].push_back(1e3 * run.trajectory[k].position);
+    path_omega[p] += dem::norm(run.trajectory[k].angular_velocity);
+  }
+  double omax = 0, dmax = 0;
+  for (std::size_t p = 0; p < path.size(); ++p) {
+    if (path[p].empty()) continue;
+    path_omega[p] /= path[p].size();
+    omax = std::max(omax, path_omega[p]);
+    for (const dem::Vec3& q : path[p]) dmax = std::max(dmax, dem::norm(q - path[p].front()));
+  }
+  const TrackedMotion tm = tracked_motion(run.trajectory, run.initial_height);
   // Magnify the paths so millimetre motions are visible.
   const double mag = dmax > 0 ? std::clamp(0.15 * R / dmax, 1.0, 20.0) : 1.0;
   render(file, 1280, 620, [&](plstream& pls) {
@@ -268,26 +284,49 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
     pls.vpas(0.05, 0.40, 0.24, 0.88, (H - bottom) / (2.2 * R));
     pls.wind(-1.1 * R, 1.1 * R, bottom, H);
     char title[200];
-    std::snprintf(title, sizeof title, "Trajectories %s → %s, |y| < %.0f mm, paths ×%.1f",
-                  a.label.c_str(), b.label.c_str(), 0.5 * slab * 1e3, mag);
-    frame(pls, "x [mm]", "height z [mm]", title, false);
+    if (run.tracked.empty())
+      std::snprintf(title, sizeof title, "No tracked particles (analysis.trajectory_particles)");
+    else
+      std::snprintf(title, sizeof title, "Paths of %zu particles, |y| < %.0f mm, ×%.1f",
+                    run.tracked.size(), 0.5 * slab * 1e3, mag);
+    frame(pls, "x [mm]", "height z [mm]", "", false);
+    pls.mtex("t", 3.0, 0.5, 0.5, title);
     drum_outline(pls, R, H);
-    for (std::size_t k = 0; k < a.body_pos.size(); ++k) {
-      if (std::abs(a.body_pos[k].y) > 0.5 * slab) continue;
-      const dem::Vec3 p0 = a.body_pos[k];
+    // Thirds of H0 (dashed) and the largest displacement of a tracked particle in each.
+    const double h0 = run.initial_height * 1e3;
+    pls.col0(kGrey);
+    pls.lsty(2);
+    for (int t = 1; t < 3; ++t) segment(pls, -R, t * h0 / 3, R, t * h0 / 3);
+    pls.lsty(1);
+    if (!run.tracked.empty()) {
+      char sub[200];
+      std::snprintf(sub, sizeof sub,
+                    "every %ld steps; largest displacement lower | middle | upper third: "
+                    "%.1f | %.1f | %.1f mm",
+                    run.trajectory_interval, tm.max_displacement[0] * 1e3,
+                    tm.max_displacement[1] * 1e3, tm.max_displacement[2] * 1e3);
+      pls.col0(kBlack);
+      pls.schr(0, 0.55);
+      pls.mtex("t", 1.2, 0.5, 0.5, sub);
+    }
+    pls.schr(0, 0.7);
+    for (std::size_t p = 0; p < path.size(); ++p) {
+      if (path[p].empty()) continue;
+      const dem::Vec3 p0 = path[p].front();
       pls.col0(kGrey);
-      marker(pls, p0.x * 1e3, p0.z * 1e3, "•");
-      pls.col1(omax > 0 ? omega[k] / omax : 0.0);
-      pls.width(2.5);
-      for (std::size_t s = 1; s < st.size(); ++s) {
-        const dem::Vec3 q0 = p0 + mag * (st[s - 1]->body_pos[k] - p0);
-        const dem::Vec3 q1 = p0 + mag * (st[s]->body_pos[k] - p0);
-        segment(pls, q0.x * 1e3, q0.z * 1e3, q1.x * 1e3, q1.z * 1e3);
+      marker(pls, p0.x, p0.z, "•");
+      pls.col1(omax > 0 ? path_omega[p] / omax : 0.0);
+      pls.width(2.0);
+      std::vector<double> x, z;
+      for (const dem::Vec3& q : path[p]) {
+        x.push_back(p0.x + mag * (q.x - p0.x));
+        z.push_back(p0.z + mag * (q.z - p0.z));
       }
+      polyline(pls, x, z);
       pls.width(1.0);
     }
     scale_bar(pls, -R, 0.55 * bottom, nice_length(2 * R), 0.06 * std::abs(bottom));
-    colour_bar(pls, 0.08, 0.37, 0.085, 0.115, omax, "mean angular speed [rad/s]");
+    colour_bar(pls, 0.08, 0.37, 0.085, 0.115, omax, "mean |#gw| along the path [rad/s]");
     // Panels 2 and 3: displacement and angular speed against the starting height.
     auto scatter = [&](double x0, double x1, const std::vector<double>& v, const char* t,
                        const char* xl) {
@@ -299,7 +338,8 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
       pls.col0(kBlue);
       for (std::size_t k = 0; k < v.size(); ++k) marker(pls, v[k], height[k], "•");
     };
-    scatter(0.50, 0.71, disp, "Displacement", "|displacement| [mm]");
+    std::string t2 = "Displacement, " + a.label + " → " + b.label;
+    scatter(0.50, 0.71, disp, t2.c_str(), "|displacement| [mm]");
     scatter(0.79, 0.98, omega, "Angular speed", "rotation / time [rad/s]");
   });
 }

@@ -57,6 +57,19 @@ struct StateSnapshot {
   std::vector<dem::ContactRecord> contacts;
 };
 
+/// One sample of a tracked particle's path (trajectories.csv).
+struct TrajectorySample {
+  long step = 0;               ///< loading step (as CurvePoint::step)
+  double time = 0;             ///< since the start of loading [s]
+  double strain = 0;           ///< [-] at this step
+  std::int32_t body = 0;       ///< body id
+  dem::Vec3 position;          ///< centre of mass [m]
+  dem::Vec3 angular_velocity;  ///< [rad/s]
+  /// Largest speed |v| at the ends of the steps since the previous sample (at the first
+  /// sample: its speed then) [m/s].
+  double max_speed = 0;
+};
+
 /// Everything a run produces.
 struct CompressionRun {
   ParticleSet particles;
@@ -76,6 +89,13 @@ struct CompressionRun {
   std::vector<int32_t> sphere_body;
   std::vector<int32_t> body_first_sphere, body_sphere_count;
   std::vector<dem::Wall> walls;  ///< as at the end of the run
+  /// Tracked particles (body ids, chosen at seating) and their paths, sampled every
+  /// trajectory_interval loading steps from seating on, and at the final state.
+  std::vector<std::int32_t> tracked;
+  std::vector<TrajectorySample> trajectory;  ///< by step, then in the order of `tracked`
+  long trajectory_interval = 0;              ///< [steps]
+  /// Loop state: each tracked particle's largest speed since the last sample [m/s].
+  std::vector<double> tracked_max_speed;
   int platen_wall = 0, floor_wall = 0, drum_wall = 0;
   bool target_reached = false;
   std::string stop_reason;

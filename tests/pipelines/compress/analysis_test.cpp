@@ -114,5 +114,68 @@ TEST(Analysis, StrongAndWeakByTheStudysRuleAndByTheMeanForce) {
   EXPECT_EQ(m.weak_mean, 3);
 }
 
+// A particle squeezed between two equal and opposite forces carries 2F with a zero vector sum;
+// a particle on the floor with one contact has Σ|F| = |Σ F| exactly; the reaction of a pair
+// contact acts on j.
+TEST(Analysis, ParticleForcesVectorSumAndSumOfMagnitudes) {
+  dem::ContactRecord top, bottom, wall;
+  top.body_i = 0, top.body_j = 1, top.force = {0, 0, -30};  // body 1 pushes body 0 down
+  bottom.body_i = 0, bottom.wall = 0, bottom.force = {0, 0, 30};
+  wall.body_i = 2, wall.wall = 0, wall.force = {3, 0, 4};
+  const ParticleForces p = particle_forces({top, bottom, wall}, 3);
+  EXPECT_DOUBLE_EQ(dem::norm(p.resultant[0]), 0.0);
+  EXPECT_DOUBLE_EQ(p.magnitude_sum[0], 60.0);
+  EXPECT_EQ(p.contacts[0], 2);
+  EXPECT_DOUBLE_EQ(p.resultant[1].z, 30.0);  // the reaction on j
+  EXPECT_DOUBLE_EQ(p.magnitude_sum[1], 30.0);
+  EXPECT_EQ(p.contacts[2], 1);
+  EXPECT_DOUBLE_EQ(p.magnitude_sum[2], 5.0);
+  EXPECT_DOUBLE_EQ(dem::norm(p.resultant[2]), 5.0);
+  // analyse_state reports the largest and the mean over the particles in contact.
+  const CompressionRun run = testing::synthetic_run();
+  StateSnapshot s = run.snapshots[1];
+  s.contacts = {top, bottom};
+  const MicroState m = analyse_state(s, run, 1.0 / 3.0, 4);
+  EXPECT_EQ(m.particles_in_contact, 2);
+  EXPECT_DOUBLE_EQ(m.particle_magnitude_sum_max, 60.0);
+  EXPECT_DOUBLE_EQ(m.particle_magnitude_sum_mean, 45.0);
+  EXPECT_DOUBLE_EQ(m.particle_resultant_max, 30.0);
+  EXPECT_DOUBLE_EQ(m.particle_resultant_mean, 15.0);
+}
+
+// Tracked particles come from the section |y| <= slab/2 only, spread over the height ranks.
+TEST(Analysis, TrackedParticlesAreTheSectionsSpreadOverTheHeight) {
+  std::vector<dem::Vec3> pos;
+  for (int k = 0; k < 100; ++k) pos.push_back({0, k % 2 ? 0.05 : 0.0, 0.001 * k});  // odd: out
+  const std::vector<std::int32_t> t = choose_tracked(pos, 5, 0.02);
+  ASSERT_EQ(t.size(), 5u);
+  for (std::int32_t b : t) EXPECT_EQ(b % 2, 0) << b;
+  // 50 candidates at z = 0, 2, ..., 98 mm: the middles of five runs of ten ranks.
+  EXPECT_EQ(t, (std::vector<std::int32_t>{10, 30, 50, 70, 90}));
+  EXPECT_EQ(choose_tracked(pos, 80, 0.02).size(), 50u);  // all of the section
+  EXPECT_TRUE(choose_tracked(pos, 0, 0.02).empty());
+  EXPECT_EQ(choose_tracked(pos, 5, 0.02), t);  // deterministic
+}
+
+// Motion per third of H0 by the first sample's height, from the first to the last sample.
+TEST(Analysis, TrackedMotionByThirdOfTheBedHeight) {
+  std::vector<TrajectorySample> s;
+  // Body 4 low (z 10 mm) moves 1 mm down, body 7 high (z 80 mm) 3 then 4 mm (3-4-5 triangle).
+  s.push_back({0, 0, 0, 4, {0, 0, 0.010}, {}, 0});
+  s.push_back({0, 0, 0, 7, {0, 0, 0.080}, {}, 0});
+  s.push_back({10, 1, 0.01, 4, {0, 0, 0.0095}, {}, 0});
+  s.push_back({10, 1, 0.01, 7, {0.001, 0, 0.078}, {}, 0});
+  s.push_back({20, 2, 0.02, 4, {0, 0, 0.009}, {}, 0});
+  s.push_back({20, 2, 0.02, 7, {0.003, 0, 0.076}, {}, 0});
+  const TrackedMotion m = tracked_motion(s, 0.09);
+  EXPECT_EQ(m.count[0], 1);
+  EXPECT_EQ(m.count[1], 0);
+  EXPECT_EQ(m.count[2], 1);
+  EXPECT_NEAR(m.max_displacement[0], 0.001, 1e-15);
+  EXPECT_NEAR(m.max_displacement[2], 0.005, 1e-15);
+  EXPECT_NEAR(m.mean_vertical_displacement[2], -0.004, 1e-15);
+  EXPECT_EQ(m.max_displacement[1], 0.0);
+}
+
 }  // namespace
 }  // namespace pipelines

@@ -82,6 +82,13 @@ void expect_bitwise_same(const CompressionRun& a, const CompressionRun& b) {
   EXPECT_EQ(a.initial_height, b.initial_height);
   EXPECT_EQ(a.loading_steps, b.loading_steps);
   EXPECT_EQ(a.stop_reason, b.stop_reason);
+  EXPECT_EQ(a.tracked, b.tracked);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    ASSERT_EQ(a.trajectory[k].step, b.trajectory[k].step) << "sample " << k;
+    ASSERT_EQ(a.trajectory[k].position.z, b.trajectory[k].position.z) << "sample " << k;
+    ASSERT_EQ(a.trajectory[k].max_speed, b.trajectory[k].max_speed) << "sample " << k;
+  }
   ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
   for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
     const StateSnapshot &s = a.snapshots[k], &t = b.snapshots[k];
@@ -115,6 +122,7 @@ TEST(CompressCheckpoint, InterruptedAndResumedRunIsBitwiseTheStraightRun) {
   const CompressionRun straight = run_compression(spec, 11);
   ASSERT_TRUE(straight.target_reached) << straight.stop_reason;
   ASSERT_GT(straight.curve.size(), 10u);
+  ASSERT_FALSE(straight.trajectory.empty());  // the paths are part of the resumed state
   const fs::path dir = fresh_dir("lib");
   const fs::path file = dir / "checkpoint.bin";
 

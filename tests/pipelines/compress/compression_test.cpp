@@ -10,6 +10,7 @@
 
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/compress_report.hpp"
+#include "pipelines/compress/compress_summary.hpp"
 #include "tests/pipelines/compress/synthetic_run.hpp"
 
 namespace pipelines {
@@ -119,6 +120,124 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
   EXPECT_GT(lines, 0);
   EXPECT_EQ(polys, 2 + 48);
   std::filesystem::remove_all(out);
+}
+
+// Forces and motion as the study shows them (issue 13, item 4), on the CI sample, run once for
+// the three tests below (tracked paths sampled every 400 steps).
+class CiSampleMotion : public ::testing::Test {
+ protected:
+  static constexpr long kInterval = 400;
+  static void SetUpTestSuite() {
+    spec_ = new CompressSpec(spec_of("ci.toml", {"analysis.trajectory_interval_steps=400",
+                                                 "output.plots=false", "output.vtk=false"}));
+    run_ = new CompressionRun(run_compression(*spec_, 20240611));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete spec_;
+  }
+  static CompressSpec* spec_;
+  static CompressionRun* run_;
+};
+CompressSpec* CiSampleMotion::spec_ = nullptr;
+CompressionRun* CiSampleMotion::run_ = nullptr;
+
+// Σ |F| >= |Σ F| for every particle of every stored state, equal for a particle with one
+// contact; at the final state the force through the particles (Σ |F|) far exceeds what is
+// left unbalanced (|Σ F|, about the weight at rest), and it grew with the load.
+TEST_F(CiSampleMotion, MagnitudeSumBoundsTheVectorSumForEveryParticleSlow) {
+  const CompressionRun& run = *run_;
+  ASSERT_TRUE(run.target_reached) << run.stop_reason;
+  long single = 0;
+  for (const StateSnapshot& s : run.snapshots) {
+    const ParticleForces pf = particle_forces(s.contacts, static_cast<int>(s.body_pos.size()));
+    for (std::size_t b = 0; b < s.body_pos.size(); ++b) {
+      const double vec = dem::norm(pf.resultant[b]), mag = pf.magnitude_sum[b];
+      ASSERT_GE(mag, vec * (1 - 1e-12)) << s.label << " particle " << b;
+      if (pf.contacts[b] == 1) {
+        ++single;
+        ASSERT_NEAR(mag, vec, 1e-12 * mag) << s.label << " particle " << b;
+      }
+      // The resultant of a snapshot is this vector sum.
+      ASSERT_NEAR(dem::norm(s.body_contact_force[b] - pf.resultant[b]), 0.0, 1e-9 * (1 + mag));
+    }
+  }
+  EXPECT_GT(single, 0) << "no particle with exactly one contact: the equality is untested";
+  const StateSnapshot& first = run.snapshots.front();
+  const StateSnapshot& last = run.snapshots.back();
+  const MicroState m0 = analyse_state(first, run, 1.0 / 3.0, 4);
+  const MicroState m1 = analyse_state(last, run, 1.0 / 3.0, 4);
+  EXPECT_GT(m1.particle_magnitude_sum_mean, 10 * m1.particle_resultant_mean);
+  EXPECT_GT(m1.particle_magnitude_sum_max, 2 * m0.particle_magnitude_sum_max);
+}
+
+// Paths are sampled every configured interval from seating (the curve's first row) to the
+// final row, the same particles at every sample, and are continuous: between two samples a
+// particle moves at most its largest speed over them times the interval (5 % for the
+// half-step velocity the position is drifted with, velocity Verlet). trajectories.csv has a
+// row per sample.
+TEST_F(CiSampleMotion, TrajectoriesAreSampledEveryIntervalAndContinuousSlow) {
+  const CompressionRun& run = *run_;
+  const std::size_t n = run.tracked.size();
+  ASSERT_GT(n, 5u);
+  ASSERT_LE(n, static_cast<std::size_t>(spec_->analysis.trajectory_particles));
+  ASSERT_EQ(run.trajectory.size() % n, 0u);
+  const std::size_t samples = run.trajectory.size() / n;
+  ASSERT_GT(samples, 10u);
+  EXPECT_EQ(run.trajectory_interval, kInterval);
+  EXPECT_EQ(run.trajectory.front().step, run.curve.front().step);
+  EXPECT_EQ(run.trajectory.back().step, run.curve.back().step);
+  double max_jump_ratio = 0;
+  for (std::size_t k = 1; k < samples; ++k)
+    for (std::size_t p = 0; p < n; ++p) {
+      const TrajectorySample& a = run.trajectory[(k - 1) * n + p];
+      const TrajectorySample& b = run.trajectory[k * n + p];
+      ASSERT_EQ(b.body, run.tracked[p]);
+      ASSERT_EQ(a.body, b.body);
+      const long gap = b.step - a.step;
+      if (k + 1 < samples)
+        ASSERT_EQ(gap, kInterval) << "sample " << k;
+      else
+        ASSERT_TRUE(gap > 0 && gap <= kInterval) << "last gap " << gap;
+      ASSERT_NEAR(b.time - a.time, gap * run.dt, 1e-9 * b.time);
+      const double jump = dem::norm(b.position - a.position);
+      const double bound = b.max_speed * gap * run.dt;
+      ASSERT_LE(jump, 1.05 * bound + 1e-12) << "particle " << b.body << " sample " << k;
+      if (bound > 0) max_jump_ratio = std::max(max_jump_ratio, jump / bound);
+    }
+  EXPECT_GT(max_jump_ratio, 0.0);
+  // Spread over the bed height: tracked particles start in each third.
+  const TrackedMotion m = tracked_motion(run.trajectory, run.initial_height);
+  for (int t = 0; t < 3; ++t) EXPECT_GT(m.count[t], 0) << "third " << t;
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "pipes_ci_trajectories.csv";
+  write_trajectories_csv(file, run);
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("particle_id,step,time_s,strain,x_m,y_m,z_m,", 0), 0u) << line;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, run.trajectory.size());
+  std::filesystem::remove(file);
+}
+
+// Under the platen the upper third of the bed moves more than the lower third (the study:
+// 37.8 mm against 4 mm), for the tracked particles and for all of them.
+TEST_F(CiSampleMotion, UpperThirdMovesMoreThanLowerThirdSlow) {
+  const CompressionRun& run = *run_;
+  const TrackedMotion m = tracked_motion(run.trajectory, run.initial_height);
+  ASSERT_GT(m.count[0], 0);
+  ASSERT_GT(m.count[2], 0);
+  EXPECT_GT(m.mean_displacement[2], m.mean_displacement[0]);
+  EXPECT_GT(m.max_displacement[2], m.max_displacement[0]);
+  EXPECT_LT(m.mean_vertical_displacement[2], 0.0) << "the upper third goes down";
+  const CompressSummary s =
+      make_compress_summary(*spec_, run, analyse_macro(run.curve, {}, 4), {}, {}, "ci.toml");
+  ASSERT_TRUE(s.motion_range.has_value());
+  EXPECT_GT(s.motion_range->all_mean_displacement_mm[2],
+            s.motion_range->all_mean_displacement_mm[0]);
+  EXPECT_EQ(s.motion_range->particles, static_cast<long>(run.tracked.size()));
 }
 
 // The study's indenter: a platen of half the drum's diameter. Its stress is its force over

@@ -53,6 +53,20 @@ inline CompressionRun synthetic_run() {
     s.contacts = {pair, wall};
     run.snapshots.push_back(s);
   }
+  // Both bodies tracked, sampled three times 10 steps apart.
+  run.tracked = {0, 1};
+  run.trajectory_interval = 10;
+  for (int k = 0; k < 3; ++k)
+    for (std::int32_t b = 0; b < 2; ++b) {
+      const dem::Vec3 p0 = run.snapshots[0].body_pos[b];
+      run.trajectory.push_back({10L * k,
+                                0.005 * k,
+                                0.025 * k,
+                                b,
+                                p0 + dem::Vec3{0.0002 * k * b, 0, -0.00025 * k * (1 + b)},
+                                {0, 0, 1.0 * b},
+                                0.05});
+    }
   for (int k = 0; k <= 20; ++k) {
     CurvePoint p;
     p.strain = 0.0025 * k;
