@@ -320,8 +320,11 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.number_or("analysis.section_thickness", Unit::kLength, a.section_thickness);
   a.height_bins = static_cast<int>(cfg.integer_or("analysis.height_bins", a.height_bins));
   a.compare_study = cfg.boolean_or("analysis.compare_study", a.compare_study);
-  a.trajectory_particles =
-      static_cast<int>(cfg.integer_or("analysis.trajectory_particles", a.trajectory_particles));
+  // Read as long and checked before the narrowing, so 1e10 is refused rather than wrapped.
+  const long tracked = cfg.integer_or("analysis.trajectory_particles", a.trajectory_particles);
+  if (tracked < 0 || tracked > 100000)
+    cfg.fail("analysis.trajectory_particles", "expected 0..100000 (0 = no trajectories)");
+  a.trajectory_particles = static_cast<int>(tracked);
   a.trajectory_interval_steps =
       cfg.integer_or("analysis.trajectory_interval_steps", a.trajectory_interval_steps);
   s.output.plots = cfg.boolean_or("output.plots", s.output.plots);

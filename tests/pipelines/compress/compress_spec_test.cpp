@@ -51,6 +51,13 @@ TEST(CompressSpec, BadInputIsRefusedNamingKeyAndValue) {
   expect_refused("drum.diameter=\"60 mm\"", "drum.diameter", "too small");
   expect_refused("compression.rate=\"0.1 kg\"", "compression.rate", "0.1 kg");
   expect_refused("compression.frcition=1", "compression.frcition", "unknown");
+  expect_refused("analysis.trajectory_interval_steps=0", "analysis.trajectory_interval_steps",
+                 ">= 1");
+  expect_refused("analysis.trajectory_particles=-3", "analysis.trajectory_particles", "-3");
+  expect_refused("analysis.trajectory_particles=10000000000", "analysis.trajectory_particles",
+                 "10000000000");
+  expect_refused("analysis.trajectory_interval_steps=\"1 ms\"",
+                 "analysis.trajectory_interval_steps", "1 ms");
 }
 
 TEST(CompressSpec, ShapesLibraryTakesTheLibrarysShapeRatio) {
