@@ -290,7 +290,7 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
       std::snprintf(title, sizeof title, "Paths of %zu particles, |y| < %.0f mm, ×%.1f",
                     run.tracked.size(), 0.5 * slab * 1e3, mag);
     frame(pls, "x [mm]", "height z [mm]", "", false);
-    pls.mtex("t", 3.0, 0.5, 0.5, title);
+    pls.mtex("t", 3.6, 0.5, 0.5, title);
     drum_outline(pls, R, H);
     // Thirds of H0 (dashed) and the largest displacement of a tracked particle in each.
     const double h0 = run.initial_height * 1e3;
@@ -299,15 +299,16 @@ void trajectory_plot(const CompressionRun& run, const std::vector<const StateSna
     for (int t = 1; t < 3; ++t) segment(pls, -R, t * h0 / 3, R, t * h0 / 3);
     pls.lsty(1);
     if (!run.tracked.empty()) {
-      char sub[200];
-      std::snprintf(sub, sizeof sub,
-                    "every %ld steps; largest displacement lower | middle | upper third: "
-                    "%.1f | %.1f | %.1f mm",
-                    run.trajectory_interval, tm.max_displacement[0] * 1e3,
-                    tm.max_displacement[1] * 1e3, tm.max_displacement[2] * 1e3);
+      char sub[2][120];
+      std::snprintf(sub[0], sizeof sub[0], "sampled every %ld steps; largest displacement",
+                    run.trajectory_interval);
+      std::snprintf(sub[1], sizeof sub[1], "lower | middle | upper third: %.2f | %.2f | %.2f mm",
+                    tm.max_displacement[0] * 1e3, tm.max_displacement[1] * 1e3,
+                    tm.max_displacement[2] * 1e3);
       pls.col0(kBlack);
       pls.schr(0, 0.55);
-      pls.mtex("t", 1.2, 0.5, 0.5, sub);
+      pls.mtex("t", 2.6, 0.5, 0.5, sub[0]);
+      pls.mtex("t", 1.1, 0.5, 0.5, sub[1]);
     }
     pls.schr(0, 0.7);
     for (std::size_t p = 0; p < path.size(); ++p) {
