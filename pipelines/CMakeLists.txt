@@ -11,6 +11,7 @@ add_library(gangue_compress
   common/dem_output.cpp
   compress/grading.cpp
   compress/particle_factory.cpp
+  compress/sample_spec.cpp
   compress/compress_spec.cpp
   compress/compression.cpp
   compress/checkpoint.cpp

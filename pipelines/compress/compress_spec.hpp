@@ -9,7 +9,7 @@
 
 #include "dem/system.hpp"
 #include "pipelines/common/config.hpp"
-#include "pipelines/compress/particle_factory.hpp"
+#include "pipelines/compress/sample_spec.hpp"
 
 namespace pipelines {
 
@@ -17,18 +17,6 @@ namespace pipelines {
 struct DrumSpec {
   double diameter = 0.120;  ///< inner diameter [m]
   double height = 0.200;    ///< [m]
-};
-
-/// Filling and deposition under gravity.
-struct DepositionSpec {
-  /// Height of the (virtual, taller) fill cylinder the particles are placed in [m];
-  /// 0 = automatic (max(drum height, 4 x solid height)).
-  double fill_height = 0;
-  double initial_speed = 0.5;    ///< downward speed given to every particle at placement [m/s]
-  double settle_speed = 0.005;   ///< deposition ends when the rms speed falls below [m/s]
-  double check_interval = 1e-3;  ///< simulated time between kinetic-energy checks [s]
-  double min_time = 0.02;        ///< never stop before [s]
-  double max_time = 1.0;         ///< give up (error) after [s]
 };
 
 /// Displacement-controlled loading by the top platen.
@@ -73,14 +61,10 @@ struct CheckpointSpec {
   long step_interval = 0;      ///< simulated steps between checkpoint files; 0 = never
 };
 
-struct CompressSpec {
-  FactorySpec factory;
-  std::string particle_material_name = "gangue";  ///< sample.material
-  std::string wall_material_name = "steel";       ///< drum.material
+/// The sample (SampleSpec: materials, settings, sample.*, grading.*, shapes.*) and the test.
+struct CompressSpec : SampleSpec {
+  std::string wall_material_name = "steel";  ///< drum.material
   DrumSpec drum;
-  dem::Settings settings;
-  dem::MaterialTable materials;
-  int particle_material = 0;
   int wall_material = 0;
   DepositionSpec deposition;
   LoadingSpec loading;
@@ -89,25 +73,9 @@ struct CompressSpec {
   CheckpointSpec checkpoint;
 };
 
-/// A value of a CompressSpec that breaks a rule; `key` is its configuration key
-/// (docs/compress.md), what() reads "key: message".
-class SpecError : public std::invalid_argument {
- public:
-  SpecError(std::string key, std::string message)
-      : std::invalid_argument(key + ": " + message),
-        key(std::move(key)),
-        message(std::move(message)) {}
-  std::string key, message;
-};
-
 /// Checks every rule of docs/compress.md on a spec (however it was made).
 /// \throws SpecError naming the key.
 void validate(const CompressSpec& s);
-
-/// Where filled factory templates are kept between runs unless `shapes.cache` says: the
-/// folder "templates" under $GANGUE_CACHE_DIR, else $XDG_CACHE_HOME/gangue, else
-/// ~/.cache/gangue; empty when none is set.
-std::filesystem::path default_template_cache();
 
 /// Reads the whole configuration (a key left out keeps the struct's default), validates it
 /// and refuses unknown keys. \throws ConfigError naming the file, key and value.
