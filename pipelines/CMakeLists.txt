@@ -24,6 +24,10 @@ add_library(gangue_compress
   compress/sweep.cpp
   exec/executor.cpp
   calibrate/calibration.cpp
+  repose/heap_profile.cpp
+  repose/repose_spec.cpp
+  repose/repose.cpp
+  repose/repose_report.cpp
 )
 add_library(gangue::compress ALIAS gangue_compress)
 # dlib: the derivative-free global optimizer of gangue calibrate (docs/calibration.md).
@@ -42,6 +46,7 @@ add_library(gangue_cli
   cli/clump.cpp
   cli/grade.cpp
   cli/compress.cpp
+  cli/repose.cpp
   cli/sweep.cpp
   cli/calibrate.cpp
 )

@@ -20,6 +20,8 @@ void register_clump_command(CLI::App& app);
 void register_grade_command(CLI::App& app);
 /// `gangue compress`: one confined compression test (pipelines/cli/compress.cpp).
 void register_compress_command(CLI::App& app);
+/// `gangue repose`: the angle of repose by a lifted cylinder (pipelines/cli/repose.cpp).
+void register_repose_command(CLI::App& app);
 /// `gangue sweep`: compression tests over grading exponents (pipelines/cli/sweep.cpp).
 void register_sweep_command(CLI::App& app);
 /// `gangue calibrate`: parameters by inversion of target curves (pipelines/cli/calibrate.cpp).

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   pipelines::register_clump_command(app);
   pipelines::register_grade_command(app);
   pipelines::register_compress_command(app);
+  pipelines::register_repose_command(app);
   pipelines::register_sweep_command(app);
   pipelines::register_calibrate_command(app);
   // Exit codes (README "Exit codes"): 0 success; 1 the run failed (I/O, numerics, a run that

@@ -17,6 +17,8 @@ add_executable(test_pipelines
   cli/bad_input_test.cpp
   exec/executor_test.cpp
   calibrate/calibration_test.cpp
+  repose/heap_profile_test.cpp
+  repose/repose_test.cpp
   cli/liggghts_export_test.cpp
   cli/exit_codes_test.cpp
 )

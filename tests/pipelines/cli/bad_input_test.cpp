@@ -365,5 +365,27 @@ TEST_F(BadInput, DepositionThatNeverSettlesNamesTheConfigAndLeavesNoFolder) {
   expect_refused(r, {"tiny.toml", "deposition.max_time", "settle_speed"}, out());
 }
 
+// --- gangue repose ------------------------------------------------------------------------
+
+TEST_F(BadInput, ABadReposeValueIsRefusedWithExitCodeTwo) {
+  const std::string ci = std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml";
+  Result r = gangue({"repose", ci, "--out", out().string(), "-q", "--set", "angle.sectors=5"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_refused(r, {"ci.toml", "angle.sectors", "5", "even"}, out());
+  r = gangue(
+      {"repose", ci, "--out", out().string(), "-q", "--set", "cylinder.lift_speed=\"-1 mm/s\""});
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_refused(r, {"ci.toml", "cylinder.lift_speed", "-1 mm/s"}, out());
+}
+
+TEST_F(BadInput, AHeapThatNeverRestsNamesRestMaxTimeAndLeavesNoFolder) {
+  const std::string ci = std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml";
+  const Result r =
+      gangue({"repose", ci, "--out", out().string(), "-q", "--set", "sample.mass=\"0.03 kg\"",
+              "--set", "rest.max_time=\"0.01 s\"", "--set", "rest.min_time=0"});
+  EXPECT_EQ(r.status, 1) << r.output;
+  expect_refused(r, {"ci.toml", "rest.max_time", "never cleared the heap"}, out());
+}
+
 }  // namespace
 }  // namespace pipelines
