@@ -1,17 +1,10 @@
 #include "pipelines/compress/compress_spec.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <nlohmann/json.hpp>
-
-#include "core/shape_library.hpp"
-#include "core/template_library.hpp"
-#include "pipelines/common/body_template.hpp"
-#include "pipelines/common/scenario.hpp"
+#include <filesystem>
 
 namespace pipelines {
+
 void validate(const CompressSpec& s) {
   validate(static_cast<const SampleSpec&>(s));
 
