@@ -9,6 +9,7 @@ add_library(gangue_compress
   common/scenario.cpp
   common/body_template.cpp
   common/dem_output.cpp
+  common/vtk_polydata.cpp
   compress/grading.cpp
   compress/particle_factory.cpp
   compress/compress_spec.cpp

@@ -43,6 +43,8 @@ void run_dem(const DemArgs& a) {
     contacts = std::make_unique<AtomicFile>(a.common.out / "contacts.csv");
     write_contacts_header(contacts->stream());
   }
+  std::unique_ptr<DemVtkSeries> vtk;
+  if (scenario.vtk) vtk = std::make_unique<DemVtkSeries>(a.common.out, scenario.vtk_contacts);
   auto record = [&] {
     write_bodies_rows(bodies.stream(), sys);
     write_walls_rows(walls.stream(), sys);
@@ -51,18 +53,23 @@ void run_dem(const DemArgs& a) {
 
   const long total_steps = std::lround(scenario.duration / sys.dt());
   const long out_every = std::max(1L, std::lround(scenario.output_interval / sys.dt()));
+  const long vtk_every = std::max(1L, std::lround(scenario.vtk_interval / sys.dt()));
   record();
+  if (vtk) vtk->write_frame(sys);
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0;
   double stepping_s = 0;
   for (long done = 0; done < total_steps;) {
-    const long chunk = std::min(out_every - (done % out_every), total_steps - done);
+    // Step to the next CSV row or VTK frame, whichever comes first.
+    long chunk = std::min(out_every - (done % out_every), total_steps - done);
+    if (vtk) chunk = std::min(chunk, vtk_every - (done % vtk_every));
     const auto c0 = std::chrono::steady_clock::now();
     sys.step(static_cast<int>(chunk));
     const auto c1 = std::chrono::steady_clock::now();
     stepping_s += std::chrono::duration<double>(c1 - c0).count();
     done += chunk;
     if (done % out_every == 0 || done == total_steps) record();
+    if (vtk && (done % vtk_every == 0 || done == total_steps)) vtk->write_frame(sys);
     if (!a.quiet && std::chrono::duration<double>(c1 - last_print).count() > 2.0) {
       const double rate = done / std::chrono::duration<double>(c1 - t0).count();
       std::cerr << "step " << done << "/" << total_steps << "  t = " << sys.time()
@@ -103,6 +110,10 @@ void run_dem(const DemArgs& a) {
   for (int w = 0; w < sys.n_walls(); ++w) {
     const dem::Vec3 f = sys.wall_force(w);
     j["wall_force_N"][sys.walls()[w].name] = {f.x, f.y, f.z};
+  }
+  if (vtk) {
+    j["vtk_files"] = vtk->files();
+    j["vtk_frames"] = vtk->frames();
   }
   j["warnings"] = sys.warnings();
   write_file_atomic(a.common.out / "summary.json", j.dump(2) + "\n");

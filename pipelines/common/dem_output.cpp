@@ -1,6 +1,9 @@
 #include "pipelines/common/dem_output.hpp"
 
+#include <cstdio>
+
 #include "pipelines/common/csv.hpp"
+#include "pipelines/common/output.hpp"
 
 namespace pipelines {
 
@@ -33,6 +36,46 @@ void write_walls_rows(std::ostream& out, const dem::System& sys) {
   for (int w = 0; w < sys.n_walls(); ++w)
     csv_row(out, sys.time(), std::string_view(sys.walls()[w].name), sys.walls()[w].point,
             sys.wall_force(w));
+}
+
+DemVtkSeries::DemVtkSeries(std::filesystem::path out, bool contacts)
+    : out_(std::move(out)), contacts_(contacts) {
+  std::filesystem::create_directories(out_ / "vtk");
+}
+
+void DemVtkSeries::write_frame(const dem::System& sys) {
+  const std::size_t f = particles_.size();
+  char label[64];
+  std::snprintf(label, sizeof label, "t = %.6g s", sys.time());
+  const std::vector<dem::ContactRecord> cs = sys.contacts();
+  const std::vector<dem::Vec3> force = vtk::body_contact_forces(cs, sys.n_bodies());
+  vtk::SphereFrame frame;
+  frame.sphere_pos = &sys.sphere_position();
+  frame.sphere_radius = &sys.sphere_radius();
+  frame.sphere_body = &sys.sphere_body();
+  frame.body_vel = &sys.body_velocity();
+  frame.body_omega = &sys.body_angular_velocity();
+  frame.body_force = &force;
+  const std::string pname = vtk::frame_file("particles", f);
+  AtomicFile p(out_ / pname);
+  vtk::write_spheres_vtp(p.stream(), frame);
+  p.commit();
+  particles_.add(sys.time(), pname, label);
+  particles_.write(out_ / "particles.pvd");
+  if (!contacts_) return;
+  // gangue dem has no strong-chain threshold of its own: the analysis default, 1/3.
+  const std::string cname = vtk::frame_file("contacts", f);
+  AtomicFile c(out_ / cname);
+  vtk::write_contacts_vtp(c.stream(), cs, sys.body_position(), 1.0 / 3.0);
+  c.commit();
+  contact_lines_.add(sys.time(), cname, label);
+  contact_lines_.write(out_ / "contacts.pvd");
+}
+
+std::vector<std::string> DemVtkSeries::files() const {
+  std::vector<std::string> f{"particles.pvd"};
+  if (contacts_) f.push_back("contacts.pvd");
+  return f;
 }
 
 }  // namespace pipelines

@@ -238,6 +238,11 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
   s.output_interval = cfg.number_or("simulation.output_interval", Unit::kTime, s.duration / 10);
   if (!(s.output_interval > 0)) cfg.fail("simulation.output_interval", "must be > 0 s");
   s.write_contacts = cfg.boolean_or("simulation.write_contacts", true);
+  s.vtk = cfg.boolean_or("output.vtk", true);
+  s.vtk_interval = cfg.number_or("output.vtk_interval", Unit::kTime, s.output_interval);
+  if (!(s.vtk_interval > 0))
+    cfg.fail("output.vtk_interval", "must be > 0 s (set output.vtk = false for no VTK)");
+  s.vtk_contacts = cfg.boolean_or("output.vtk_contacts", true);
   s.materials = read_materials(cfg);
   s.walls = read_walls(cfg, s.materials);
 

@@ -44,6 +44,10 @@ struct DemScenario {
   double duration = 0;         ///< [s]
   double output_interval = 0;  ///< [s]
   bool write_contacts = true;
+  /// VTK series ([output]): frames every vtk_interval [s] when `vtk`; contacts as lines.
+  bool vtk = true;
+  double vtk_interval = 0;  ///< [s]
+  bool vtk_contacts = true;
 };
 
 /// Reads and validates a scenario; random fills use `seed`. Refuses unknown keys.

@@ -6,104 +6,32 @@
 #include <numbers>
 
 #include "pipelines/common/output.hpp"
+#include "pipelines/common/vtk_polydata.hpp"
 
 namespace pipelines {
-namespace {
 
-void put(std::ostream& o, double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.7g ", v);
-  o << b;
-}
-
-void header(std::ostream& o, long points, long verts, long lines, long polys) {
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
-       "byte_order=\"LittleEndian\">\n"
-    << "<PolyData>\n<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"" << verts
-    << "\" NumberOfLines=\"" << lines << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << polys
-    << "\">\n";
-}
-void footer(std::ostream& o) { o << "</Piece>\n</PolyData>\n</VTKFile>\n"; }
-
-template <class F>
-void array(std::ostream& o, const char* type, const char* name, int comps, std::size_t n,
-           F&& value) {
-  o << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-    << "\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k) {
-    value(k);
-    if (k % 8 == 7) o << '\n';
-  }
-  o << "\n</DataArray>\n";
-}
-
-void vec(std::ostream& o, const dem::Vec3& v) {
-  put(o, v.x);
-  put(o, v.y);
-  put(o, v.z);
-}
-
-/// Cells: connectivity + offsets for cells of `per` points each, numbered in order.
-void cells(std::ostream& o, const char* tag, std::size_t n, int per) {
-  o << "<" << tag << ">\n";
-  array(o, "Int32", "connectivity", 1, n * per, [&](std::size_t k) { o << k << ' '; });
-  array(o, "Int32", "offsets", 1, n, [&](std::size_t k) { o << (k + 1) * per << ' '; });
-  o << "</" << tag << ">\n";
-}
-
-}  // namespace
+using vtk::array;
+using vtk::footer;
+using vtk::header;
+using vtk::vec;
 
 void write_particles_vtp(std::ostream& o, const CompressionRun& run, const StateSnapshot& s) {
-  const std::size_t n = s.sphere_pos.size();
-  header(o, static_cast<long>(n), static_cast<long>(n), 0, 0);
-  o << "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  array(o, "Float64", "radius", 1, n, [&](std::size_t k) { put(o, run.sphere_radius[k]); });
-  array(o, "Int32", "body_id", 1, n, [&](std::size_t k) { o << run.sphere_body[k] << ' '; });
-  array(o, "Int32", "shape_class", 1, n, [&](std::size_t k) {
-    o << static_cast<int>(run.particles.particles[run.sphere_body[k]].shape) << ' ';
-  });
-  array(o, "Float64", "velocity", 3, n,
-        [&](std::size_t k) { vec(o, s.body_vel[run.sphere_body[k]]); });
-  array(o, "Float64", "angular_velocity", 3, n,
-        [&](std::size_t k) { vec(o, s.body_omega[run.sphere_body[k]]); });
-  array(o, "Float64", "resultant_force", 3, n,
-        [&](std::size_t k) { vec(o, s.body_contact_force[run.sphere_body[k]]); });
-  o << "</PointData>\n<Points>\n";
-  array(o, "Float64", "Points", 3, n, [&](std::size_t k) { vec(o, s.sphere_pos[k]); });
-  o << "</Points>\n";
-  cells(o, "Verts", n, 1);
-  footer(o);
+  std::vector<int> shape(run.particles.particles.size());
+  for (std::size_t b = 0; b < shape.size(); ++b)
+    shape[b] = static_cast<int>(run.particles.particles[b].shape);
+  vtk::SphereFrame f;
+  f.sphere_pos = &s.sphere_pos;
+  f.sphere_radius = &run.sphere_radius;
+  f.sphere_body = &run.sphere_body;
+  f.body_shape_class = &shape;
+  f.body_vel = &s.body_vel;
+  f.body_omega = &s.body_omega;
+  f.body_force = &s.body_contact_force;
+  vtk::write_spheres_vtp(o, f);
 }
 
 void write_contacts_vtp(std::ostream& o, const StateSnapshot& s, double strong_fraction) {
-  std::vector<const dem::ContactRecord*> cs;
-  double fmax = 0;
-  for (const dem::ContactRecord& c : s.contacts) {
-    if (!(c.normal_force > 0)) continue;
-    cs.push_back(&c);
-    if (c.wall < 0) fmax = std::max(fmax, dem::norm(c.force));
-  }
-  const std::size_t n = cs.size();
-  header(o, static_cast<long>(2 * n), 0, static_cast<long>(n), 0);
-  o << "<CellData Scalars=\"force_N\">\n";
-  array(o, "Float64", "force_N", 1, n, [&](std::size_t k) { put(o, dem::norm(cs[k]->force)); });
-  array(o, "Float64", "normal_force_N", 1, n, [&](std::size_t k) { put(o, cs[k]->normal_force); });
-  array(o, "Float64", "force", 3, n, [&](std::size_t k) { vec(o, cs[k]->force); });
-  array(o, "Int32", "strong", 1, n, [&](std::size_t k) {
-    o << (cs[k]->wall < 0 && dem::norm(cs[k]->force) > strong_fraction * fmax ? 1 : 0) << ' ';
-  });
-  array(o, "Int32", "wall", 1, n, [&](std::size_t k) { o << cs[k]->wall << ' '; });
-  o << "</CellData>\n<Points>\n";
-  array(o, "Float64", "Points", 3, 2 * n, [&](std::size_t k) {
-    const dem::ContactRecord& c = *cs[k / 2];
-    if (k % 2 == 0)
-      vec(o, s.body_pos[c.body_i]);
-    else
-      vec(o, c.body_j >= 0 ? s.body_pos[c.body_j] : c.point);
-  });
-  o << "</Points>\n";
-  cells(o, "Lines", n, 2);
-  footer(o);
+  vtk::write_contacts_vtp(o, s.contacts, s.body_pos, strong_fraction);
 }
 
 void write_walls_vtp(std::ostream& o, const CompressionRun& run, const StateSnapshot& s) {
@@ -173,26 +101,18 @@ std::vector<std::string> write_vtk_series(const CompressionRun& run,
   std::vector<std::string> kinds{"particles", "walls"};
   if (contacts) kinds.push_back("contacts");
   for (const std::string& kind : kinds) {
-    std::string pvd =
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
-        "byte_order=\"LittleEndian\">\n<Collection>\n";
+    vtk::PvdCollection pvd;
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const StateSnapshot& s = run.snapshots[frames[f]];
-      char name[64];
-      std::snprintf(name, sizeof name, "vtk/%s_%03zu.vtp", kind.c_str(), f);
+      const std::string name = vtk::frame_file(kind, f);
       AtomicFile file(out / name);
       if (kind == "particles") write_particles_vtp(file.stream(), run, s);
       if (kind == "walls") write_walls_vtp(file.stream(), run, s);
       if (kind == "contacts") write_contacts_vtp(file.stream(), s, strong_fraction);
       file.commit();
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "<DataSet timestep=\"%.9g\" part=\"0\" file=\"%s\" name=\"%s\"/>\n", s.time,
-                    name, labels[f].c_str());
-      pvd += line;
+      pvd.add(s.time, name, labels[f]);
     }
-    pvd += "</Collection>\n</VTKFile>\n";
-    write_file_atomic(out / (kind + ".pvd"), pvd);
+    pvd.write(out / (kind + ".pvd"));
   }
   std::vector<std::string> out_names;
   for (const std::string& k : kinds) out_names.push_back(k + ".pvd");
