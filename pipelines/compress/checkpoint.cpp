@@ -15,7 +15,7 @@ namespace {
 // Layout: magic, version, record sizes (a different build refuses the file), the payload,
 // then the FNV-1a hash of the payload (a truncated or damaged file is refused).
 constexpr char kMagic[8] = {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the loading animation frames
 
 std::vector<std::uint32_t> record_sizes() {
   return {sizeof(dem::Vec3),          sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
@@ -98,6 +98,26 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+template <class IO, class V>
+void snapshots(IO& io, V& v) {
+  io.count_snapshots(v);
+  for (auto& s : v) {
+    io.put_or_get(s.label);
+    io.put_or_get(s.step);
+    io.put_or_get(s.time);
+    io.put_or_get(s.strain);
+    io.put_or_get(s.stress);
+    io.put_or_get(s.platen_z);
+    io.put_or_get(s.body_pos);
+    io.put_or_get(s.body_vel);
+    io.put_or_get(s.body_omega);
+    io.put_or_get(s.body_quat);
+    io.put_or_get(s.body_contact_force);
+    io.put_or_get(s.sphere_pos);
+    io.put_or_get(s.contacts);
+  }
+}
+
 template <class IO, class Ck>
 void fields(IO& io, Ck& ck) {
   io.put_or_get(ck.identity.config_file);
@@ -126,22 +146,8 @@ void fields(IO& io, Ck& ck) {
   io.put_or_get(ck.initial_height);
   io.put_or_get(ck.curve);
   io.put_or_get(ck.warnings);
-  io.count_snapshots(ck.snapshots);
-  for (auto& s : ck.snapshots) {
-    io.put_or_get(s.label);
-    io.put_or_get(s.step);
-    io.put_or_get(s.time);
-    io.put_or_get(s.strain);
-    io.put_or_get(s.stress);
-    io.put_or_get(s.platen_z);
-    io.put_or_get(s.body_pos);
-    io.put_or_get(s.body_vel);
-    io.put_or_get(s.body_omega);
-    io.put_or_get(s.body_quat);
-    io.put_or_get(s.body_contact_force);
-    io.put_or_get(s.sphere_pos);
-    io.put_or_get(s.contacts);
-  }
+  snapshots(io, ck.snapshots);
+  snapshots(io, ck.animation);
 }
 
 struct Out {

@@ -26,6 +26,7 @@ struct RunCursor {
   Phase phase = Phase::kDeposition;
   double next_snapshot = 0;            ///< strain of the next stored state [-]
   std::uint64_t next_user = 0;         ///< index of the next analysis.stresses state
+  double next_animation = 0;           ///< strain of the next animation frame [-]
   double deposition_wall_seconds = 0;  ///< wall time spent so far, over all sessions [s]
   double loading_wall_seconds = 0;     ///< [s]
   bool seated = false;   ///< the platen has carried the seating stress (the curve started)
@@ -42,6 +43,7 @@ struct CompressCheckpoint {
   std::vector<CurvePoint> curve;
   std::vector<StateSnapshot> snapshots;
   std::vector<std::string> warnings;
+  std::vector<StateSnapshot> animation;  ///< loading animation frames so far
 };
 
 /// Writes atomically. \throws std::runtime_error naming the file.

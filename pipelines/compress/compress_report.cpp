@@ -116,6 +116,8 @@ CompressReport write_compress_results(const CompressSpec& spec, const Compressio
   if (spec.output.vtk)
     rep.summary.vtk_files = write_vtk_series(
         run, state_idx, state_names, spec.analysis.strong_fraction, spec.output.vtk_contacts, out);
+  // Not listed in summary.json, whose content stays that of the analysis states.
+  if (spec.output.vtk) write_vtk_animation(run, out);
   write_file_atomic(out / "summary.json", to_json(rep.summary).dump(2) + "\n");
   rep.text = summary_text(rep.summary, out);
   return rep;

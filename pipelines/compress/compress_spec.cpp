@@ -319,6 +319,10 @@ CompressSpec read_compress_spec(const Config& cfg) {
   s.output.plots = cfg.boolean_or("output.plots", s.output.plots);
   s.output.vtk = cfg.boolean_or("output.vtk", s.output.vtk);
   s.output.vtk_contacts = cfg.boolean_or("output.vtk_contacts", s.output.vtk_contacts);
+  s.output.vtk_animation_strain =
+      cfg.number_or("output.vtk_animation_strain", Unit::kNone, s.output.vtk_animation_strain);
+  if (!(s.output.vtk_animation_strain >= 0 && s.output.vtk_animation_strain < 1))
+    cfg.fail("output.vtk_animation_strain", "must be in [0, 1) (0 = no loading animation)");
   CheckpointSpec& c = s.checkpoint;
   c.wall_interval = cfg.number_or("checkpoint.wall_interval", Unit::kTime, c.wall_interval);
   c.step_interval = cfg.integer_or("checkpoint.step_interval", c.step_interval);

@@ -65,6 +65,8 @@ struct OutputSpec {
   bool plots = true;
   bool vtk = true;
   bool vtk_contacts = true;
+  /// Strain between frames of the loading animation (animation_*.pvd); 0 = none [-].
+  double vtk_animation_strain = 0.01;
 };
 
 /// Checkpoints (`gangue compress --resume`); both intervals may be active.

@@ -28,8 +28,11 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
+/// The state now; `keep_contacts` false drops the contact list (animation frames), the
+/// resultant force per body is kept either way.
 StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, long step,
-                            double time, double strain, double stress, double platen_z) {
+                            double time, double strain, double stress, double platen_z,
+                            bool keep_contacts = true) {
   StateSnapshot s;
   s.label = label;
   s.step = step;
@@ -48,6 +51,7 @@ StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, lo
     s.body_contact_force[c.body_i] += c.force;
     if (c.body_j >= 0) s.body_contact_force[c.body_j] -= c.force;
   }
+  if (!keep_contacts) s.contacts = {};
   return s;
 }
 
@@ -82,6 +86,7 @@ class Checkpointer {
     ck.initial_height = run.initial_height;
     ck.curve = run.curve;
     ck.snapshots = run.snapshots;
+    ck.animation = run.animation;
     ck.warnings = run.warnings;
     for (const std::string& w : sys.warnings())
       if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
@@ -300,6 +305,12 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     return p;
   };
   double& next_snapshot = cursor.next_snapshot;
+  // The loading animation: a frame every vtk_animation_strain from seating, and the final one.
+  const double anim = spec.output.vtk ? spec.output.vtk_animation_strain : 0.0;
+  auto animation_frame = [&](const CurvePoint& p) {
+    run.animation.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
+                                          p.strain, p.stress, p.platen_z, false));
+  };
   std::uint64_t& next_user = cursor.next_user;
   const auto t_load = Clock::now();
   double counted = 0;  // wall seconds of this session already added to the cursor
@@ -337,6 +348,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
           take_snapshot(sys, "initial", p0.step, p0.time, 0, p0.stress, p0.platen_z));
       next_snapshot = L.snapshot_strain;
       next_user = 0;
+      if (anim > 0) {
+        animation_frame(p0);
+        cursor.next_animation = anim;
+      }
       continue;
     }
     const CurvePoint p = point_now(fp / record_every, ff / record_every);
@@ -349,6 +364,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         cursor.seat_rows = 0;
         run.curve.clear();
         run.snapshots.clear();
+        run.animation.clear();
         next_user = 0;
         continue;
       }
@@ -359,6 +375,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       run.snapshots.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
                                             p.strain, p.stress, p.platen_z));
       while (next_snapshot <= p.strain) next_snapshot += L.snapshot_strain;
+    }
+    if (anim > 0 && p.strain >= cursor.next_animation) {
+      animation_frame(p);
+      while (cursor.next_animation <= p.strain) cursor.next_animation += anim;
     }
     while (next_user < spec.analysis.stresses.size() &&
            p.stress >= spec.analysis.stresses[next_user]) {
@@ -406,6 +426,9 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   const CurvePoint& last = run.curve.back();
   run.snapshots.push_back(
       take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
+  if (anim > 0 && (run.animation.empty() || run.animation.back().step != last.step))
+    run.animation.push_back(take_snapshot(sys, "final", last.step, last.time, last.strain,
+                                          last.stress, last.platen_z, false));
   run.loading_steps = sys.step_count() - step0;
   run.loading_wall_seconds = cursor.loading_wall_seconds;
   run.walls = sys.walls();
@@ -464,6 +487,7 @@ CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckp
   run.seating_z = saved.cursor.seating_z;
   run.curve = saved.curve;
   run.snapshots = saved.snapshots;
+  run.animation = saved.animation;
   run.warnings = saved.warnings;
   RunCursor cursor = saved.cursor;
   say(fmt("resumed at step %.0f, t = %.4f s", double(bed.system.step_count()), bed.system.time()));

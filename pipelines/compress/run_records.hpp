@@ -63,6 +63,9 @@ struct CompressionRun {
   BedState bed;
   std::vector<CurvePoint> curve;
   std::vector<StateSnapshot> snapshots;
+  /// Frames of the loading animation (output.vtk_animation_strain): the snapshot fields
+  /// without the contact list.
+  std::vector<StateSnapshot> animation;
   double drum_radius = 0;     ///< [m]
   double area = 0;            ///< drum cross-section [m^2]
   double platen_radius = 0;   ///< [m] (the drum's for a full platen)

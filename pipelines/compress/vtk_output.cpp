@@ -81,12 +81,37 @@ void write_walls_vtp(std::ostream& o, const CompressionRun& run, const StateSnap
   footer(o);
 }
 
+namespace {
+
+/// Writes vtk/<prefix><kind>_NNN.vtp of states[frames[f]] and <prefix><kind>.pvd for each kind.
+void write_series(const CompressionRun& run, const std::vector<StateSnapshot>& states,
+                  const std::vector<std::size_t>& frames, const std::vector<std::string>& labels,
+                  const std::vector<std::string>& kinds, const std::string& prefix,
+                  double strong_fraction, const std::filesystem::path& out) {
+  std::filesystem::create_directories(out / "vtk");
+  for (const std::string& kind : kinds) {
+    vtk::PvdCollection pvd;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const StateSnapshot& s = states[frames[f]];
+      const std::string name = vtk::frame_file(prefix + kind, f);
+      AtomicFile file(out / name);
+      if (kind == "particles") write_particles_vtp(file.stream(), run, s);
+      if (kind == "walls") write_walls_vtp(file.stream(), run, s);
+      if (kind == "contacts") write_contacts_vtp(file.stream(), s, strong_fraction);
+      file.commit();
+      pvd.add(s.time, name, labels[f]);
+    }
+    pvd.write(out / (prefix + kind + ".pvd"));
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> write_vtk_series(const CompressionRun& run,
                                           const std::vector<std::size_t>& idx,
                                           const std::vector<std::string>& names,
                                           double strong_fraction, bool contacts,
                                           const std::filesystem::path& out) {
-  std::filesystem::create_directories(out / "vtk");
   std::vector<std::size_t> frames;
   std::vector<std::string> labels;
   for (std::size_t k = 0; k < idx.size(); ++k) {
@@ -100,23 +125,23 @@ std::vector<std::string> write_vtk_series(const CompressionRun& run,
   }
   std::vector<std::string> kinds{"particles", "walls"};
   if (contacts) kinds.push_back("contacts");
-  for (const std::string& kind : kinds) {
-    vtk::PvdCollection pvd;
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      const StateSnapshot& s = run.snapshots[frames[f]];
-      const std::string name = vtk::frame_file(kind, f);
-      AtomicFile file(out / name);
-      if (kind == "particles") write_particles_vtp(file.stream(), run, s);
-      if (kind == "walls") write_walls_vtp(file.stream(), run, s);
-      if (kind == "contacts") write_contacts_vtp(file.stream(), s, strong_fraction);
-      file.commit();
-      pvd.add(s.time, name, labels[f]);
-    }
-    pvd.write(out / (kind + ".pvd"));
-  }
+  write_series(run, run.snapshots, frames, labels, kinds, "", strong_fraction, out);
   std::vector<std::string> out_names;
   for (const std::string& k : kinds) out_names.push_back(k + ".pvd");
   return out_names;
+}
+
+std::vector<std::string> write_vtk_animation(const CompressionRun& run,
+                                             const std::filesystem::path& out) {
+  if (run.animation.empty()) return {};
+  std::vector<std::size_t> frames(run.animation.size());
+  std::vector<std::string> labels;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    frames[f] = f;
+    labels.push_back(run.animation[f].label);
+  }
+  write_series(run, run.animation, frames, labels, {"particles", "walls"}, "animation_", 0, out);
+  return {"animation_particles.pvd", "animation_walls.pvd"};
 }
 
 }  // namespace pipelines

@@ -21,6 +21,12 @@ std::vector<std::string> write_vtk_series(const CompressionRun& run,
                                           double strong_fraction, bool contacts,
                                           const std::filesystem::path& out);
 
+/// The loading animation (run.animation, output.vtk_animation_strain): particles and walls
+/// as vtk/animation_{particles,walls}_NNN.vtp, listed in animation_particles.pvd and
+/// animation_walls.pvd; returns the .pvd names (none for a run without frames).
+std::vector<std::string> write_vtk_animation(const CompressionRun& run,
+                                             const std::filesystem::path& out);
+
 /// One particles .vtp of snapshot s.
 void write_particles_vtp(std::ostream& o, const CompressionRun& run, const StateSnapshot& s);
 /// One contacts .vtp of snapshot s (strong: force > strong_fraction x max pair force).

@@ -96,6 +96,12 @@ void expect_bitwise_same(const CompressionRun& a, const CompressionRun& b) {
       ASSERT_EQ(s.contacts[c].force.z, t.contacts[c].force.z) << k << " " << c;
     }
   }
+  ASSERT_EQ(a.animation.size(), b.animation.size());
+  for (std::size_t k = 0; k < a.animation.size(); ++k) {
+    EXPECT_EQ(a.animation[k].label, b.animation[k].label);
+    EXPECT_EQ(a.animation[k].step, b.animation[k].step);
+    expect_same_vec(a.animation[k].sphere_pos, b.animation[k].sphere_pos, "animation sphere_pos");
+  }
 }
 
 /// A control that asks to stop at its `stop_at`-th checkpoint opportunity.
@@ -111,10 +117,24 @@ RunControl stop_at(const fs::path& file, int stop_at, int* polls) {
 // The test, at library level: straight run vs. interrupted + resumed runs. The first
 // interruption falls in the deposition, the second (in the resumed run) in the loading.
 TEST(CompressCheckpoint, InterruptedAndResumedRunIsBitwiseTheStraightRun) {
-  const CompressSpec spec = tiny_spec();
+  CompressSpec spec = tiny_spec();
+  spec.output.vtk = true;  // the loading animation frames go through the checkpoint too
+  spec.output.vtk_animation_strain = 0.005;
   const CompressionRun straight = run_compression(spec, 11);
   ASSERT_TRUE(straight.target_reached) << straight.stop_reason;
   ASSERT_GT(straight.curve.size(), 10u);
+  // Frames from seating (strain 0) every 0.005 of strain, then the final state; no contacts.
+  ASSERT_GE(straight.animation.size(), 3u);
+  EXPECT_EQ(straight.animation.front().strain, 0.0);
+  EXPECT_EQ(straight.animation.back().step, straight.snapshots.back().step);
+  for (std::size_t k = 1; k + 1 < straight.animation.size(); ++k) {
+    EXPECT_GE(straight.animation[k].strain, 0.005 * k - 1e-12) << k;
+    EXPECT_LT(straight.animation[k].strain, 0.005 * k + 0.005) << k;
+  }
+  for (const StateSnapshot& f : straight.animation) {
+    EXPECT_TRUE(f.contacts.empty());
+    EXPECT_EQ(f.sphere_pos.size(), static_cast<std::size_t>(straight.n_spheres));
+  }
   const fs::path dir = fresh_dir("lib");
   const fs::path file = dir / "checkpoint.bin";
 
@@ -136,6 +156,7 @@ TEST(CompressCheckpoint, InterruptedAndResumedRunIsBitwiseTheStraightRun) {
   ASSERT_EQ(ck.cursor.phase, RunCursor::Phase::kLoading);
   EXPECT_GT(ck.curve.size(), 1u);
   EXPECT_LT(ck.curve.size(), straight.curve.size());
+  EXPECT_GE(ck.animation.size(), 1u);  // at least the frame at seating
 
   polls = 0;
   const RunControl never = stop_at(file, 1 << 30, &polls);

@@ -51,6 +51,7 @@ TEST(CompressSpec, BadInputIsRefusedNamingKeyAndValue) {
   expect_refused("drum.diameter=\"60 mm\"", "drum.diameter", "too small");
   expect_refused("compression.rate=\"0.1 kg\"", "compression.rate", "0.1 kg");
   expect_refused("compression.frcition=1", "compression.frcition", "unknown");
+  expect_refused("output.vtk_animation_strain=-0.01", "output.vtk_animation_strain", "-0.01");
 }
 
 TEST(CompressSpec, ShapesLibraryTakesTheLibrarysShapeRatio) {

@@ -59,5 +59,36 @@ TEST(VtkOutput, VtkReaderLoadsTheSeries) {
   std::filesystem::remove_all(out);
 }
 
+// The loading animation: its own particles and walls series, one frame per stored frame, in
+// animation_*.pvd beside (not instead of) the analysis states.
+TEST(VtkOutput, AnimationIsItsOwnSeries) {
+  CompressionRun run = testing::synthetic_run();
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "pipes_vtk_anim";
+  std::filesystem::remove_all(out);
+  EXPECT_TRUE(write_vtk_animation(run, out).empty());  // no frames: nothing written
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (int k = 0; k < 3; ++k) {
+    StateSnapshot f = run.snapshots[k % 2];
+    f.contacts.clear();
+    f.time = 0.5 * k;
+    f.label = "frame " + std::to_string(k);
+    run.animation.push_back(f);
+  }
+  const auto files = write_vtk_animation(run, out);
+  ASSERT_EQ(files, (std::vector<std::string>{"animation_particles.pvd", "animation_walls.pvd"}));
+  std::ostringstream pvd;
+  pvd << std::ifstream(out / "animation_particles.pvd").rdbuf();
+  EXPECT_NE(pvd.str().find("timestep=\"1\" part=\"0\" file=\"vtk/animation_particles_002.vtp\" "
+                           "name=\"frame 2\""),
+            std::string::npos)
+      << pvd.str();
+  std::ostringstream p;
+  p << std::ifstream(out / "vtk" / "animation_particles_002.vtp").rdbuf();
+  EXPECT_NE(p.str().find("NumberOfPoints=\"3\" NumberOfVerts=\"3\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out / "vtk" / "animation_walls_002.vtp"));
+  EXPECT_FALSE(std::filesystem::exists(out / "particles.pvd"));
+  std::filesystem::remove_all(out);
+}
+
 }  // namespace
 }  // namespace pipelines
