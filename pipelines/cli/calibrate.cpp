@@ -62,10 +62,13 @@ void register_calibrate_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   cmd->add_flag("--check", args->check, "check the calibration file and its bounds, run nothing");
   cmd->add_option("--set", args->set, "override a key of the calibration file")->take_all();
-  cmd->add_option("--budget", args->budget, "evaluations in all (overrides calibration.budget)");
-  cmd->add_option("--batch", args->batch, "evaluations at a time (overrides calibration.batch)");
+  cmd->add_option("--budget", args->budget, "evaluations in all (overrides calibration.budget)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--batch", args->batch, "evaluations at a time (overrides calibration.batch)")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--executor", args->executor, "local or slurm (overrides executor.kind)");
-  cmd->add_option("--jobs", args->jobs, "local: runs at a time; slurm: array throttle (0 = all)");
+  cmd->add_option("--jobs", args->jobs, "local: runs at a time; slurm: array throttle (0 = all)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--partition", args->partition, "slurm: sbatch --partition");
   cmd->add_option("--account", args->account, "slurm: sbatch --account");
   cmd->add_option("--time", args->time_limit, "slurm: sbatch --time per evaluation (HH:MM:SS)");

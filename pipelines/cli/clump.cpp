@@ -271,7 +271,8 @@ void register_clump_command(CLI::App& app) {
   cmd->add_option("--library", a->library, "library.json from gangue shape")
       ->check(CLI::ExistingFile);
   cmd->add_option("-n,--spheres", a->spheres, "spheres per template (the maximum with --accuracy)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--accuracy", a->accuracy,
                   "target IoU in (0, 1): use the fewest spheres reaching it");
   cmd->add_option("--min-radius-ratio", a->min_radius_ratio,
@@ -282,14 +283,16 @@ void register_clump_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--resolution", a->resolution,
                   "fill grid voxels along the longest side (0 = automatic)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--density", a->density,
                   "particle material density [kg/m^3] (gangue run: the compress config's)")
       ->capture_default_str();
   cmd->add_option("--rounding", a->rounding, "parametric edge rounding, fraction of S/2 in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--prism-sides", a->prism_sides, "sides of the prism's cross-section")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
   cmd->add_option("--name", a->name, "template name (one input only)");
   cmd->add_flag("--principal-axes", a->principal_axes,
                 "rotate the body frame onto the principal axes");

@@ -10,7 +10,10 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
   o.out = default_out;
   cmd.add_option("-o,--out", o.out, "results folder")->capture_default_str();
   cmd.add_flag("--force", o.force, "replace the files of an existing results folder");
-  cmd.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  // An unsigned option would take "-3" as 2^64 - 3: refused, naming the option.
+  cmd.add_option("--seed", o.seed, "random seed")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd.add_option("--set", o.set,
                  "override a config key KEY=VALUE (a TOML value), e.g. --set "
                  "compression.rate=\"0.05 m/s\" for samples/compress/ci.toml")

@@ -124,7 +124,8 @@ void register_sweep_command(CLI::App& app) {
   cmd->add_option("--n", args->n_list, "grading exponents, comma separated")->capture_default_str();
   cmd->add_option("--jobs", args->jobs,
                   "local: runs at a time (0 = one per core); slurm: array throttle (0 = none)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--executor", args->executor, "local or slurm (a job array; docs/calibration.md)")
       ->capture_default_str();
   cmd->add_option("--partition", args->partition, "slurm: sbatch --partition");

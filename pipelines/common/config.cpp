@@ -153,6 +153,7 @@ Config Config::parse(std::string_view text, std::string origin,
       }
     }
     toml::node* v = parsed.get("v");
+    c.overrides_[key] = ov;
     if (toml::table* t = n->as_table()) {
       t->insert_or_assign(parts.back(), std::move(*v));
     } else if (toml::array* a = n->as_array()) {
@@ -169,9 +170,20 @@ Config Config::parse(std::string_view text, std::string origin,
 
 bool Config::has(std::string_view key) const { return impl_->find(key) != nullptr; }
 
+std::string Config::source_of(std::string_view key) const {
+  std::string prefix(key);
+  while (true) {
+    if (auto it = overrides_.find(prefix); it != overrides_.end())
+      return "--set '" + it->second + "'";
+    const std::size_t dot = prefix.rfind('.');
+    if (dot == std::string::npos) return origin_;
+    prefix.resize(dot);
+  }
+}
+
 void Config::fail(std::string_view key, std::string_view message) const {
   const toml::node* n = impl_->find(key);
-  std::string s = origin_ + ": key '" + std::string(key) + "'";
+  std::string s = source_of(key) + ": key '" + std::string(key) + "'";
   if (n) s += " = " + describe(*n);
   s += ": " + std::string(message);
   throw ConfigError(s);
@@ -183,7 +195,7 @@ double node_number(const Config& c, const toml::node& n, std::string_view key, U
   if (n.is_floating_point()) return n.as_floating_point()->get();
   if (n.is_string())
     return pipelines::parse_quantity(n.as_string()->get(), unit,
-                                     c.origin() + ": key '" + std::string(key) + "'");
+                                     c.source_of(key) + ": key '" + std::string(key) + "'");
   c.fail(key, std::string("expected ") + unit_kind(unit) +
                   " (a number in SI units or a string with a unit)");
 }
@@ -327,6 +339,11 @@ void Config::check_unused() const {
     if (!ok) unknown.push_back(k);
   }
   if (unknown.empty()) return;
+  // A misspelt override is the user's command line, not the file: name it alone.
+  for (const std::string& k : unknown)
+    if (source_of(k) != origin_)
+      throw ConfigError(source_of(k) + ": unknown key '" + k +
+                        "' (misspelt, or not used by this command; see docs/config.md)");
   std::string s = origin_ + ": unknown key" + (unknown.size() > 1 ? "s" : "") + " ";
   for (std::size_t i = 0; i < unknown.size(); ++i) {
     const toml::node* n = impl_->find(unknown[i]);

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -81,8 +82,12 @@ class Config {
   /// The configuration with overrides applied, as TOML (for the run's output folder).
   std::string resolved_toml() const;
 
-  /// Builds "FILE: key 'K' = V: MESSAGE" for errors raised by callers after reading a value.
+  /// Builds "FILE: key 'K' = V: MESSAGE" for errors raised by callers after reading a value;
+  /// "--set 'K=V': key 'K' = V: MESSAGE" when the value came from a --set override (of K or
+  /// of a table or array above it), which is where the user has to look.
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;
+  /// "--set 'K=V'" of the override that gave `key` its value, or "FILE".
+  std::string source_of(std::string_view key) const;
 
  private:
   Config();
@@ -90,6 +95,7 @@ class Config {
   std::unique_ptr<Impl> impl_;
   std::string origin_;
   mutable std::set<std::string> used_;
+  std::map<std::string, std::string, std::less<>> overrides_;  ///< key -> "key=value" as given
 };
 
 }  // namespace pipelines

@@ -144,20 +144,20 @@ TEST_F(BadInput, UnknownConfigKeyNamesFileKeyAndValue) {
   expect_refused(r, {"tiny.toml", "simulation.frcition", "0.3", "unknown key", "misspelt"}, out());
 }
 
-TEST_F(BadInput, UnitOfTheWrongKindNamesFileKeyValueAndTheExpectedKind) {
+TEST_F(BadInput, UnitOfTheWrongKindNamesOverrideKeyValueAndTheExpectedKind) {
   const Result r = compress({"drum.diameter=\"30 kg\""});
-  expect_refused(r, {"tiny.toml", "drum.diameter", "30 kg", "a mass", "expected a length", "mm"},
+  expect_refused(r, {"--set '", "drum.diameter", "30 kg", "a mass", "expected a length", "mm"},
                  out());
 }
 
 TEST_F(BadInput, UnknownUnitAndMissingNumberAreRefused) {
   expect_refused(compress({"compression.rate=\"0.2 furlongs\""}),
-                 {"tiny.toml", "compression.rate", "0.2 furlongs", "unknown unit", "a velocity"},
+                 {"--set '", "compression.rate", "0.2 furlongs", "unknown unit", "a velocity"},
                  out());
   expect_refused(compress({"drum.height=\"tall\""}),
-                 {"tiny.toml", "drum.height", "tall", "not a number", "a length"}, out());
+                 {"--set '", "drum.height", "tall", "not a number", "a length"}, out());
   expect_refused(compress({"sample.mass=true"}),
-                 {"tiny.toml", "sample.mass", "true", "expected a mass"}, out());
+                 {"--set '", "sample.mass", "true", "expected a mass"}, out());
 }
 
 TEST_F(BadInput, MissingRequiredKeyIsNamedWithTheFile) {
@@ -202,7 +202,8 @@ TEST_F(BadInput, ABadCompressionValueStopsGangueRunBeforeTheShapeStage) {
             "[shape]\nphotos = [\"photos\"]\n[compress]\nconfig = \"" + cfg.string() + "\"\n");
   const Result r = gangue({"run", project.string(), "--out", out().string(), "--set",
                            "compress.compression.max_strain=1.5"});
-  expect_refused(r, {"tiny.toml", "compression.max_strain", "1.5", "(0, 1)"}, out());
+  expect_refused(
+      r, {"--set 'compression.max_strain=1.5'", "compression.max_strain", "1.5", "(0, 1)"}, out());
   EXPECT_EQ(r.output.find("[shape]"), std::string::npos) << "no stage ran:\n" << r.output;
 }
 
@@ -281,8 +282,8 @@ TEST_F(BadInput, TruncatedOrLyingMeshFilesAreRefusedBeforeAssimpTrustsThem) {
 // --- grading ------------------------------------------------------------------------------
 
 TEST_F(BadInput, GradingExponentOutsideZeroOneIsRefused) {
-  expect_refused(compress({"grading.n=1.5"}), {"tiny.toml", "grading.n", "1.5", "(0, 1]"}, out());
-  expect_refused(compress({"grading.n=0"}), {"tiny.toml", "grading.n", "= 0", "(0, 1]"}, out());
+  expect_refused(compress({"grading.n=1.5"}), {"--set '", "grading.n", "1.5", "(0, 1]"}, out());
+  expect_refused(compress({"grading.n=0"}), {"--set '", "grading.n", "= 0", "(0, 1]"}, out());
   expect_refused(compress({"grading.n=-0.2"}), {"grading.n", "-0.2", "(0, 1]"}, out());
   const Result g = gangue({"grade", "--n", "1.2", "--out", out().string()});
   expect_refused(g, {"--n 1.2", "(0, 1]"}, out());
@@ -290,7 +291,7 @@ TEST_F(BadInput, GradingExponentOutsideZeroOneIsRefused) {
 
 TEST_F(BadInput, SievesOutOfOrderAreRefused) {
   const Result r = compress({"grading.sieves=[\"8 mm\", \"4 mm\"]"});
-  expect_refused(r, {"tiny.toml", "grading.sieves", "8 mm", "out of order", "ascending"}, out());
+  expect_refused(r, {"--set '", "grading.sieves", "8 mm", "out of order", "ascending"}, out());
   const Result g = gangue({"grade", "--sieves", "20,10,30,40", "--out", out().string()});
   expect_refused(g, {"--sieves '20,10,30,40'", "out of order", "ascending"}, out());
 }
@@ -299,9 +300,9 @@ TEST_F(BadInput, SievesOutOfOrderAreRefused) {
 
 TEST_F(BadInput, NegativeOrAllZeroShapeRatiosAreRefused) {
   expect_refused(compress({"shapes.ratio=[1, -2, 0, 0, 0]"}),
-                 {"tiny.toml", "shapes.ratio", "-2", "cone", "must be >= 0"}, out());
+                 {"--set '", "shapes.ratio", "-2", "cone", "must be >= 0"}, out());
   expect_refused(compress({"shapes.ratio=[0, 0, 0, 0, 0]"}),
-                 {"tiny.toml", "shapes.ratio", "all shape ratios are zero", "> 0"}, out());
+                 {"--set '", "shapes.ratio", "all shape ratios are zero", "> 0"}, out());
   // The same from a shape library.
   std::string text = kTinyCompress;
   text.replace(text.find("ratio = [1, 0, 0, 0, 0]"), 23, "library = \"lib.json\"");
@@ -320,7 +321,7 @@ TEST_F(BadInput, NegativeOrAllZeroShapeRatiosAreRefused) {
 
 TEST_F(BadInput, DrumTooSmallForTheLargestParticleIsRefused) {
   expect_refused(compress({"drum.diameter=\"10 mm\""}),
-                 {"tiny.toml", "drum.diameter", "10 mm", "too small for the largest particle",
+                 {"--set '", "drum.diameter", "10 mm", "too small for the largest particle",
                   "must be below the diameter"},
                  out());
 }
@@ -332,7 +333,7 @@ TEST_F(BadInput, DrumTooSmallForALongTemplateFileIsRefused) {
       {"center": [-2, 0, 0], "radius": 1}, {"center": [0, 0, 0], "radius": 1},
       {"center": [2, 0, 0], "radius": 1}]})");
   expect_refused(compress({"drum.diameter=\"20 mm\"", "shapes.ellipsoid.template=\"rod.json\""}),
-                 {"tiny.toml", "drum.diameter", "too small", "24.0", "template file"}, out());
+                 {"--set '", "drum.diameter", "too small", "24.0", "template file"}, out());
 }
 
 // --- a target stress never reached --------------------------------------------------------

@@ -58,6 +58,52 @@ TEST(ExitCodes, BadOptionsAndValuesAreTwo) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Every numeric option is range-checked at parse time: exit 2, the message names the option
+// and the value (issue 17 item 5; an unsigned --seed used to take -3 as 2^64 - 3).
+TEST(ExitCodes, NumericOptionsOutOfRangeAreTwoNamingOptionAndValue) {
+  const fs::path out =
+      fs::temp_directory_path() / ("gangue_exit_range_" + std::to_string(::getpid()));
+  const std::string src = GANGUE_SOURCE_DIR;
+  const std::string ci = src + "/samples/compress/ci.toml";
+  const std::string cal = src + "/samples/calibrate/identify.toml";
+  const std::vector<std::vector<std::string>> bad = {
+      {"compress", ci, "--seed", "-3"},
+      {"dem", src + "/samples/dem/drum_pour.toml", "--seed", "-3"},
+      {"compress", ci, "--threads", "5000"},
+      {"sweep", ci, "--jobs", "-2"},
+      {"calibrate", cal, "--check", "--budget", "0"},
+      {"calibrate", cal, "--check", "--batch", "-1"},
+      {"calibrate", cal, "--check", "--jobs", "-7"},
+      {"clump", "--class", "ellipsoid", "--dims", "20,14,8", "-n", "0"},
+      {"clump", "--class", "prism", "--dims", "20,14,8", "--prism-sides", "2"},
+      {"clump", "--class", "ellipsoid", "--dims", "20,14,8", "--resolution", "-1"},
+  };
+  for (std::vector<std::string> args : bad) {
+    const std::string option = args[args.size() - 2], value = args.back();
+    args.insert(args.end(), {"--out", out.string()});
+    const Outcome r = gangue(args);
+    EXPECT_EQ(r.code, 2) << args[0] << " " << option << " " << value << ": " << r.output;
+    const std::string name = option == "-n" ? "--spheres" : option;
+    EXPECT_NE(r.output.find(name), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(value), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << option;
+  }
+}
+
+// A bad value given with --set is blamed on the override, not on the TOML file.
+TEST(ExitCodes, SetErrorsNameTheOverride) {
+  const fs::path out =
+      fs::temp_directory_path() / ("gangue_exit_set_" + std::to_string(::getpid()));
+  const std::string ci = std::string(GANGUE_SOURCE_DIR) + "/samples/compress/ci.toml";
+  for (const char* ov : {"grading.n=1.5", "grading.nn=0.4", "compression.rate=\"3 kg\""}) {
+    const Outcome r = gangue({"compress", ci, "--set", ov, "--out", out.string(), "-q"});
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--set '" + std::string(ov) + "'"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("ci.toml"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(ExitCodes, HelpAndVersionAreZero) {
   EXPECT_EQ(gangue({"--version"}).code, 0);
   EXPECT_EQ(gangue({"--help"}).code, 0);

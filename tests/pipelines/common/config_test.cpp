@@ -58,6 +58,36 @@ TEST(Config, OverridesReplaceAndAddKeysIncludingArrayElements) {
   EXPECT_THROW(Config::parse("", "t.toml", {"novalue"}), ConfigError);
 }
 
+// An error in a value given with --set names the override, not the file (issue 17 item 5).
+TEST(Config, OverrideErrorsNameTheOverrideNotTheFile) {
+  auto message = [](const std::vector<std::string>& ov, auto&& read) {
+    const Config c = Config::parse("[a]\nx = 1\n[t]\ny = 2\n", "t.toml", ov);
+    try {
+      read(c);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // A wrong unit, a value a caller refuses, a misspelt key, a value in an overridden table.
+  std::string m = message({"a.x=\"1 kg\""}, [](const Config& c) { c.number("a.x", Unit::kTime); });
+  EXPECT_EQ(m.rfind("--set 'a.x=\"1 kg\"': key 'a.x'", 0), 0u) << m;
+  EXPECT_EQ(m.find("t.toml"), std::string::npos) << m;
+  m = message({"a.x=-3"}, [](const Config& c) { c.fail("a.x", "must be > 0"); });
+  EXPECT_EQ(m, "--set 'a.x=-3': key 'a.x' = -3: must be > 0");
+  m = message({"a.xx=1"}, [](const Config& c) {
+    c.number("a.x", Unit::kNone);
+    c.number("t.y", Unit::kNone);
+    c.check_unused();
+  });
+  EXPECT_EQ(m.rfind("--set 'a.xx=1': unknown key 'a.xx'", 0), 0u) << m;
+  m = message({"t={y = \"2 m\"}"}, [](const Config& c) { c.number("t.y", Unit::kTime); });
+  EXPECT_EQ(m.rfind("--set 't={y = \"2 m\"}': key 't.y'", 0), 0u) << m;
+  // A key the override did not touch is still the file's.
+  m = message({"a.x=1"}, [](const Config& c) { c.fail("t.y", "bad"); });
+  EXPECT_EQ(m, "t.toml: key 't.y' = 2: bad");
+}
+
 TEST(Config, SyntaxErrorsGiveFileAndLine) {
   try {
     Config::parse("a = 1\nb = = 2\n", "bad.toml");

@@ -273,7 +273,7 @@ TEST(CompressCheckpoint, IntervalKeysAreCheckedWithUnits) {
   };
   const std::string neg = message("checkpoint.wall_interval=\"-1 s\"");
   EXPECT_NE(neg.find("checkpoint.wall_interval"), std::string::npos) << neg;
-  EXPECT_NE(neg.find("ci.toml"), std::string::npos) << neg;
+  EXPECT_NE(neg.find("--set 'checkpoint.wall_interval=\"-1 s\"'"), std::string::npos) << neg;
   const std::string unit = message("checkpoint.wall_interval=\"3 mm\"");
   EXPECT_NE(unit.find("checkpoint.wall_interval"), std::string::npos) << unit;
   EXPECT_NE(message("checkpoint.step_interval=-5").find("checkpoint.step_interval"),

@@ -16,7 +16,8 @@ std::string sample_text() {
   return s.str();
 }
 
-/// Expects read_compress_spec to refuse the sample with `override`, naming key and value.
+/// Expects read_compress_spec to refuse the sample with `override`, naming the override (not
+/// the file: the bad value is on the command line), the key and the value.
 void expect_refused(const std::string& override, const std::string& key, const std::string& value) {
   const Config cfg = Config::parse(sample_text(), "n04.toml", {override});
   try {
@@ -24,7 +25,7 @@ void expect_refused(const std::string& override, const std::string& key, const s
     FAIL() << override;
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("n04.toml"), std::string::npos) << m;
+    EXPECT_EQ(m.rfind("--set '" + override + "'", 0), 0u) << m;
     EXPECT_NE(m.find(key), std::string::npos) << m;
     EXPECT_NE(m.find(value), std::string::npos) << m;
   }
