@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipelines/cli/commands.hpp"
+#include "pipelines/cli/examples.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gangue: granular mechanics of mine backfill (shape -> clump -> DEM -> tests)"};
@@ -19,6 +20,9 @@ int main(int argc, char** argv) {
   pipelines::register_compress_command(app);
   pipelines::register_sweep_command(app);
   pipelines::register_calibrate_command(app);
+  app.footer(pipelines::help_examples(""));
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    sub->footer(pipelines::help_examples(sub->get_name()));
   // Exit codes (README "Exit codes"): 0 success; 1 the run failed (I/O, numerics, a run that
   // cannot finish); 2 bad usage or bad input (unknown subcommand or option, a value out of
   // range, a bad file or config value); 130 / 143 stopped by SIGINT / SIGTERM with a checkpoint.
