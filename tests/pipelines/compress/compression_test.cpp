@@ -87,7 +87,8 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
   for (const MicroState& m : rep.micro) EXPECT_LT(m.strong, m.chains / 2) << m.label;
 
   for (const char* f : {"stress_strain.csv", "summary.json", "stress_strain.png",
-                        "trajectories.png", "particles.pvd", "contacts.pvd", "walls.pvd"})
+                        "trajectories.png", "particles.pvd", "contacts.pvd", "walls.pvd",
+                        "animation_particles.pvd", "animation_walls.pvd"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
 
   // VTK's own XML reader loads the series with the right point counts.
