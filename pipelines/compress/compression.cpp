@@ -29,8 +29,11 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
+/// The state now; `keep_contacts` false drops the contact list (animation frames), the
+/// resultant force per body is kept either way.
 StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, long step,
-                            double time, double strain, double stress, double platen_z) {
+                            double time, double strain, double stress, double platen_z,
+                            bool keep_contacts = true) {
   StateSnapshot s;
   s.label = label;
   s.step = step;
@@ -49,6 +52,7 @@ StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, lo
     s.body_contact_force[c.body_i] += c.force;
     if (c.body_j >= 0) s.body_contact_force[c.body_j] -= c.force;
   }
+  if (!keep_contacts) s.contacts = {};
   return s;
 }
 
@@ -105,6 +109,7 @@ class Checkpointer {
     ck.tracked = run.tracked;
     ck.trajectory = run.trajectory;
     ck.tracked_max_speed = run.tracked_max_speed;
+    ck.animation = run.animation;
     ck.warnings = run.warnings;
     for (const std::string& w : sys.warnings())
       if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
@@ -323,6 +328,12 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     return p;
   };
   double& next_snapshot = cursor.next_snapshot;
+  // The loading animation: a frame every vtk_animation_strain from seating, and the final one.
+  const double anim = spec.output.vtk ? spec.output.vtk_animation_strain : 0.0;
+  auto animation_frame = [&](const CurvePoint& p) {
+    run.animation.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
+                                          p.strain, p.stress, p.platen_z, false));
+  };
   std::uint64_t& next_user = cursor.next_user;
   const auto t_load = Clock::now();
   double counted = 0;  // wall seconds of this session already added to the cursor
@@ -376,6 +387,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       sample_tracked(sys, run, p0.step, p0.time, 0.0);
       next_snapshot = L.snapshot_strain;
       next_user = 0;
+      if (anim > 0) {
+        animation_frame(p0);
+        cursor.next_animation = anim;
+      }
       continue;
     }
     const CurvePoint p = point_now(fp / record_every, ff / record_every);
@@ -391,6 +406,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         run.tracked.clear();
         run.trajectory.clear();
         run.tracked_max_speed.clear();
+        run.animation.clear();
         next_user = 0;
         continue;
       }
@@ -401,6 +417,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       run.snapshots.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
                                             p.strain, p.stress, p.platen_z));
       while (next_snapshot <= p.strain) next_snapshot += L.snapshot_strain;
+    }
+    if (anim > 0 && p.strain >= cursor.next_animation) {
+      animation_frame(p);
+      while (cursor.next_animation <= p.strain) cursor.next_animation += anim;
     }
     while (next_user < spec.analysis.stresses.size() &&
            p.stress >= spec.analysis.stresses[next_user]) {
@@ -450,6 +470,9 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       take_snapshot(sys, "final", last.step, last.time, last.strain, last.stress, last.platen_z));
   if (!run.tracked.empty() && run.trajectory.back().step != last.step)
     sample_tracked(sys, run, last.step, last.time, last.strain);
+  if (anim > 0 && (run.animation.empty() || run.animation.back().step != last.step))
+    run.animation.push_back(take_snapshot(sys, "final", last.step, last.time, last.strain,
+                                          last.stress, last.platen_z, false));
   run.loading_steps = sys.step_count() - step0;
   run.loading_wall_seconds = cursor.loading_wall_seconds;
   run.walls = sys.walls();
@@ -511,6 +534,7 @@ CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckp
   run.tracked = saved.tracked;
   run.trajectory = saved.trajectory;
   run.tracked_max_speed = saved.tracked_max_speed;
+  run.animation = saved.animation;
   run.warnings = saved.warnings;
   RunCursor cursor = saved.cursor;
   say(fmt("resumed at step %.0f, t = %.4f s", double(bed.system.step_count()), bed.system.time()));
