@@ -4,6 +4,7 @@ add_library(shape
   contour.cpp
   segment.cpp
   scale.cpp
+  ruler.cpp
   fourier_descriptors.cpp
   indices.cpp
   measure.cpp

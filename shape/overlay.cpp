@@ -33,7 +33,8 @@ Image draw_overlay(const Image& photo, const std::vector<OverlayItem>& items,
     const cv::Point org(static_cast<int>(c.x()) - static_cast<int>(8 * scale),
                         static_cast<int>(c.y()));
     for (const auto& [text, dy] :
-         {std::pair{std::to_string(it.id), 0.0}, std::pair{it.label, 18.0}}) {
+         {std::pair{it.id > 0 ? std::to_string(it.id) : std::string(), 0.0},
+          std::pair{it.label, 18.0}}) {
       if (text.empty()) continue;
       const cv::Point o = org + cv::Point(0, static_cast<int>(dy * scale * 1.4));
       cv::putText(img, text, o, cv::FONT_HERSHEY_SIMPLEX, 0.45 * scale * 1.4, cv::Scalar(0, 0, 0),

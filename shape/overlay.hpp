@@ -13,7 +13,7 @@ namespace shape {
 /// One particle to draw.
 struct OverlayItem {
   Outline outline_px;  ///< image coordinates [px]
-  int id = 0;          ///< drawn at the centroid
+  int id = 0;          ///< drawn at the centroid (not drawn when <= 0)
   std::string label;   ///< drawn under the id (e.g. the class)
   int colour = 0;      ///< palette index (e.g. the ShapeClass value)
 };

@@ -22,6 +22,13 @@ void validate(const PhotoSettings& s) {
   if (s.marker && s.mm_per_px > 0)
     throw std::invalid_argument("a scale marker and mm_per_px = " + std::to_string(s.mm_per_px) +
                                 ": give one of them (the marker sets each photo's scale)");
+  if (s.ruler && s.mm_per_px > 0)
+    throw std::invalid_argument("a ruler and mm_per_px = " + std::to_string(s.mm_per_px) +
+                                ": give one of them (the ruler sets each photo's scale)");
+  if (s.ruler && s.marker)
+    throw std::invalid_argument(
+        "a ruler and a scale marker: give one of them (each sets the photo's scale)");
+  if (s.ruler) validate(*s.ruler);
   if (s.marker && !(s.marker->size_mm > 0))
     throw std::invalid_argument("scale marker size " + std::to_string(s.marker->size_mm) +
                                 " mm: must be > 0");
@@ -37,6 +44,8 @@ std::string to_string(ScaleSource s) {
       return "marker";
     case ScaleSource::kSidecar:
       return "sidecar";
+    case ScaleSource::kRuler:
+      return "ruler";
   }
   return "none";
 }
@@ -248,6 +257,38 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
               (st.marker->kind == ScaleMarker::Kind::kDisc ? "disc:" : "square:") +
               fmt_mm(st.marker->size_mm) + ": " + e.what() +
               "; the photo's scale falls back to its .scale file, if any");
+    }
+  }
+  if (st.ruler) {
+    try {
+      RulerMatch m = find_ruler(img, *st.ruler);
+      r.mm_per_px = m.mm_per_px;
+      r.scale_source = ScaleSource::kRuler;
+      // The ruler is not a particle: drop whatever lies mostly in its strip.
+      std::map<std::int32_t, int> inside, total;
+      for (int y = 0; y < s.labels.height; ++y)
+        for (int x = 0; x < s.labels.width; ++x) {
+          const std::int32_t l = s.labels.labels[static_cast<std::size_t>(y) * s.labels.width + x];
+          if (!l) continue;
+          ++total[l];
+          if (inside_convex_polygon(m.strip_px, Eigen::Vector2d(x, y))) ++inside[l];
+        }
+      const auto n_before = s.particles.size();
+      std::erase_if(s.particles, [&](const DetectedParticle& p) {
+        const auto t = total.find(p.id);
+        const auto i = inside.find(p.id);
+        if (t != total.end() && t->second > 0)
+          return i != inside.end() && i->second >= 0.3 * t->second;
+        return inside_convex_polygon(m.strip_px, p.centroid_px);
+      });
+      r.n_removed_ruler = static_cast<int>(n_before - s.particles.size());
+      std::ostringstream lab;
+      lab << "ruler " << m.mm_per_px << " +- " << m.mm_per_px_uncertainty << " mm/px";
+      items.push_back({m.strip_px, 0, lab.str(), 5});
+      r.ruler = std::move(m);
+    } catch (const std::invalid_argument& e) {
+      problem(std::string("ruler (graduation ") + fmt_mm(st.ruler->graduation_mm) +
+              " mm): " + e.what() + "; the photo's scale falls back to its .scale file, if any");
     }
   }
   if (!(r.mm_per_px > 0)) {

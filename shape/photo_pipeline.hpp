@@ -15,6 +15,7 @@
 #include "shape/classify.hpp"
 #include "shape/image.hpp"
 #include "shape/measure.hpp"
+#include "shape/ruler.hpp"
 #include "shape/scale.hpp"
 #include "shape/segment.hpp"
 
@@ -27,6 +28,9 @@ struct PhotoSettings {
   BedKind bed = BedKind::kAuto;       ///< kAuto: detect_bed() chooses per photo
   double mm_per_px = 0;               ///< scale for every photo [mm/px]; 0 = not given
   std::optional<ScaleMarker> marker;  ///< a known-size object in every photo
+  /// A ruler in every photo (find_ruler()); its graduation_mm is the spacing of the finest
+  /// graduation [mm]. Not with mm_per_px or marker.
+  std::optional<RulerSettings> ruler;
 };
 
 /// \throws std::invalid_argument naming the setting and its value.
@@ -69,8 +73,8 @@ struct PhotoParticle {
 };
 
 /// Where the photo's scale came from.
-enum class ScaleSource { kNone, kGiven, kMarker, kSidecar };
-/// "none", "given", "marker", "sidecar".
+enum class ScaleSource { kNone, kGiven, kMarker, kSidecar, kRuler };
+/// "none", "given", "marker", "sidecar", "ruler".
 std::string to_string(ScaleSource s);
 
 /// What process_photo() found.
@@ -79,6 +83,8 @@ struct PhotoResult {
   double mm_per_px = 0;  ///< [mm/px]; 0 = unscaled
   ScaleSource scale_source = ScaleSource::kNone;
   std::optional<MarkerMatch> marker;  ///< index = the marker's particle id
+  std::optional<RulerMatch> ruler;    ///< the ruler's graduation, when it set the scale
+  int n_removed_ruler = 0;            ///< particles dropped as part of the ruler
   BedDecision bed;                    ///< which segmenter ran and why
   int n_removed_border = 0;
   int n_removed_small = 0;
@@ -91,7 +97,10 @@ struct PhotoResult {
   LabelImage labels;                  ///< 0 background, particle id elsewhere (marker: 0)
 };
 
-/// Processes one photo. Problems that leave the photo usable (no scale, marker not found,
+/// Processes one photo. With a ruler, every particle with >= 30 % of its pixels inside the
+/// ruler's strip is dropped (the ruler and its pieces are not particles; their labels are 0)
+/// and the strip is drawn white, "ruler", in the overlay.
+/// Problems that leave the photo usable (no scale, marker or ruler not found,
 /// side view not usable, thickness without scale, no particles) go into `problems`.
 /// \throws std::invalid_argument / std::runtime_error (naming the file) when the photo cannot
 /// be read, its sidecar is malformed, or the settings are bad.

@@ -458,4 +458,87 @@ std::string synthetic_labels_csv(const std::vector<SyntheticScene>& scenes, doub
   return o.str();
 }
 
+RulerScene make_ruler_scene(const RulerSceneSettings& s) {
+  constexpr int kSuper = 4;  // supersampling per axis
+  const int w = s.width_px, h = s.height_px;
+  const double a = s.angle_deg * kPi / 180;
+  const Eigen::Vector2d u(std::cos(a), std::sin(a)), n(-u.y(), u.x());
+  const double margin = 0.6 * s.period_px + 10;
+  const double len = s.n_ticks * s.period_px + 2 * margin;
+  const Eigen::Vector2d c(0.5 * w, 0.5 * h);
+  const Eigen::Vector2d o = c - 0.5 * len * u - 0.5 * s.ruler_width_px * n;  // tick edge, start
+  auto quad = [&](double t0, double t1, double s0, double s1) {
+    return from_points(
+        {o + t0 * u + s0 * n, o + t1 * u + s0 * n, o + t1 * u + s1 * n, o + t0 * u + s1 * n});
+  };
+  RulerScene sc;
+  sc.ruler_px = quad(0, len, 0, s.ruler_width_px);
+  for (Eigen::Index i = 0; i < 4; ++i)
+    if (sc.ruler_px(i, 0) < 2 || sc.ruler_px(i, 0) > w - 3 || sc.ruler_px(i, 1) < 2 ||
+        sc.ruler_px(i, 1) > h - 3)
+      throw std::invalid_argument("make_ruler_scene: a ruler of " + std::to_string(len) +
+                                  " px does not fit in the photo at this angle");
+  Rng rng(s.seed);
+  const Outline clear_zone = quad(-12, len + 12, -12, s.ruler_width_px + 12);
+  for (int g = 0, tries = 0; g < s.n_grains && tries < 2000; ++tries) {
+    const double ga = rng.uniform(14, 40), gb = ga * rng.uniform(0.55, 0.95);
+    const double gx = rng.uniform(ga + 4, w - ga - 4), gy = rng.uniform(ga + 4, h - ga - 4);
+    const double th = rng.uniform(0, kPi);
+    std::vector<Eigen::Vector2d> v;
+    for (int k = 0; k < 48; ++k) {
+      const double t = 2 * kPi * k / 48;
+      v.emplace_back(gx + ga * std::cos(t) * std::cos(th) - gb * std::sin(t) * std::sin(th),
+                     gy + ga * std::cos(t) * std::sin(th) + gb * std::sin(t) * std::cos(th));
+    }
+    const Outline e = from_points(v);
+    if (s.draw_ruler && overlaps(e, clear_zone)) continue;
+    bool free = true;
+    for (const Outline& q : sc.grains) free = free && !overlaps(e, q);
+    if (!free) continue;
+    sc.grains.push_back(e);
+    ++g;
+  }
+  cv::Mat big(h * kSuper, w * kSuper, CV_8UC3, cv::Scalar(95, 85, 70));
+  auto fill = [&](const Outline& p, const cv::Scalar& col) {
+    Outline q = (p.array() + 0.5) * kSuper - 0.5;  // pixel centres at integers at both scales
+    cv::fillPoly(big, std::vector<std::vector<cv::Point>>{to_cv(q, 4)}, col, cv::LINE_8, 4);
+  };
+  for (const Outline& g : sc.grains)
+    fill(g, cv::Scalar(rng.uniform(90, 130), rng.uniform(120, 170), rng.uniform(150, 200)));
+  if (s.draw_ruler) {
+    fill(sc.ruler_px, cv::Scalar(200, 225, 235));
+    for (int i = 0; i <= s.n_ticks; ++i) {
+      const double t = margin + i * s.period_px;
+      const double l = s.ruler_width_px * (i % 10 == 0 ? 0.55 : i % 5 == 0 ? 0.4 : 0.25);
+      fill(quad(t - 0.5 * s.tick_width_px, t + 0.5 * s.tick_width_px, 0, l),
+           cv::Scalar(30, 30, 30));
+    }
+  } else {
+    sc.ruler_px.resize(0, 2);
+  }
+  cv::Mat small;
+  cv::resize(big, small, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  cv::Mat f;
+  small.convertTo(f, CV_32FC3);
+  if (s.blur_sigma_px > 0) cv::GaussianBlur(f, f, cv::Size(0, 0), s.blur_sigma_px);
+  // Background texture (blurred noise, sigma 3 px) and sensor noise.
+  cv::Mat tex(h, w, CV_32F);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) tex.at<float>(y, x) = static_cast<float>(rng.normal() * 40);
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 3);
+  sc.photo.width = w;
+  sc.photo.height = h;
+  sc.photo.channels = 3;
+  sc.photo.data.resize(static_cast<std::size_t>(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double v =
+            f.at<cv::Vec3f>(y, x)[ch] + tex.at<float>(y, x) + s.noise_sigma * rng.normal();
+        sc.photo.data[(static_cast<std::size_t>(y) * w + x) * 3 + ch] =
+            static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+      }
+  return sc;
+}
+
 }  // namespace shape

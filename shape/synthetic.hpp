@@ -75,4 +75,32 @@ SyntheticScene make_synthetic_scene(const SyntheticSettings& s, int index);
 /// in px and mm, touching).
 std::string synthetic_labels_csv(const std::vector<SyntheticScene>& scenes, double mm_per_px);
 
+/// A photo of a ruler among grains, for find_ruler(): a light ruler body with dark ticks
+/// every period_px along one long edge (every 5th longer, every 10th longer still, as a mm
+/// rule), on a darker textured background with grains (ellipses) around it, rendered with
+/// 4 x 4 supersampling, Gaussian blur and sensor noise; no perspective.
+struct RulerSceneSettings {
+  std::uint64_t seed = 20261219;
+  int width_px = 900, height_px = 700;  ///< [px]
+  double period_px = 8;                 ///< tick spacing [px]
+  int n_ticks = 70;                     ///< graduations drawn
+  double ruler_width_px = 70;           ///< across the ruler [px]
+  double angle_deg = 0;                 ///< ruler axis from the image x axis (y down) [deg]
+  double tick_width_px = 1.4;           ///< [px]
+  double blur_sigma_px = 1.0;           ///< [px]
+  double noise_sigma = 6;               ///< [grey levels]
+  int n_grains = 12;                    ///< ellipses placed clear of the ruler
+  bool draw_ruler = true;               ///< false: the same photo without the ruler
+};
+
+/// The rendered photo and its truth.
+struct RulerScene {
+  Image photo;                  ///< BGR
+  Outline ruler_px;             ///< the ruler body (4 corners) [px]
+  std::vector<Outline> grains;  ///< the grains' outlines [px]
+};
+
+/// \throws std::invalid_argument when the ruler does not fit in the photo.
+RulerScene make_ruler_scene(const RulerSceneSettings& s);
+
 }  // namespace shape

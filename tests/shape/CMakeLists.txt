@@ -3,6 +3,7 @@ add_executable(test_shape
   contour_test.cpp
   segment_test.cpp
   scale_test.cpp
+  ruler_test.cpp
   fourier_descriptors_test.cpp
   indices_test.cpp
   measure_test.cpp

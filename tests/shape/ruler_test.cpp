@@ -1,0 +1,155 @@
+#include "shape/ruler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "shape/image.hpp"
+#include "shape/photo_pipeline.hpp"
+#include "shape/synthetic.hpp"
+
+namespace shape {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Truth: graduation 1 mm every period_px -> 1 / period_px mm/px.
+void expect_scale(const RulerSceneSettings& rs, double graduation_mm) {
+  const RulerScene sc = make_ruler_scene(rs);
+  RulerSettings st;
+  st.graduation_mm = graduation_mm;
+  const RulerMatch m = find_ruler(sc.photo, st);
+  const double truth = graduation_mm / rs.period_px;
+  const double err = m.mm_per_px / truth - 1;
+  SCOPED_TRACE("angle " + std::to_string(rs.angle_deg) + " deg, period " +
+               std::to_string(rs.period_px) + " px, blur " + std::to_string(rs.blur_sigma_px));
+  EXPECT_LT(std::abs(err), 0.02) << m.mm_per_px << " vs " << truth;
+  EXPECT_LE(std::abs(m.mm_per_px - truth), m.mm_per_px_uncertainty)
+      << "uncertainty " << m.mm_per_px_uncertainty << " does not cover the error "
+      << m.mm_per_px - truth;
+  EXPECT_GE(m.n_periods, 40);
+  // The strip lies on the ruler: its centre inside the ruler body.
+  const Eigen::Vector2d centre = m.strip_px.colwise().mean().transpose();
+  EXPECT_TRUE(inside_convex_polygon(sc.ruler_px, centre));
+}
+
+TEST(Ruler, ScaleWithin2PercentAtEveryRotation) {
+  for (double angle : {0.0, 15.0, 30.0, 45.0, 90.0}) {
+    RulerSceneSettings rs;
+    rs.angle_deg = angle;
+    expect_scale(rs, 1.0);
+  }
+}
+
+TEST(Ruler, NonIntegerPeriodBlurredAndCentimetreGraduation) {
+  RulerSceneSettings rs;
+  rs.period_px = 7.3;
+  rs.n_ticks = 80;
+  rs.angle_deg = 22;
+  rs.blur_sigma_px = 1.8;
+  rs.tick_width_px = 1.8;
+  expect_scale(rs, 1.0);
+  rs.period_px = 13.7;
+  rs.n_ticks = 40;
+  rs.angle_deg = -37;
+  rs.ruler_width_px = 90;
+  rs.tick_width_px = 2.5;
+  expect_scale(rs, 10.0);  // a folding rule marked in cm: the scale is 10 mm / period
+}
+
+TEST(Ruler, NoRulerIsAnErrorNotAScale) {
+  RulerSceneSettings rs;
+  rs.draw_ruler = false;
+  rs.n_grains = 20;
+  const RulerScene sc = make_ruler_scene(rs);
+  try {
+    const RulerMatch m = find_ruler(sc.photo, RulerSettings{});
+    ADD_FAILURE() << "made up a scale of " << m.mm_per_px << " mm/px";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no ruler graduation found"), std::string::npos)
+        << e.what();
+  }
+  // A ruler outside the region searched is not found either.
+  rs.draw_ruler = true;
+  const RulerScene with = make_ruler_scene(rs);
+  EXPECT_THROW(find_ruler(with.photo, RulerSettings{}, PixelRect{0, 0, 140, 140}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(find_ruler(with.photo, RulerSettings{}, PixelRect{100, 250, 700, 200}));
+}
+
+TEST(Ruler, SettingsAreChecked) {
+  RulerSettings st;
+  st.graduation_mm = 0;
+  EXPECT_THROW(validate(st), std::invalid_argument);
+  st = RulerSettings{};
+  st.max_period_px = st.min_period_px;
+  EXPECT_THROW(validate(st), std::invalid_argument);
+}
+
+TEST(Ruler, PolygonTest) {
+  Outline sq(4, 2);
+  sq << 0, 0, 10, 0, 10, 10, 0, 10;
+  EXPECT_TRUE(inside_convex_polygon(sq, {5, 5}));
+  EXPECT_FALSE(inside_convex_polygon(sq, {11, 5}));
+  EXPECT_TRUE(inside_convex_polygon(sq.colwise().reverse(), {1, 9}));
+}
+
+// Through the photo pipeline: the scale is the ruler's, and neither the ruler nor a piece of
+// it is a particle; the grains are.
+TEST(Ruler, PipelineTakesTheScaleAndLeavesTheRulerOut) {
+  RulerSceneSettings rs;
+  rs.angle_deg = 30;
+  const RulerScene sc = make_ruler_scene(rs);
+  const fs::path file = fs::temp_directory_path() / "gangue_ruler_pipeline_test.png";
+  {
+    const std::vector<std::uint8_t> png = encode_png(sc.photo);
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  PhotoSettings st;
+  st.bed = BedKind::kSeparate;
+  st.ruler = RulerSettings{};
+  st.ruler->graduation_mm = 1;
+  PhotoInput in;
+  in.photo = file;
+  const PhotoResult r = process_photo(in, st);
+  EXPECT_EQ(r.scale_source, ScaleSource::kRuler);
+  ASSERT_TRUE(r.ruler.has_value());
+  EXPECT_NEAR(r.mm_per_px, 1 / rs.period_px, 0.02 / rs.period_px);
+  for (const PhotoParticle& p : r.particles)
+    EXPECT_FALSE(inside_convex_polygon(sc.ruler_px, p.centroid_px))
+        << "particle " << p.id << " at " << p.centroid_px.transpose() << " is on the ruler";
+  // The same photo with the scale given: the ruler comes out as particles (the test has
+  // teeth), and all the others are the ones the ruler run keeps.
+  PhotoSettings given;
+  given.bed = BedKind::kSeparate;
+  given.mm_per_px = 1 / rs.period_px;
+  const PhotoResult g = process_photo(in, given);
+  int on_ruler = 0, off_ruler = 0;
+  for (const PhotoParticle& p : g.particles)
+    (inside_convex_polygon(sc.ruler_px, p.centroid_px) ? on_ruler : off_ruler)++;
+  EXPECT_GT(on_ruler, 0);
+  EXPECT_EQ(static_cast<int>(r.particles.size()), off_ruler);
+  EXPECT_GE(off_ruler, static_cast<int>(sc.grains.size()) - 2);
+  for (std::size_t i = 0; i < r.labels.labels.size(); ++i) {
+    const Eigen::Vector2d q(static_cast<double>(i % static_cast<std::size_t>(r.labels.width)),
+                            static_cast<double>(i / static_cast<std::size_t>(r.labels.width)));
+    if (r.labels.labels[i] && inside_convex_polygon(sc.ruler_px, q)) {
+      ADD_FAILURE() << "label " << r.labels.labels[i] << " on the ruler at " << q.transpose();
+      break;
+    }
+  }
+  fs::remove(file);
+  // Conflicting scales are refused.
+  st.mm_per_px = 0.1;
+  EXPECT_THROW(validate(st), std::invalid_argument);
+  st.mm_per_px = 0;
+  st.marker = ScaleMarker{ScaleMarker::Kind::kDisc, 25};
+  EXPECT_THROW(validate(st), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace shape
