@@ -17,6 +17,7 @@
 #include "shape/indices.hpp"
 #include "shape/overlay.hpp"
 #include "shape/photo_pipeline.hpp"
+#include "shape/ruler.hpp"
 #include "shape/segment.hpp"
 #include "shape/segmentation_score.hpp"
 #include "shape/synthetic.hpp"
@@ -193,6 +194,54 @@ void separate_section() {
       truth, double(match) / truth, double(match) / det, packed, n_synthetic_scenes(ss));
 }
 
+// Item 4: the scale from a ruler, on rendered rulers of known scale (1 mm every period_px)
+// and, as a loose check, on the Barton Creek photo's scale card (inferred ~0.283 mm/px).
+void ruler_section(const fs::path& photos) {
+  std::printf("\n== scale from a ruler (find_ruler): rendered rulers, 1 mm ticks, target 2 %%\n");
+  struct Case {
+    double angle, period, blur;
+  };
+  for (const Case c : {Case{0, 8, 1}, Case{15, 8, 1}, Case{30, 8, 1}, Case{45, 8, 1},
+                       Case{90, 8, 1}, Case{22, 7.3, 1.8}, Case{60, 5.5, 1.2}}) {
+    RulerSceneSettings rs;
+    rs.angle_deg = c.angle;
+    rs.period_px = c.period;
+    rs.blur_sigma_px = c.blur;
+    rs.n_ticks = static_cast<int>(560 / c.period);
+    const RulerScene sc = make_ruler_scene(rs);
+    RulerSettings st;
+    try {
+      const RulerMatch m = find_ruler(sc.photo, st);
+      const double truth = 1 / c.period;
+      std::printf(
+          "angle %4.0f deg period %5.2f px blur %.1f px: %.5f mm/px (truth %.5f) error %+.3f %% "
+          "+- %.3f %% (2 sigma), %d ticks%s\n",
+          c.angle, c.period, c.blur, m.mm_per_px, truth, 100 * (m.mm_per_px / truth - 1),
+          100 * m.mm_per_px_uncertainty / m.mm_per_px, m.n_periods,
+          std::abs(m.mm_per_px - truth) <= m.mm_per_px_uncertainty ? "" : "  NOT COVERED");
+    } catch (const std::exception& e) {
+      std::printf("angle %4.0f deg period %5.2f px: FAILED %s\n", c.angle, c.period, e.what());
+    }
+  }
+  const fs::path barton = photos / "segmenteverygrain" / "barton_creek_image.jpg";
+  if (!fs::exists(barton)) return;
+  const Image img = read_image(barton);
+  for (double grad : {1.0, 10.0}) {
+    RulerSettings st;
+    st.graduation_mm = grad;
+    try {
+      const RulerMatch m = find_ruler(img, st);
+      std::printf(
+          "barton_creek (GSA card), graduation %g mm: %.4f +- %.4f mm/px (period %.2f px, %d "
+          "ticks, strip from (%.0f, %.0f) to (%.0f, %.0f)); inferred ~0.283 mm/px\n",
+          grad, m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods, m.start_px.x(),
+          m.start_px.y(), m.end_px.x(), m.end_px.y());
+    } catch (const std::exception& e) {
+      std::printf("barton_creek (GSA card), graduation %g mm: %s\n", grad, e.what());
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -200,7 +249,7 @@ int main(int argc, char** argv) {
                               ? fs::path(argv[1])
                               : fs::path(GANGUE_SOURCE_DIR) / ".." / "shared" / "data" / "photos";
   // Options after the photos folder: --set segment.packed.KEY=VALUE (as gangue shape),
-  // --overlays DIR (packed-bed overlays written there), --packed-only.
+  // --overlays DIR (packed-bed overlays written there), --packed-only, --ruler-only.
   PhotoSettings st;
   std::string overlay_dir;
   bool only_packed = false;
@@ -213,6 +262,9 @@ int main(int argc, char** argv) {
       overlay_dir = argv[++i];
     } else if (a == "--packed-only") {
       only_packed = true;
+    } else if (a == "--ruler-only") {
+      ruler_section(photos);
+      return 0;
     }
   }
   if (!only_packed) bed_section(photos);
@@ -220,6 +272,7 @@ int main(int argc, char** argv) {
   if (!only_packed) {
     separate_section();
     rotation_section(photos);
+    ruler_section(photos);
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iterator>
 #include <map>
 #include <set>
@@ -283,7 +284,8 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       });
       r.n_removed_ruler = static_cast<int>(n_before - s.particles.size());
       std::ostringstream lab;
-      lab << "ruler " << m.mm_per_px << " +- " << m.mm_per_px_uncertainty << " mm/px";
+      lab << std::setprecision(4) << "ruler " << m.mm_per_px << " +- " << std::setprecision(2)
+          << m.mm_per_px_uncertainty << " mm/px";
       items.push_back({m.strip_px, 0, lab.str(), 5});
       r.ruler = std::move(m);
     } catch (const std::invalid_argument& e) {

@@ -32,7 +32,8 @@ struct ShapeArgs {
   std::string thickness_csv;
   std::string threshold = "otsu";
   std::string bed = "auto";
-  std::string marker;  ///< "disc:D_MM" / "square:S_MM": a known-size object in every photo
+  std::string marker;   ///< "disc:D_MM" / "square:S_MM": a known-size object in every photo
+  double ruler_mm = 0;  ///< finest graduation of a ruler in every photo [mm]; 0 = none
   CommonOptions common;
   bool quiet = false;
 };
@@ -61,7 +62,13 @@ std::string pair_key(const fs::path& p) {
   return p.parent_path().string() + "/" + stem;
 }
 
-// --threshold, --bed, --mm-per-px, --marker, then every --set key=value (shape::
+std::string fmt_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+// --threshold, --bed, --mm-per-px, --marker, --ruler, then every --set key=value (shape::
 // set_photo_setting: segment.*, segment.packed.*, bed); unknown and unused keys are errors
 // (STYLE.md 5).
 shape::PhotoSettings photo_settings(const ShapeArgs& a, bool has_side_views) {
@@ -88,6 +95,20 @@ shape::PhotoSettings photo_settings(const ShapeArgs& a, bool has_side_views) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--marker: ") + e.what());
     }
+  }
+  if (a.ruler_mm != 0) {
+    if (!(a.ruler_mm > 0) || !std::isfinite(a.ruler_mm))
+      throw std::invalid_argument("--ruler " + std::to_string(a.ruler_mm) +
+                                  ": the graduation spacing must be > 0 [mm]");
+    if (a.mm_per_px > 0)
+      throw std::invalid_argument("--ruler " + fmt_number(a.ruler_mm) + " and --mm-per-px " +
+                                  fmt_number(a.mm_per_px) +
+                                  ": give one of them (the ruler sets each photo's scale)");
+    if (!a.marker.empty())
+      throw std::invalid_argument("--ruler " + fmt_number(a.ruler_mm) + " and --marker " +
+                                  a.marker + ": give one of them (each sets the photo's scale)");
+    st.ruler = shape::RulerSettings{};
+    st.ruler->graduation_mm = a.ruler_mm;
   }
   std::vector<std::string> keys;
   for (const std::string& kv : a.common.set) {
@@ -238,6 +259,21 @@ void report_photo(nlohmann::json& pr, const shape::PhotoInput& in, const shape::
                     {"likeness", res.marker->score},
                     {"next_best_likeness", res.marker->runner_up},
                     {"mm_per_px", res.marker->mm_per_px}};
+  if (res.ruler) {
+    nlohmann::json strip = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < res.ruler->strip_px.rows(); ++i)
+      strip.push_back({res.ruler->strip_px(i, 0), res.ruler->strip_px(i, 1)});
+    pr["ruler"] = {{"mm_per_px", res.ruler->mm_per_px},
+                   {"mm_per_px_uncertainty", res.ruler->mm_per_px_uncertainty},
+                   {"period_px", res.ruler->period_px},
+                   {"period_uncertainty_px", res.ruler->period_uncertainty_px},
+                   {"ticks", res.ruler->n_periods},
+                   {"peak_ratio", res.ruler->peak_ratio},
+                   {"phase_rms_rad", res.ruler->phase_rms},
+                   {"strip_px", strip},
+                   {"particles_removed", res.n_removed_ruler}};
+    pr["mm_per_px_uncertainty"] = res.ruler->mm_per_px_uncertainty;
+  }
   if (res.side_view_used) pr["side_view"] = in.side_view->string();
   pr["status"] = "ok";
   pr["particles"] = res.particles.size();
@@ -409,6 +445,11 @@ void register_shape_command(CLI::App& app) {
       "--marker", args->marker,
       "a known-size object in every photo sets its scale: disc:DIAMETER_MM or "
       "square:SIDE_MM (e.g. a 2-euro coin: disc:25.75); it is not counted as a particle");
+  cmd->add_option(
+      "--ruler", args->ruler_mm,
+      "a ruler or folding rule in every photo sets its scale: MM is the spacing of its finest "
+      "graduation in mm (1 for mm ticks, 10 for a rule marked in cm); the ruler is not counted "
+      "as a particle; not with --mm-per-px or --marker");
   cmd->add_option("--sieve-mm", args->sieve_mm, "sieve class edges [mm]")->capture_default_str();
   cmd->add_option("--thickness", args->thickness_csv,
                   "CSV photo,id,thickness_mm (third dimension S)");
