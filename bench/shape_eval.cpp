@@ -223,21 +223,42 @@ void ruler_section(const fs::path& photos) {
       std::printf("angle %4.0f deg period %5.2f px: FAILED %s\n", c.angle, c.period, e.what());
     }
   }
+  // The folding rule in packed-bed tile 6 (mm ticks; ~53 px per cm read off its numbers).
+  {
+    const fs::path tile =
+        fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / "6_P1060355_0.jpg";
+    RulerSettings st;
+    try {
+      const RulerMatch m = find_ruler(read_image(tile), st);
+      std::printf(
+          "tile 6 folding rule, graduation 1 mm: %.4f +- %.4f mm/px (period %.2f px, %d ticks, "
+          "from (%.0f, %.0f) to (%.0f, %.0f)); by eye from its cm numbers (6 to 1, 6 to 0) "
+          "0.189-0.191 mm/px\n",
+          m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods, m.start_px.x(),
+          m.start_px.y(), m.end_px.x(), m.end_px.y());
+    } catch (const std::exception& e) {
+      std::printf("tile 6 folding rule: %s\n", e.what());
+    }
+  }
   const fs::path barton = photos / "segmenteverygrain" / "barton_creek_image.jpg";
   if (!fs::exists(barton)) return;
   const Image img = read_image(barton);
-  for (double grad : {1.0, 10.0}) {
+  // The card's CM bar alternates 1 cm black and white blocks: a 20 mm period over ~5 periods,
+  // so it is tried as such with min_periods 4 too.
+  for (const auto [grad, min_periods] : {std::pair{1.0, 12}, std::pair{20.0, 4}}) {
     RulerSettings st;
     st.graduation_mm = grad;
+    st.min_periods = min_periods;
     try {
       const RulerMatch m = find_ruler(img, st);
       std::printf(
-          "barton_creek (GSA card), graduation %g mm: %.4f +- %.4f mm/px (period %.2f px, %d "
-          "ticks, strip from (%.0f, %.0f) to (%.0f, %.0f)); inferred ~0.283 mm/px\n",
-          grad, m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods, m.start_px.x(),
-          m.start_px.y(), m.end_px.x(), m.end_px.y());
+          "barton_creek (GSA card), graduation %g mm, min %d periods: %.4f +- %.4f mm/px (period "
+          "%.2f px, %d periods, from (%.0f, %.0f) to (%.0f, %.0f)); inferred ~0.283 mm/px\n",
+          grad, min_periods, m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods,
+          m.start_px.x(), m.start_px.y(), m.end_px.x(), m.end_px.y());
     } catch (const std::exception& e) {
-      std::printf("barton_creek (GSA card), graduation %g mm: %s\n", grad, e.what());
+      std::printf("barton_creek (GSA card), graduation %g mm, min %d periods: %s\n", grad,
+                  min_periods, e.what());
     }
   }
 }

@@ -265,22 +265,20 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       RulerMatch m = find_ruler(img, *st.ruler);
       r.mm_per_px = m.mm_per_px;
       r.scale_source = ScaleSource::kRuler;
-      // The ruler is not a particle: drop whatever lies mostly in its strip.
-      std::map<std::int32_t, int> inside, total;
+      // The ruler is not a particle, and a grain it covers in part has a cut outline: like
+      // the photo's border, every particle with pixels in its strip is dropped.
+      auto in_ruler = [&](const Eigen::Vector2d& q) {
+        return inside_convex_polygon(m.strip_px, q);
+      };
+      std::set<std::int32_t> touching;
       for (int y = 0; y < s.labels.height; ++y)
         for (int x = 0; x < s.labels.width; ++x) {
           const std::int32_t l = s.labels.labels[static_cast<std::size_t>(y) * s.labels.width + x];
-          if (!l) continue;
-          ++total[l];
-          if (inside_convex_polygon(m.strip_px, Eigen::Vector2d(x, y))) ++inside[l];
+          if (l && !touching.count(l) && in_ruler(Eigen::Vector2d(x, y))) touching.insert(l);
         }
       const auto n_before = s.particles.size();
       std::erase_if(s.particles, [&](const DetectedParticle& p) {
-        const auto t = total.find(p.id);
-        const auto i = inside.find(p.id);
-        if (t != total.end() && t->second > 0)
-          return i != inside.end() && i->second >= 0.3 * t->second;
-        return inside_convex_polygon(m.strip_px, p.centroid_px);
+        return touching.count(p.id) > 0 || in_ruler(p.centroid_px);
       });
       r.n_removed_ruler = static_cast<int>(n_before - s.particles.size());
       std::ostringstream lab;

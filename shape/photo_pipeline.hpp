@@ -97,9 +97,10 @@ struct PhotoResult {
   LabelImage labels;                  ///< 0 background, particle id elsewhere (marker: 0)
 };
 
-/// Processes one photo. With a ruler, every particle with >= 30 % of its pixels inside the
-/// ruler's strip is dropped (the ruler and its pieces are not particles; their labels are 0)
-/// and the strip is drawn white, "ruler", in the overlay.
+/// Processes one photo. With a ruler, every particle with a pixel inside the ruler's strip is
+/// dropped, as at the photo's border (the ruler and its pieces are not particles, a grain
+/// partly under it has a cut outline; their labels are 0), and the strip is drawn white,
+/// "ruler", in the overlay.
 /// Problems that leave the photo usable (no scale, marker or ruler not found,
 /// side view not usable, thickness without scale, no particles) go into `problems`.
 /// \throws std::invalid_argument / std::runtime_error (naming the file) when the photo cannot

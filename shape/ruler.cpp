@@ -212,7 +212,10 @@ PhaseFit phase_fit(const std::vector<double>& x, double f) {
   PhaseFit r;
   const int n = static_cast<int>(x.size());
   const double n_periods = n * f;
-  const int k = std::max(3, static_cast<int>(n_periods / 16));
+  // >= 3 periods a window when there are >= 12 (harmonics and noise average out), else 1 (a
+  // short scale bar of few periods: min_periods decides whether that is enough).
+  const int k = n_periods >= 12 ? std::max(3, static_cast<int>(n_periods / 16))
+                                : std::max(1, static_cast<int>(n_periods / 4));
   const int w = std::max(4, static_cast<int>(std::lround(k / f)));
   const int m = n / w;
   if (m < 4) return r;
@@ -441,7 +444,7 @@ std::vector<Candidate> examine_edge(const cv::Mat& grey, const Segment& seg,
     for (int r = ba * kBand; r < bb * kBand; ++r)
       for (int t = fit.t0; t < fit.t1; ++t) band_vals.push_back(strip.at<float>(r, t));
     // The band's grey levels split in two (2-means): ticks and the ruler surface between
-    // them, the majority. A row belongs to the ruler while >= 60 % of it stays within 30 %
+    // them, the majority. A row belongs to the ruler while >= 50 % of it stays within 30 %
     // of that contrast of the surface's median level.
     double lo_m = band_vals.front(), hi_m = band_vals.front();
     for (double v : band_vals) lo_m = std::min(lo_m, v), hi_m = std::max(hi_m, v);
@@ -465,11 +468,13 @@ std::vector<Candidate> examine_edge(const cv::Mat& grey, const Segment& seg,
         const float v = strip.at<float>(r, t);
         if (v >= 0 && std::abs(v - ref) <= tol) ++in;
       }
-      return n > 0 && in >= 0.6 * n;
+      return n > 0 && in >= 0.5 * n;
     };
+    // Gaps as wide as the tick band are crossed (printed numbers, a second row of ticks).
+    const int max_misses = std::max(3, (bb - ba) * kBand);
     auto widen = [&](int r, int step) {
       int last = r, misses = 0;
-      for (int q = r + step; q >= 0 && q < rows && misses < 3; q += step) {
+      for (int q = r + step; q >= 0 && q < rows && misses < max_misses; q += step) {
         if (surface_row(q)) {
           last = q;
           misses = 0;

@@ -69,8 +69,9 @@ struct RulerMatch {
 ///    the phase along the remaining stretch gives the frequency correction and, from its
 ///    residuals, the standard error of the period (a fit over all the periods); the stretch
 ///    must span >= min_periods ticks with phase RMS <= max_phase_rms;
-/// 5. the strip is the tick band widened across the plain rows beside it whose grey levels
-///    stay with the ruler surface's (>= 60 % of the row within the tick band's noise).
+/// 5. the strip is the tick band widened across the rows beside it whose grey levels stay
+///    with the ruler surface's (>= 50 % of the row within 30 % of the tick contrast of the
+///    surface level), crossing gaps (printed numbers) as wide as the tick band.
 /// Among all edges and sides the one with the highest peak ratio wins.
 /// The uncertainty is 2 x the standard error of the fitted period, and never less than the
 /// period's sampling limit (1/20 px over the stretch's length, from bilinear interpolation).

@@ -151,5 +151,21 @@ TEST(Ruler, PipelineTakesTheScaleAndLeavesTheRulerOut) {
   EXPECT_THROW(validate(st), std::invalid_argument);
 }
 
+// A real folding rule: packed-bed tile 6 (samples/, ImageGrains FH) has one along its right
+// side, mm ticks. Read by hand off its printed cm numbers (6 to 0 over ~314 px, 6 to 1 over
+// ~265 px): 0.189-0.191 mm/px, a reading good to ~2 %.
+TEST(Ruler, FindsTheFoldingRuleInPackedTile6) {
+  const fs::path tile =
+      fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / "6_P1060355_0.jpg";
+  const RulerMatch m = find_ruler(read_image(tile), RulerSettings{});
+  EXPECT_NEAR(m.mm_per_px, 0.19, 0.19 * 0.03);
+  EXPECT_GE(m.n_periods, 40);
+  // The strip lies on the rule (x ~345-437 px in the upper 320 px of the tile).
+  for (Eigen::Index i = 0; i < m.strip_px.rows(); ++i) {
+    EXPECT_GT(m.strip_px(i, 0), 335);
+    EXPECT_LT(m.strip_px(i, 0), 445);
+  }
+}
+
 }  // namespace
 }  // namespace shape
