@@ -223,21 +223,20 @@ void ruler_section(const fs::path& photos) {
       std::printf("angle %4.0f deg period %5.2f px: FAILED %s\n", c.angle, c.period, e.what());
     }
   }
-  // The folding rule in packed-bed tile 6 (mm ticks; ~53 px per cm read off its numbers).
-  {
-    const fs::path tile =
-        fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / "6_P1060355_0.jpg";
-    RulerSettings st;
+  // The folding rules in packed-bed tiles 6 and 7 (mm ticks), against hand readings of
+  // their printed cm numbers (good to ~2 %).
+  for (const auto& [name, by_hand] :
+       {std::pair{"6_P1060355_0.jpg", "0.189-0.191 (cm 6 to 0, 6 to 1)"},
+        std::pair{"7_P1060359_3.jpg", "~0.259 (cm 21 to 14)"}}) {
+    const fs::path tile = fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / name;
     try {
-      const RulerMatch m = find_ruler(read_image(tile), st);
+      const RulerMatch m = find_ruler(read_image(tile), RulerSettings{});
       std::printf(
-          "tile 6 folding rule, graduation 1 mm: %.4f +- %.4f mm/px (period %.2f px, %d ticks, "
-          "from (%.0f, %.0f) to (%.0f, %.0f)); by eye from its cm numbers (6 to 1, 6 to 0) "
-          "0.189-0.191 mm/px\n",
-          m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods, m.start_px.x(),
-          m.start_px.y(), m.end_px.x(), m.end_px.y());
+          "tile %s folding rule, 1 mm: %.4f +- %.4f mm/px (period %.3f px, %d ticks); by hand "
+          "%s mm/px\n",
+          name, m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods, by_hand);
     } catch (const std::exception& e) {
-      std::printf("tile 6 folding rule: %s\n", e.what());
+      std::printf("tile %s folding rule: %s\n", name, e.what());
     }
   }
   const fs::path barton = photos / "segmenteverygrain" / "barton_creek_image.jpg";

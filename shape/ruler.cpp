@@ -531,10 +531,10 @@ RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
     o << "no ruler graduation found: " << edges.size()
       << " straight edges of >= " << st.min_edge_length_px << " px tried";
     if (best_ratio > 0)
-      o << "; the strongest periodic pattern beside them (period " << best_period
-        << " px) has peak ratio " << best_ratio << " (needs >= " << st.min_peak_ratio
-        << ", over >= " << st.min_periods << " ticks with phase RMS <= " << st.max_phase_rms
-        << " rad)";
+      o << "; the strongest periodic pattern in a band beside them (period " << best_period
+        << " px) has peak ratio " << best_ratio << "; a graduation needs >= " << st.min_peak_ratio
+        << " in >= 2 adjacent bands, over >= " << st.min_periods
+        << " ticks with phase RMS <= " << st.max_phase_rms << " rad";
     throw std::invalid_argument(o.str());
   }
   // The strongest pattern names the ruler; its graduation is the finest period it is an

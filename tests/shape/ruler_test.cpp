@@ -167,5 +167,16 @@ TEST(Ruler, FindsTheFoldingRuleInPackedTile6) {
   }
 }
 
+// Tile 7 has a folding rule on its right, mm ticks; its cm numbers 21 to 14 span ~270 px by
+// hand: ~0.259 mm/px, a reading good to ~2 %.
+TEST(Ruler, FindsTheFoldingRuleInPackedTile7) {
+  const fs::path tile =
+      fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / "7_P1060359_3.jpg";
+  const RulerMatch m = find_ruler(read_image(tile), RulerSettings{});
+  EXPECT_NEAR(m.mm_per_px, 0.259, 0.259 * 0.03);
+  const Eigen::Vector2d centre = m.strip_px.colwise().mean().transpose();
+  EXPECT_GT(centre.x(), 430);  // on the rule, at the tile's right side
+}
+
 }  // namespace
 }  // namespace shape
