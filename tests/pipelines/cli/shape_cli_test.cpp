@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shape/image.hpp"
+#include "shape/synthetic.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
 
 namespace {
@@ -136,6 +137,46 @@ TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
             2);
   EXPECT_FALSE(fs::exists(dir / "out3"));
   EXPECT_FALSE(fs::exists(dir / "out4"));
+  fs::remove_all(dir);
+}
+
+// `gangue shape --ruler 1`: a rendered ruler (1 mm every 8 px) sets the scale, report.json
+// says so with its uncertainty; with --mm-per-px or --marker it is refused (exit 2).
+TEST(GangueShape, RulerSetsTheScaleAndConflictsAreRefused) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gangue_shape_ruler_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  shape::RulerSceneSettings rs;
+  rs.angle_deg = 15;
+  const std::vector<std::uint8_t> png = shape::encode_png(shape::make_ruler_scene(rs).photo);
+  std::ofstream(dir / "ruler.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const fs::path log = dir / "log.txt";
+  const fs::path out = dir / "out";
+  ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "shape", (dir / "ruler.png").string(), "--ruler", "1",
+                            "--bed", "separate", "--out", out.string(), "-q"},
+                           log)),
+            0)
+      << slurp(log);
+  const auto photo = nlohmann::json::parse(slurp(out / "report.json")).at("photos").at(0);
+  EXPECT_EQ(photo.at("scale_source"), "ruler");
+  const double mm_per_px = photo.at("mm_per_px").get<double>();
+  const double u = photo.at("mm_per_px_uncertainty").get<double>();
+  EXPECT_NEAR(mm_per_px, 0.125, 0.02 * 0.125);
+  EXPECT_GT(u, 0);
+  EXPECT_LE(std::abs(mm_per_px - 0.125), u);
+  EXPECT_EQ(photo.at("ruler").at("strip_px").size(), 4u);
+  for (const std::vector<std::string> extra : {std::vector<std::string>{"--mm-per-px", "0.2"},
+                                               std::vector<std::string>{"--marker", "disc:25"}}) {
+    std::ofstream(log, std::ios::trunc).close();
+    std::vector<std::string> args = {GANGUE_BIN, "shape", (dir / "ruler.png").string(), "--ruler",
+                                     "1",        "--out", (dir / "out2").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(wait_for(spawn(args, log)), 2);
+    EXPECT_NE(slurp(log).find("give one of them"), std::string::npos) << slurp(log);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out2"));
   fs::remove_all(dir);
 }
 
