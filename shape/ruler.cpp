@@ -558,7 +558,7 @@ RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
 
   RulerMatch m;
   m.period_px = pick->period;
-  // 2 sigma, at least the sampling limit (1/20 px over the stretch).
+  // 2 sigma, at least a twentieth of a period over the stretch (1/(20 n) relative).
   const double stretch = (pick->end - pick->start).norm();
   const double floor_px = pick->period * pick->period / 20.0 / stretch;
   m.period_uncertainty_px = std::max(2 * pick->period_se, floor_px);

@@ -73,8 +73,10 @@ struct RulerMatch {
 ///    with the ruler surface's (>= 50 % of the row within 30 % of the tick contrast of the
 ///    surface level), crossing gaps (printed numbers) as wide as the tick band.
 /// Among all edges and sides the one with the highest peak ratio wins.
-/// The uncertainty is 2 x the standard error of the fitted period, and never less than the
-/// period's sampling limit (1/20 px over the stretch's length, from bilinear interpolation).
+/// The uncertainty is 2 x the standard error of the fitted period, and never less than 1/(20 n)
+/// of it for n ticks (a twentieth of a period over the whole stretch: below what rendered
+/// rulers show for interpolation and tick shape). It is statistical only: lens distortion,
+/// perspective and a ruler above or below the grains' plane add to it.
 /// \throws std::invalid_argument when no strip holds a graduation that passes, naming how many
 /// edges were tried and the best peak ratio and period seen (never a made-up scale).
 RulerMatch find_ruler(const Image& photo, const RulerSettings& s,
