@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iterator>
 #include <map>
 #include <set>
@@ -22,6 +23,13 @@ void validate(const PhotoSettings& s) {
   if (s.marker && s.mm_per_px > 0)
     throw std::invalid_argument("a scale marker and mm_per_px = " + std::to_string(s.mm_per_px) +
                                 ": give one of them (the marker sets each photo's scale)");
+  if (s.ruler && s.mm_per_px > 0)
+    throw std::invalid_argument("a ruler and mm_per_px = " + std::to_string(s.mm_per_px) +
+                                ": give one of them (the ruler sets each photo's scale)");
+  if (s.ruler && s.marker)
+    throw std::invalid_argument(
+        "a ruler and a scale marker: give one of them (each sets the photo's scale)");
+  if (s.ruler) validate(*s.ruler);
   if (s.marker && !(s.marker->size_mm > 0))
     throw std::invalid_argument("scale marker size " + std::to_string(s.marker->size_mm) +
                                 " mm: must be > 0");
@@ -37,6 +45,8 @@ std::string to_string(ScaleSource s) {
       return "marker";
     case ScaleSource::kSidecar:
       return "sidecar";
+    case ScaleSource::kRuler:
+      return "ruler";
   }
   return "none";
 }
@@ -248,6 +258,37 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
               (st.marker->kind == ScaleMarker::Kind::kDisc ? "disc:" : "square:") +
               fmt_mm(st.marker->size_mm) + ": " + e.what() +
               "; the photo's scale falls back to its .scale file, if any");
+    }
+  }
+  if (st.ruler) {
+    try {
+      RulerMatch m = find_ruler(img, *st.ruler);
+      r.mm_per_px = m.mm_per_px;
+      r.scale_source = ScaleSource::kRuler;
+      // The ruler is not a particle, and a grain it covers in part has a cut outline: like
+      // the photo's border, every particle with pixels in its strip is dropped.
+      auto in_ruler = [&](const Eigen::Vector2d& q) {
+        return inside_convex_polygon(m.strip_px, q);
+      };
+      std::set<std::int32_t> touching;
+      for (int y = 0; y < s.labels.height; ++y)
+        for (int x = 0; x < s.labels.width; ++x) {
+          const std::int32_t l = s.labels.labels[static_cast<std::size_t>(y) * s.labels.width + x];
+          if (l && !touching.count(l) && in_ruler(Eigen::Vector2d(x, y))) touching.insert(l);
+        }
+      const auto n_before = s.particles.size();
+      std::erase_if(s.particles, [&](const DetectedParticle& p) {
+        return touching.count(p.id) > 0 || in_ruler(p.centroid_px);
+      });
+      r.n_removed_ruler = static_cast<int>(n_before - s.particles.size());
+      std::ostringstream lab;
+      lab << std::setprecision(4) << "ruler " << m.mm_per_px << " +- " << std::setprecision(2)
+          << m.mm_per_px_uncertainty << " mm/px";
+      items.push_back({m.strip_px, 0, lab.str(), 5});
+      r.ruler = std::move(m);
+    } catch (const std::invalid_argument& e) {
+      problem(std::string("ruler (graduation ") + fmt_mm(st.ruler->graduation_mm) +
+              " mm): " + e.what() + "; the photo's scale falls back to its .scale file, if any");
     }
   }
   if (!(r.mm_per_px > 0)) {
