@@ -220,6 +220,13 @@ void System::update_servo_walls() {
   }
 }
 
+void System::set_wall_servo(int w, const ServoControl& servo) {
+  Wall changed = walls_.at(w);
+  changed.servo = servo;
+  validate(changed);
+  walls_[w].servo = servo;
+}
+
 void System::apply_wall_programs() {
   for (Wall& w : walls_) {
     if (w.program.empty()) continue;

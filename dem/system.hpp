@@ -133,6 +133,10 @@ class System {
   /// Moves wall w (a translation only, e.g. a platen); its velocity stays as set.
   void set_wall_position(int w, const Vec3& point) { walls_.at(w).point = point; }
   void set_wall_velocity(int w, const Vec3& v) { walls_.at(w).velocity = v; }
+  /// Sets or switches the force control of plane wall w (a platen that becomes a servo, a
+  /// new target); the speed follows it from the end of the next step. Switched off, the
+  /// wall keeps its last velocity. \throws std::invalid_argument as validate(Wall).
+  void set_wall_servo(int w, const ServoControl& servo);
   /// Sets the state of body b (velocities and pose), e.g. to freeze a bed.
   void set_body_velocity(int b, const Vec3& v, const Vec3& w);
   /// Makes body b a fixed particle: it stays where it is, at rest, and acts on others

@@ -12,6 +12,7 @@ add_library(gangue_compress
   compress/grading.cpp
   compress/particle_factory.cpp
   compress/compress_spec.cpp
+  compress/stress_program.cpp
   compress/compression.cpp
   compress/checkpoint.cpp
   compress/analysis.cpp

@@ -56,12 +56,19 @@ void write_stress_strain_csv(const std::filesystem::path& file, const Compressio
   AtomicFile f(file);
   std::ostream& o = f.stream();
   o << "step,time_s,platen_z_m,strain,stress_MPa,stress_bottom_MPa,tangent_modulus_MPa,porosity,"
-       "kinetic_J,elastic_J,kinetic_elastic_ratio,inertial_number,contacts,bed_height_m\n";
+       "kinetic_J,elastic_J,kinetic_elastic_ratio,inertial_number,contacts,bed_height_m"
+    << (run.stress_controlled ? ",target_stress_MPa\n" : "\n");
   for (std::size_t k = 0; k < run.curve.size(); ++k) {
     const CurvePoint& p = run.curve[k];
-    csv_row(o, p.step, p.time, p.platen_z, p.strain, p.stress * 1e-6, p.stress_bottom * 1e-6,
-            macro.tangent[k] * 1e-6, p.porosity, p.kinetic, p.elastic,
-            p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts, p.height);
+    if (run.stress_controlled)
+      csv_row(o, p.step, p.time, p.platen_z, p.strain, p.stress * 1e-6, p.stress_bottom * 1e-6,
+              macro.tangent[k] * 1e-6, p.porosity, p.kinetic, p.elastic,
+              p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts, p.height,
+              p.target_stress * 1e-6);
+    else
+      csv_row(o, p.step, p.time, p.platen_z, p.strain, p.stress * 1e-6, p.stress_bottom * 1e-6,
+              macro.tangent[k] * 1e-6, p.porosity, p.kinetic, p.elastic,
+              p.elastic > 0 ? p.kinetic / p.elastic : 0.0, p.inertial_number, p.contacts, p.height);
   }
   f.commit();
 }

@@ -165,9 +165,34 @@ void validate(const CompressSpec& s) {
   require(l.platen_diameter >= 0 && l.platen_diameter <= s.drum.diameter,
           "compression.platen_diameter",
           "must be in (0, drum.diameter] (0 or absent = the drum's diameter)");
-  require(l.seating_stress > 0 && l.seating_stress < l.target_stress, "compression.seating_stress",
-          "must be > 0 and below compression.target_stress");
-  require(l.target_stress > 0, "compression.target_stress", "must be > 0");
+  if (l.control == LoadControl::kDisplacement) {
+    require(l.seating_stress > 0 && l.seating_stress < l.target_stress,
+            "compression.seating_stress", "must be > 0 and below compression.target_stress");
+    require(l.target_stress > 0, "compression.target_stress", "must be > 0");
+    require(l.program.empty(), "compression.program",
+            "a stress program needs compression.control = \"stress\"");
+  } else {
+    require(!l.program.empty(), "compression.program",
+            "compression.control = \"stress\" needs at least one [[compression.program]] step "
+            "(stress, hold)");
+    for (std::size_t k = 0; k < l.program.size(); ++k) {
+      const StressStep& st = l.program[k];
+      const std::string key = "compression.program." + std::to_string(k);
+      require(std::isfinite(st.stress) && st.stress > 0, key + ".stress", "must be > 0");
+      require(k > 0 || st.stress > l.seating_stress, key + ".stress",
+              "must be above compression.seating_stress (the program starts there)");
+      require(k == 0 || st.stress > l.program[k - 1].stress, key + ".stress",
+              "must be above the previous step's stress (steps are ascending; no unloading)");
+      require(std::isfinite(st.hold) && st.hold > 0, key + ".hold", "must be > 0");
+      require(std::isfinite(st.ramp_time) && st.ramp_time >= 0, key + ".ramp_time",
+              "must be >= 0 (0 or absent = a jump)");
+    }
+    require(l.seating_stress > 0, "compression.seating_stress", "must be > 0");
+    require(std::isfinite(l.servo_max_speed) && l.servo_max_speed >= 0,
+            "compression.servo_max_speed", "must be > 0 (0 or absent = compression.rate)");
+    require(l.servo_relaxation > 0 && l.servo_relaxation <= 1, "compression.servo_relaxation",
+            "expected a value in (0, 1]");
+  }
   require(l.max_strain > 0 && l.max_strain < 1, "compression.max_strain",
           "expected a value in (0, 1)");
   require(l.record_strain > 0, "compression.record_strain", "must be > 0");
@@ -290,6 +315,39 @@ CompressSpec read_compress_spec(const Config& cfg) {
   d.min_time = cfg.number_or("deposition.min_time", Unit::kTime, d.min_time);
   d.max_time = cfg.number_or("deposition.max_time", Unit::kTime, d.max_time);
   LoadingSpec& l = s.loading;
+  const std::string control = cfg.string_or("compression.control", "displacement");
+  if (control == "displacement")
+    l.control = LoadControl::kDisplacement;
+  else if (control == "stress")
+    l.control = LoadControl::kStress;
+  else
+    cfg.fail("compression.control", "expected \"displacement\" (default) or \"stress\"");
+  const bool stress_control = l.control == LoadControl::kStress;
+  // Keys of the other control are refused, not ignored (a program under displacement control
+  // or a target_stress under stress control would silently do nothing).
+  for (const char* key :
+       {"compression.program", "compression.servo_max_speed", "compression.servo_relaxation"})
+    if (!stress_control && cfg.has(key))
+      cfg.fail(key, "only with compression.control = \"stress\"");
+  if (stress_control && cfg.has("compression.target_stress"))
+    cfg.fail("compression.target_stress",
+             "not used under compression.control = \"stress\": the [[compression.program]] "
+             "steps set the stresses");
+  const std::size_t n_steps = cfg.array_size("compression.program");
+  if (cfg.has("compression.program") && n_steps == 0)
+    cfg.fail("compression.program", "expected a list of steps {stress, hold[, ramp_time]}");
+  for (std::size_t k = 0; k < n_steps; ++k) {
+    const std::string pk = "compression.program." + std::to_string(k);
+    StressStep st;
+    st.stress = cfg.number(pk + ".stress", Unit::kPressure);
+    st.hold = cfg.number(pk + ".hold", Unit::kTime);
+    st.ramp_time = cfg.number_or(pk + ".ramp_time", Unit::kTime, 0.0);
+    l.program.push_back(st);
+  }
+  l.servo_max_speed =
+      cfg.number_or("compression.servo_max_speed", Unit::kVelocity, l.servo_max_speed);
+  l.servo_relaxation =
+      cfg.number_or("compression.servo_relaxation", Unit::kNone, l.servo_relaxation);
   l.rate = cfg.number_or("compression.rate", Unit::kVelocity, l.rate);
   l.platen_diameter =
       cfg.number_or("compression.platen_diameter", Unit::kLength, l.platen_diameter);

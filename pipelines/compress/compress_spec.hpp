@@ -10,6 +10,7 @@
 #include "dem/system.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/compress/particle_factory.hpp"
+#include "pipelines/compress/stress_program.hpp"
 
 namespace pipelines {
 
@@ -31,18 +32,32 @@ struct DepositionSpec {
   double max_time = 1.0;         ///< give up (error) after [s]
 };
 
-/// Displacement-controlled loading by the top platen.
+/// How the top platen loads: at a set speed, or as a servo wall following a stress program.
+enum class LoadControl { kDisplacement, kStress };
+
+/// Loading by the top platen: displacement control (at `rate` to `target_stress`) or stress
+/// control (a servo platen following `program`).
 struct LoadingSpec {
-  double rate = 0.1;  ///< platen speed [m/s], > 0
+  LoadControl control = LoadControl::kDisplacement;  ///< compression.control
+  double rate = 0.1;  ///< platen speed [m/s], > 0 (stress control: the approach speed)
+  /// Stress control: the steps, in order (ascending stresses); empty under displacement.
+  std::vector<StressStep> program;
+  /// Stress control: the servo platen's speed limit [m/s]; 0 = `rate` (so the servo never
+  /// loads faster than the displacement test, and approaches at its speed).
+  double servo_max_speed = 0;
+  double servo_relaxation =
+      0.5;  ///< stress control: alpha, the force error fraction closed per step
   /// Diameter of the loading platen [m]; 0 = the drum's (the lab's full platen). The study's
   /// simulation loads with a 60 mm indenter in the 120 mm drum. In (0, drum diameter].
   double platen_diameter = 0;
   /// The platen "carries load" from the first curve row whose platen stress reaches this
   /// [Pa]: strain and the curve start there (the seating load of an oedometer test).
   double seating_stress = 5e3;
-  double target_stress = 4.5e6;    ///< stop at this platen stress [Pa]
-  double max_strain = 0.4;         ///< or at this strain [-]
-  double record_strain = 0.0005;   ///< strain between rows of stress_strain.csv [-]
+  double target_stress = 4.5e6;  ///< stop at this platen stress [Pa] (displacement control)
+  double max_strain = 0.4;       ///< or at this strain [-]
+  /// Strain between rows of stress_strain.csv [-]; under stress control rows are taken every
+  /// record_strain x H0 / rate of time (the displacement test's row interval).
+  double record_strain = 0.0005;
   double snapshot_strain = 0.004;  ///< strain between stored states for the micro analysis [-]
 };
 

@@ -157,7 +157,9 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
   SummaryLoading& l = s.loading;
   l.rate_m_s = spec.loading.rate;
   l.initial_height_mm = run.initial_height * 1e3;
-  l.target_stress_MPa = spec.loading.target_stress * 1e-6;
+  const bool stress_control = spec.loading.control == LoadControl::kStress;
+  l.target_stress_MPa =
+      (stress_control ? spec.loading.program.back().stress : spec.loading.target_stress) * 1e-6;
   l.target_reached = run.target_reached;
   l.stop_reason = run.stop_reason;
   l.final_stress_MPa = s_final * 1e-6;
@@ -195,6 +197,19 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
       x.points.push_back(
           {e.stress[k] * 1e-6, e.strain_measured[k], e.strain_simulated[k], e.relative_error[k]});
     s.experiment = x;
+  }
+  if (stress_control) {
+    const LoadingSpec& L = spec.loading;
+    SummaryStressControl c;
+    c.servo_max_speed_m_s = L.servo_max_speed > 0 ? L.servo_max_speed : L.rate;
+    c.servo_relaxation = L.servo_relaxation;
+    c.settle_band_percent = 100 * kSettleBand;
+    c.rest_fraction = kRestFraction;
+    for (const HoldStats& h : hold_statistics(L.program, run.curve))
+      c.holds.push_back({h.step, h.target * 1e-6, h.hold, h.mean_stress * 1e-6, h.error_percent,
+                         h.overshoot_percent, h.settling_time, h.strain_settled, h.strain_end,
+                         h.creep_strain, h.rows, h.complete});
+    s.stress_control = c;
   }
   add_micro(micro, motion, s);
   if (spec.analysis.compare_study) s.study = compare_with_study(s, run);
@@ -389,6 +404,28 @@ void tables_to_json(const CompressSummary& s, json& j) {
 
 /// comparison.study and files.
 void study_and_files_to_json(const CompressSummary& s, json& j) {
+  if (s.stress_control) {
+    const SummaryStressControl& c = *s.stress_control;
+    json& o = j["stress_control"];
+    o = {{"servo_max_speed_m_s", c.servo_max_speed_m_s},
+         {"servo_relaxation", c.servo_relaxation},
+         {"settle_band_percent", c.settle_band_percent},
+         {"rest_fraction", c.rest_fraction},
+         {"holds", json::array()}};
+    for (const SummaryHold& h : c.holds)
+      o["holds"].push_back({{"step", h.step},
+                            {"target_MPa", h.target_MPa},
+                            {"hold_s", h.hold_s},
+                            {"mean_stress_MPa", num(h.mean_stress_MPa)},
+                            {"error_percent", num(h.error_percent)},
+                            {"overshoot_percent", num(h.overshoot_percent)},
+                            {"settling_time_s", num(h.settling_time_s)},
+                            {"strain_settled", h.strain_settled},
+                            {"strain_end", h.strain_end},
+                            {"creep_strain", h.creep_strain},
+                            {"rows", h.rows},
+                            {"complete", h.complete}});
+  }
   if (s.study) {
     const SummaryStudy& c = *s.study;
     json& o = j["comparison"]["study"];
@@ -550,6 +587,22 @@ void tables_from_json(const json& j, CompressSummary& s) {
 }
 
 void study_and_files_from_json(const json& j, CompressSummary& s) {
+  if (j.contains("stress_control")) {
+    const json& o = j.at("stress_control");
+    SummaryStressControl c;
+    c.servo_max_speed_m_s = get_num(o, "servo_max_speed_m_s");
+    c.servo_relaxation = get_num(o, "servo_relaxation");
+    c.settle_band_percent = get_num(o, "settle_band_percent");
+    c.rest_fraction = get_num(o, "rest_fraction");
+    for (const json& h : o.at("holds"))
+      c.holds.push_back({h.at("step").get<int>(), get_num(h, "target_MPa"), get_num(h, "hold_s"),
+                         get_num(h, "mean_stress_MPa"), get_num(h, "error_percent"),
+                         get_num(h, "overshoot_percent"), get_num(h, "settling_time_s"),
+                         get_num(h, "strain_settled"), get_num(h, "strain_end"),
+                         get_num(h, "creep_strain"), h.at("rows").get<int>(),
+                         h.at("complete").get<bool>()});
+    s.stress_control = c;
+  }
   if (j.contains("comparison") && j.at("comparison").contains("study")) {
     const json& o = j.at("comparison").at("study");
     SummaryStudy c;
@@ -638,6 +691,15 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
                   m.max_contact_force_N, m.coordination_number);
     t << buf;
   }
+  if (s.stress_control)
+    for (const SummaryHold& h : s.stress_control->holds) {
+      std::snprintf(buf, sizeof buf,
+                    "  hold %d at %.3f MPa: mean %.4f MPa (%+.2f %%), overshoot %.1f %%, settled "
+                    "after %.4g s, creep strain %.5f%s\n",
+                    h.step, h.target_MPa, h.mean_stress_MPa, h.error_percent, h.overshoot_percent,
+                    h.settling_time_s, h.creep_strain, h.complete ? "" : " (incomplete)");
+      t << buf;
+    }
   if (s.study) {
     const SummaryStudy& c = *s.study;
     t << "  beside the source study (E_R = |strain - strain_study| / strain_study):\n";

@@ -176,6 +176,26 @@ struct SummaryStudy {
   double porosity_bed = 0, porosity_final = 0;  ///< ours (the study gives none) [-]
 };
 
+/// One hold of a stress program (stress_program.hpp, HoldStats), in the file's units.
+struct SummaryHold {
+  int step = 0;
+  double target_MPa = 0, hold_s = 0;
+  double mean_stress_MPa = 0;  ///< over the last `rest_fraction` of the hold (NaN: no row)
+  double error_percent = 0, overshoot_percent = 0;
+  double settling_time_s = 0;  ///< NaN: not settled within the band at the hold's end
+  double strain_settled = 0, strain_end = 0, creep_strain = 0;
+  int rows = 0;
+  bool complete = false;
+};
+
+/// `stress_control`: the servo platen and its program's holds (compression.control = "stress").
+struct SummaryStressControl {
+  double servo_max_speed_m_s = 0, servo_relaxation = 0;
+  double settle_band_percent = 0;  ///< settled: |stress - target| within this % of the target
+  double rest_fraction = 0;        ///< mean stress over this last part of each hold [-]
+  std::vector<SummaryHold> holds;
+};
+
 /// Everything in summary.json. Optional parts (absent keys) are empty vectors / nullopt.
 struct CompressSummary {
   std::string config;
@@ -190,6 +210,7 @@ struct CompressSummary {
   std::vector<SummaryState> states;
   std::vector<SummaryTable4Row> table4;
   std::vector<SummaryMotion> motion;
+  std::optional<SummaryStressControl> stress_control;             ///< stress-controlled runs only
   std::optional<SummaryStudy> study;                              ///< comparison.study
   std::optional<std::vector<std::string>> plot_files, vtk_files;  ///< files.plots / files.vtk
 

@@ -270,17 +270,38 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   // starts when it first carries the seating stress (rows before are the approach, not
   // strain); from there the bed height is H0 = the mean surface after deposition minus the
   // platen travel, so strain, porosity and dry density share one height.
+  // Under stress control the platen approaches at the servo's speed limit in the same way
+  // until it is seated; from the seating row (program time 0) it is a servo wall whose
+  // target force follows the program (stress_program.hpp), set before every step.
   if (!resumed) {
     run.initial_height = run.bed.height;
     sys.set_wall_position(run.platen_wall, {0, 0, run.bed.top_max});
   }
   const double h0 = run.initial_height;
-  sys.set_wall_velocity(run.platen_wall, {0, 0, -spec.loading.rate});
   const LoadingSpec& L = spec.loading;
+  const bool stress_control = L.control == LoadControl::kStress;
+  run.stress_controlled = stress_control;
+  const double v_max = stress_control && L.servo_max_speed > 0 ? L.servo_max_speed : L.rate;
+  // A resumed seated servo platen keeps the speed the servo gave it (the checkpoint's).
+  if (!(stress_control && resumed && cursor.seated))
+    sys.set_wall_velocity(run.platen_wall, {0, 0, -v_max});
   const long record_every = std::max(1L, std::lround(L.record_strain * h0 / (L.rate * sys.dt())));
   const long step0 = run.bed.steps;  // loading starts where deposition ended
   const double time0 = run.bed.time;
   const double rho = spec.materials.material(spec.particle_material).density;
+  // Program time: from the seating row (the curve's first).
+  auto program_time = [&] {
+    return run.curve.empty() ? 0.0 : (sys.time() - time0) - run.curve.front().time;
+  };
+  auto servo_for = [&](double target_stress) {
+    dem::ServoControl c;
+    c.enabled = true;
+    c.target_force = target_stress * run.platen_area;
+    c.max_speed = v_max;
+    c.relaxation = L.servo_relaxation;
+    return c;
+  };
+  double z_row_start = sys.walls()[run.platen_wall].point.z;
   auto point_now = [&](double f_platen, double f_floor) {
     CurvePoint p;
     p.step = sys.step_count() - step0;
@@ -294,9 +315,14 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     const dem::Energy e = sys.energy();
     p.kinetic = e.kinetic_translational + e.kinetic_rotational;
     p.elastic = e.elastic;
+    // Stress control: the platen's mean speed over the row instead of the set rate.
+    const double v =
+        stress_control ? std::abs(z_row_start - p.platen_z) / (record_every * sys.dt()) : L.rate;
     p.inertial_number =
-        p.stress > 0 ? (L.rate / p.height) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
+        p.stress > 0 ? (v / p.height) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
     p.contacts = sys.n_pair_contacts();
+    if (stress_control)
+      p.target_stress = stress_target(L.program, L.seating_stress, program_time()).stress;
     return p;
   };
   double& next_snapshot = cursor.next_snapshot;
@@ -307,7 +333,12 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   double last_print_stress = 0, last_print_wall = 0;
   while (true) {
     double fp = 0, ff = 0;
+    z_row_start = sys.walls()[run.platen_wall].point.z;
     for (long k = 0; k < record_every; ++k) {
+      if (stress_control && cursor.seated)
+        sys.set_wall_servo(
+            run.platen_wall,
+            servo_for(stress_target(L.program, L.seating_stress, program_time()).stress));
       sys.step(1);
       fp += sys.wall_force(run.platen_wall).z;
       ff -= sys.wall_force(run.floor_wall).z;
@@ -350,6 +381,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         run.curve.clear();
         run.snapshots.clear();
         next_user = 0;
+        if (stress_control) {  // back to the approach; the program starts again at seating
+          sys.set_wall_servo(run.platen_wall, dem::ServoControl{});
+          sys.set_wall_velocity(run.platen_wall, {0, 0, -v_max});
+        }
         continue;
       }
       ++cursor.seat_rows;
@@ -368,7 +403,13 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       ++next_user;
     }
     const double wall = seconds_since(t_load);
-    if (wall - last_print_wall > 2.0) {
+    if (stress_control && wall - last_print_wall > 2.0) {
+      const double end = step_times(L.program).back().end;
+      say(fmt("loading: step %.0f  stress %.3f MPa (target %.3f)  strain %.4f", double(p.step),
+              p.stress * 1e-6, p.target_stress * 1e-6, p.strain) +
+          fmt(", program t = %.4f of %.4f s", p.time - run.curve.front().time, end));
+      last_print_wall = wall;
+    } else if (wall - last_print_wall > 2.0) {
       const double rate = (p.stress - last_print_stress) / (wall - last_print_wall);
       const double by_stress = rate > 0 ? (L.target_stress - p.stress) / rate : 1e300;
       const double strain_rate = p.strain / wall;
@@ -385,10 +426,26 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
               "grain: strain 0 there, bed height H0 = %.1f mm",
               (run.bed.top_max - cursor.seating_z) * 1e3, h0 * 1e3));
     }
-    if (p.stress >= L.target_stress) {
+    if (stress_control &&
+        stress_target(L.program, L.seating_stress, p.time - run.curve.front().time).done) {
+      run.target_reached = true;
+      run.stop_reason =
+          fmt("stress program completed: %.0f steps, the last (%.3g MPa) held %.4g s",
+              double(L.program.size()), L.program.back().stress * 1e-6, L.program.back().hold) +
+          fmt(", final strain %.4f", p.strain);
+      break;
+    }
+    if (!stress_control && p.stress >= L.target_stress) {
       run.target_reached = true;
       run.stop_reason =
           fmt("target stress %.3g MPa reached at strain %.4f", L.target_stress * 1e-6, p.strain);
+      break;
+    }
+    if (stress_control && p.strain >= L.max_strain) {
+      run.stop_reason =
+          fmt("stress program NOT completed: stopped at the strain limit %.3f with stress %.3f "
+              "MPa (target %.3f MPa); results kept",
+              L.max_strain, p.stress * 1e-6, p.target_stress * 1e-6);
       break;
     }
     if (p.strain >= L.max_strain) {

@@ -43,6 +43,9 @@ struct CurvePoint {
   double elastic = 0;          ///< elastic energy in the contacts [J]
   double inertial_number = 0;  ///< I = (v/H) d_mean sqrt(rho / sigma), H the bed height [-]
   long contacts = 0;           ///< sphere-sphere contacts
+  /// Stress control: the program's target platen stress at the row's end [Pa]; 0 under
+  /// displacement control.
+  double target_stress = 0;
 };
 
 /// A stored state for the micro analysis, plots and VTK.
@@ -77,7 +80,8 @@ struct CompressionRun {
   std::vector<int32_t> body_first_sphere, body_sphere_count;
   std::vector<dem::Wall> walls;  ///< as at the end of the run
   int platen_wall = 0, floor_wall = 0, drum_wall = 0;
-  bool target_reached = false;
+  bool stress_controlled = false;  ///< compression.control = "stress" (a servo platen)
+  bool target_reached = false;     ///< the target stress (or the end of the stress program)
   std::string stop_reason;
   long loading_steps = 0;
   double loading_wall_seconds = 0;

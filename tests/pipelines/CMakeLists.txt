@@ -6,6 +6,7 @@ add_executable(test_pipelines
   compress/particle_factory_test.cpp
   compress/analysis_test.cpp
   compress/compress_spec_test.cpp
+  compress/stress_program_test.cpp
   compress/compress_summary_test.cpp
   compress/compression_test.cpp
   compress/vtk_output_test.cpp

@@ -139,3 +139,81 @@ TEST(CompressSpec, TheStudysIndenterAndTheLabsPlatenAreBothSamples) {
 
 }  // namespace
 }  // namespace pipelines
+
+namespace pipelines {
+namespace {
+
+/// n04.toml under stress control (its target_stress line left out) with `overrides`.
+Config stress_config(std::vector<std::string> overrides) {
+  std::string text = sample_text();
+  const std::size_t at = text.find("target_stress = ");
+  text.erase(at, text.find('\n', at) - at);
+  overrides.insert(overrides.begin(), "compression.control=\"stress\"");
+  return Config::parse(text, "n04.toml", overrides);
+}
+
+void expect_stress_refused(const std::vector<std::string>& overrides, const std::string& key,
+                           const std::string& value) {
+  try {
+    read_compress_spec(stress_config(overrides));
+    FAIL() << overrides.back();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("n04.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find(key), std::string::npos) << m;
+    EXPECT_NE(m.find(value), std::string::npos) << m;
+  }
+}
+
+TEST(CompressSpec, AStressProgramReadsWithUnitsAndDefaults) {
+  const CompressSpec s = read_compress_spec(stress_config(
+      {"compression.program=[{stress=\"1.1 MPa\", hold=\"20 ms\"}, {stress=\"3.7 MPa\", "
+       "hold=\"0.05 s\", ramp_time=\"10 ms\"}]"}));
+  EXPECT_EQ(s.loading.control, LoadControl::kStress);
+  ASSERT_EQ(s.loading.program.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.loading.program[0].stress, 1.1e6);
+  EXPECT_DOUBLE_EQ(s.loading.program[0].hold, 0.020);
+  EXPECT_DOUBLE_EQ(s.loading.program[0].ramp_time, 0.0);
+  EXPECT_DOUBLE_EQ(s.loading.program[1].ramp_time, 0.010);
+  EXPECT_DOUBLE_EQ(s.loading.servo_max_speed, 0.0);  // 0 = compression.rate
+  EXPECT_DOUBLE_EQ(s.loading.servo_relaxation, 0.5);
+  // Displacement control stays the default, with no program.
+  const CompressSpec d = read_compress_spec(Config::parse(sample_text(), "n04.toml"));
+  EXPECT_EQ(d.loading.control, LoadControl::kDisplacement);
+  EXPECT_TRUE(d.loading.program.empty());
+}
+
+TEST(CompressSpec, BadStressProgramKeysAreRefusedNamingThem) {
+  const std::string ok = "{stress=\"1 MPa\", hold=\"10 ms\"}";
+  expect_stress_refused({"compression.control=\"force\""}, "compression.control", "force");
+  expect_stress_refused({}, "compression.program", "at least one");
+  expect_stress_refused({"compression.program=[{stress=\"-1 MPa\", hold=\"10 ms\"}]"},
+                        "compression.program.0.stress", "-1 MPa");
+  expect_stress_refused({"compression.program=[{stress=\"1 MPa\", hold=\"10 mm\"}]"},
+                        "compression.program.0.hold", "10 mm");
+  expect_stress_refused({"compression.program=[{stress=\"1 MPa\", hold=0}]"},
+                        "compression.program.0.hold", "must be > 0");
+  expect_stress_refused({"compression.program=[{stress=\"1 MPa\"}]"}, "compression.program.0.hold",
+                        "missing");
+  expect_stress_refused({"compression.program=[" + ok + ", {stress=\"0.5 MPa\", hold=\"1 s\"}]"},
+                        "compression.program.1.stress", "0.5 MPa");
+  expect_stress_refused(
+      {"compression.program=[{stress=\"1 MPa\", hold=\"10 ms\", ramp_time=\"-1 ms\"}]"},
+      "compression.program.0.ramp_time", "-1 ms");
+  expect_stress_refused({"compression.program=[{stress=\"1 MPa\", hold=\"10 ms\", hld=1}]"},
+                        "compression.program.0.hld", "unknown");
+  expect_stress_refused({"compression.program=[{stress=\"1 kPa\", hold=\"10 ms\"}]"},
+                        "compression.program.0.stress", "seating_stress");
+  expect_stress_refused({"compression.program=[" + ok + "]", "compression.servo_max_speed=-1"},
+                        "compression.servo_max_speed", "-1");
+  expect_stress_refused({"compression.program=[" + ok + "]", "compression.servo_relaxation=2"},
+                        "compression.servo_relaxation", "2");
+  expect_stress_refused({"compression.program=[" + ok + "]", "compression.target_stress=\"2 MPa\""},
+                        "compression.target_stress", "not used");
+  // Stress-control keys under displacement control are refused, not ignored.
+  expect_refused("compression.program=[" + ok + "]", "compression.program", "control");
+  expect_refused("compression.servo_relaxation=0.2", "compression.servo_relaxation", "control");
+}
+
+}  // namespace
+}  // namespace pipelines

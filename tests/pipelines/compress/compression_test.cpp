@@ -10,6 +10,7 @@
 
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/compress_report.hpp"
+#include "pipelines/compress/stress_program.hpp"
 #include "tests/pipelines/compress/synthetic_run.hpp"
 
 namespace pipelines {
@@ -166,6 +167,37 @@ TEST(Compression, HalvingTheRateBarelyChangesTheCurveSlow) {
     EXPECT_LT(std::abs(ef - es), std::max(0.01, 0.1 * es))
         << "at " << s * 1e-6 << " MPa: " << ef << " vs " << es;
   }
+}
+
+// Stress control on a reduced CI sample (0.02 kg in a 30 mm drum): the servo platen jumps to
+// 0.3 MPa and holds it; at rest (the last quarter of the hold) the mean platen stress is the
+// set one within 1 %, and the rows of the hold end inside the 1 % band.
+TEST(Compression, StressControlHoldsTheSetStressAtRestSlow) {
+  CompressSpec spec = spec_of(
+      "ci.toml",
+      {"sample.mass=\"0.02 kg\"", "drum.diameter=\"30 mm\"", "grading.d_max=\"8 mm\"",
+       "grading.sieves=[\"4 mm\",\"8 mm\"]", "grading.cutoff=\"5 mm\"", "shapes.ratio=[1,0,0,0,0]",
+       "deposition.settle_speed=\"0.02 m/s\"", "compression.rate=\"0.2 m/s\"",
+       "analysis.stresses=[\"0.2 MPa\"]", "output.plots=false", "output.vtk=false"});
+  spec.loading.control = LoadControl::kStress;
+  spec.loading.program = {{0.3e6, 0.04, 0.0}};
+  validate(spec);
+  const CompressionRun run = run_compression(spec, 7);
+  ASSERT_TRUE(run.target_reached) << run.stop_reason;
+  EXPECT_TRUE(run.stress_controlled);
+  for (std::size_t k = 1; k < run.curve.size(); ++k)
+    ASSERT_DOUBLE_EQ(run.curve[k].target_stress, 0.3e6) << "row " << k;
+  const std::vector<HoldStats> h = hold_statistics(spec.loading.program, run.curve);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_TRUE(h[0].complete);
+  EXPECT_LT(std::abs(h[0].error_percent), 1.0) << "mean at rest " << h[0].mean_stress;
+  EXPECT_TRUE(std::isfinite(h[0].settling_time)) << "never settled within 1 %";
+  EXPECT_GE(h[0].overshoot_percent, 0.0);
+  EXPECT_GE(h[0].creep_strain, 0.0) << "the bed creeps in, not out";
+  // The micro-analysis state at 0.2 MPa was taken on the way up.
+  bool at_stress = false;
+  for (const StateSnapshot& st : run.snapshots) at_stress |= st.label == "stress 0.2 MPa";
+  EXPECT_TRUE(at_stress);
 }
 
 }  // namespace
