@@ -15,7 +15,7 @@ namespace {
 // Layout: magic, version, record sizes (a different build refuses the file), the payload,
 // then the FNV-1a hash of the payload (a truncated or damaged file is refused).
 constexpr char kMagic[8] = {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::vector<std::uint32_t> record_sizes() {
   return {sizeof(dem::Vec3),          sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
@@ -116,6 +116,9 @@ void fields(IO& io, Ck& ck) {
   io.put_or_get(d.torque);
   io.put_or_get(d.quat);
   io.put_or_get(d.wall_points);
+  // A servo platen sets its own speed each step: without it a resumed servo run would start
+  // from the wall's built velocity (version 2).
+  io.put_or_get(d.wall_velocities);
   io.put_or_get(d.pair_i);
   io.put_or_get(d.pair_j);
   io.put_or_get(d.pair_spring);

@@ -420,9 +420,9 @@ void study_and_files_to_json(const CompressSummary& s, json& j) {
                             {"error_percent", num(h.error_percent)},
                             {"overshoot_percent", num(h.overshoot_percent)},
                             {"settling_time_s", num(h.settling_time_s)},
-                            {"strain_settled", h.strain_settled},
+                            {"strain_settled", num(h.strain_settled)},
                             {"strain_end", h.strain_end},
-                            {"creep_strain", h.creep_strain},
+                            {"creep_strain", num(h.creep_strain)},
                             {"rows", h.rows},
                             {"complete", h.complete}});
   }

@@ -100,9 +100,9 @@ std::vector<HoldStats> hold_statistics(const std::vector<StressStep>& program,
       const std::size_t r = hold_rows[first_settled];
       h.settling_time = curve[r].time - t0 - st.hold_start;
       h.strain_settled = curve[r].strain;
-    } else {
+    } else {  // never settled: no settling time and no creep measured from it
       h.settling_time = std::numeric_limits<double>::quiet_NaN();
-      h.strain_settled = curve[hold_rows.front()].strain;
+      h.strain_settled = std::numeric_limits<double>::quiet_NaN();
     }
     h.strain_end = curve[hold_rows.back()].strain;
     h.creep_strain = h.strain_end - h.strain_settled;

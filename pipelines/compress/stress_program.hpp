@@ -55,9 +55,9 @@ struct HoldStats {
   /// From the hold start to the first row after which every row of the hold stays within
   /// kSettleBand of the target [s]; NaN if the last row of the hold is outside the band.
   double settling_time = 0;
-  double strain_settled = 0;  ///< strain at that row (the hold start's row if not settled) [-]
+  double strain_settled = 0;  ///< strain at that row [-] (NaN if not settled)
   double strain_end = 0;      ///< strain at the hold's last row [-]
-  double creep_strain = 0;    ///< strain_end - strain_settled [-]
+  double creep_strain = 0;    ///< strain_end - strain_settled [-] (NaN if not settled)
   int rows = 0;               ///< curve rows in the hold
   bool complete = false;      ///< the run reached the end of the hold
 };

@@ -144,6 +144,37 @@ TEST(CompressCheckpoint, InterruptedAndResumedRunIsBitwiseTheStraightRun) {
   fs::remove_all(dir);
 }
 
+// Under stress control a run interrupted during the servo's hold and resumed is bitwise the
+// straight run: the servo's speed is in the checkpoint, its target a function of time.
+TEST(CompressCheckpoint, AStressControlledRunResumesBitwiseDuringTheHold) {
+  CompressSpec spec = tiny_spec();
+  spec.loading.control = LoadControl::kStress;
+  spec.loading.program = {{0.2e6, 0.01, 0.0}};
+  validate(spec);
+  const CompressionRun straight = run_compression(spec, 11);
+  ASSERT_TRUE(straight.target_reached) << straight.stop_reason;
+  const fs::path dir = fresh_dir("servo");
+  const fs::path file = dir / "checkpoint.bin";
+  // One opportunity per deposition check but the last, then one per row (approach included).
+  const long n_check = std::lround(spec.deposition.check_interval / straight.dt);
+  const int checks = static_cast<int>(straight.bed.steps / n_check) - 1;
+  int polls = 0;
+  const RunControl first =
+      stop_at(file, checks + static_cast<int>(3 * straight.curve.size() / 4), &polls);
+  EXPECT_THROW(run_compression(spec, 11, {}, &first), RunInterrupted);
+  const CompressCheckpoint ck = read_checkpoint(file);
+  ASSERT_EQ(ck.cursor.phase, RunCursor::Phase::kLoading);
+  ASSERT_TRUE(ck.cursor.seated);
+  EXPECT_LT(ck.curve.size(), straight.curve.size());
+  polls = 0;
+  const RunControl never = stop_at(file, 1 << 30, &polls);
+  const CompressionRun resumed = resume_compression(spec, ck, {}, &never);
+  expect_bitwise_same(straight, resumed);
+  for (std::size_t k = 0; k < straight.curve.size(); ++k)
+    ASSERT_EQ(straight.curve[k].target_stress, resumed.curve[k].target_stress) << "row " << k;
+  fs::remove_all(dir);
+}
+
 // Periodic checkpoints (by step count) do not perturb the run.
 TEST(CompressCheckpoint, PeriodicCheckpointsLeaveTheRunUnchanged) {
   CompressSpec spec = tiny_spec();

@@ -92,6 +92,7 @@ TEST(StressProgram, AHoldThatNeverSettlesHasNoSettlingTime) {
   const std::vector<HoldStats> h = hold_statistics(p, curve);
   ASSERT_EQ(h.size(), 1u);
   EXPECT_TRUE(std::isnan(h[0].settling_time));
+  EXPECT_TRUE(std::isnan(h[0].creep_strain));  // no creep without a settled start
   EXPECT_NEAR(h[0].error_percent, -10.0, 1e-9);
   EXPECT_DOUBLE_EQ(h[0].overshoot_percent, 0.0);
 }
