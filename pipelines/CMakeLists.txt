@@ -14,6 +14,7 @@ add_library(gangue_compress
   compress/particle_factory.cpp
   compress/sample_spec.cpp
   compress/compress_spec.cpp
+  compress/stress_program.cpp
   compress/compression.cpp
   compress/checkpoint.cpp
   compress/analysis.cpp
