@@ -204,8 +204,8 @@ double node_number(const Config& c, const toml::node& n, std::string_view key, U
 double Config::number(std::string_view key, Unit unit) const {
   const toml::node* n = impl_->find(key);
   if (!n)
-    throw ConfigError(origin_ + ": missing key '" + std::string(key) + "' (" + unit_kind(unit) +
-                      ")");
+    throw ConfigError(source_of(key) + ": missing key '" + std::string(key) + "' (" +
+                      unit_kind(unit) + ")");
   used_.insert(std::string(key));
   const double v = node_number(*this, *n, key, unit);
   if (!std::isfinite(v)) fail(key, "must be finite");
@@ -218,7 +218,7 @@ double Config::number_or(std::string_view key, Unit unit, double fallback) const
 
 std::vector<double> Config::numbers(std::string_view key, Unit unit) const {
   const toml::node* n = impl_->find(key);
-  if (!n) throw ConfigError(origin_ + ": missing key '" + std::string(key) + "'");
+  if (!n) throw ConfigError(source_of(key) + ": missing key '" + std::string(key) + "'");
   used_.insert(std::string(key));
   const toml::array* a = n->as_array();
   if (!a) fail(key, std::string("expected an array of ") + unit_kind(unit) + " values");
@@ -241,7 +241,8 @@ std::array<double, 3> Config::vec3_or(std::string_view key, Unit unit,
 
 long Config::integer(std::string_view key) const {
   const toml::node* n = impl_->find(key);
-  if (!n) throw ConfigError(origin_ + ": missing key '" + std::string(key) + "' (an integer)");
+  if (!n)
+    throw ConfigError(source_of(key) + ": missing key '" + std::string(key) + "' (an integer)");
   used_.insert(std::string(key));
   if (!n->is_integer()) fail(key, "expected an integer");
   return static_cast<long>(n->as_integer()->get());
@@ -261,7 +262,7 @@ bool Config::boolean_or(std::string_view key, bool fallback) const {
 
 std::string Config::string(std::string_view key) const {
   const toml::node* n = impl_->find(key);
-  if (!n) throw ConfigError(origin_ + ": missing key '" + std::string(key) + "' (a string)");
+  if (!n) throw ConfigError(source_of(key) + ": missing key '" + std::string(key) + "' (a string)");
   used_.insert(std::string(key));
   if (!n->is_string()) fail(key, "expected a string");
   return n->as_string()->get();
@@ -281,7 +282,7 @@ std::string Config::string_or(std::string_view key, std::string fallback) const 
 
 std::vector<std::string> Config::strings(std::string_view key) const {
   const toml::node* n = impl_->find(key);
-  if (!n) throw ConfigError(origin_ + ": missing key '" + std::string(key) + "'");
+  if (!n) throw ConfigError(source_of(key) + ": missing key '" + std::string(key) + "'");
   used_.insert(std::string(key));
   const toml::array* a = n->as_array();
   if (!a) fail(key, "expected an array of strings");

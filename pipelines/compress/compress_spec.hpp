@@ -33,8 +33,10 @@ struct LoadingSpec {
   /// Stress control: the servo platen's speed limit [m/s]; 0 = `rate` (so the servo never
   /// loads faster than the displacement test, and approaches at its speed).
   double servo_max_speed = 0;
-  double servo_relaxation =
-      0.5;  ///< stress control: alpha, the force error fraction closed per step
+  /// Stress control: alpha, the fraction of the force error closed per step, (0, 1]. 1, not
+  /// dem's scenario default 0.5: the bed behind the platen is far softer than its contacts, and
+  /// on the CI sample 0.5 never came within 1 % of a 1 MPa hold (1 did, docs/compress.md).
+  double servo_relaxation = 1.0;
   /// Diameter of the loading platen [m]; 0 = the drum's (the lab's full platen). The study's
   /// simulation loads with a 60 mm indenter in the 120 mm drum. In (0, drum diameter].
   double platen_diameter = 0;

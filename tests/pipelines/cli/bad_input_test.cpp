@@ -372,11 +372,12 @@ TEST_F(BadInput, ABadReposeValueIsRefusedWithExitCodeTwo) {
   const std::string ci = std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml";
   Result r = gangue({"repose", ci, "--out", out().string(), "-q", "--set", "angle.sectors=5"});
   EXPECT_EQ(r.status, 2) << r.output;
-  expect_refused(r, {"ci.toml", "angle.sectors", "5", "even"}, out());
+  // A value from --set is blamed on the override, not on the file (docs/config.md).
+  expect_refused(r, {"--set 'angle.sectors=5'", "angle.sectors", "5", "even"}, out());
   r = gangue(
       {"repose", ci, "--out", out().string(), "-q", "--set", "cylinder.lift_speed=\"-1 mm/s\""});
   EXPECT_EQ(r.status, 2) << r.output;
-  expect_refused(r, {"ci.toml", "cylinder.lift_speed", "-1 mm/s"}, out());
+  expect_refused(r, {"--set 'cylinder.lift_speed=\"-1 mm/s\"'", "-1 mm/s"}, out());
 }
 
 TEST_F(BadInput, AHeapThatNeverRestsNamesRestMaxTimeAndLeavesNoFolder) {

@@ -152,13 +152,18 @@ TEST(CompressSpec, TheStudysIndenterAndTheLabsPlatenAreBothSamples) {
 namespace pipelines {
 namespace {
 
+/// The overrides stress_config applies: control = "stress" first, then `overrides`.
+std::vector<std::string> stress_overrides(std::vector<std::string> overrides) {
+  overrides.insert(overrides.begin(), "compression.control=\"stress\"");
+  return overrides;
+}
+
 /// n04.toml under stress control (its target_stress line left out) with `overrides`.
-Config stress_config(std::vector<std::string> overrides) {
+Config stress_config(const std::vector<std::string>& overrides) {
   std::string text = sample_text();
   const std::size_t at = text.find("target_stress = ");
   text.erase(at, text.find('\n', at) - at);
-  overrides.insert(overrides.begin(), "compression.control=\"stress\"");
-  return Config::parse(text, "n04.toml", overrides);
+  return Config::parse(text, "n04.toml", stress_overrides(overrides));
 }
 
 void expect_stress_refused(const std::vector<std::string>& overrides, const std::string& key,
@@ -168,7 +173,13 @@ void expect_stress_refused(const std::vector<std::string>& overrides, const std:
     FAIL() << overrides.back();
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("n04.toml"), std::string::npos) << m;
+    // Blamed on the override that set the key, else on the file (docs/config.md).
+    std::string origin = "n04.toml";
+    for (const std::string& o : stress_overrides(overrides)) {
+      const std::string set = o.substr(0, o.find('='));
+      if (key == set || key.rfind(set + ".", 0) == 0) origin = "--set '" + o + "'";
+    }
+    EXPECT_NE(m.find(origin), std::string::npos) << m;
     EXPECT_NE(m.find(key), std::string::npos) << m;
     EXPECT_NE(m.find(value), std::string::npos) << m;
   }
@@ -185,7 +196,7 @@ TEST(CompressSpec, AStressProgramReadsWithUnitsAndDefaults) {
   EXPECT_DOUBLE_EQ(s.loading.program[0].ramp_time, 0.0);
   EXPECT_DOUBLE_EQ(s.loading.program[1].ramp_time, 0.010);
   EXPECT_DOUBLE_EQ(s.loading.servo_max_speed, 0.0);  // 0 = compression.rate
-  EXPECT_DOUBLE_EQ(s.loading.servo_relaxation, 0.5);
+  EXPECT_DOUBLE_EQ(s.loading.servo_relaxation, 1.0);
   // Displacement control stays the default, with no program.
   const CompressSpec d = read_compress_spec(Config::parse(sample_text(), "n04.toml"));
   EXPECT_EQ(d.loading.control, LoadControl::kDisplacement);

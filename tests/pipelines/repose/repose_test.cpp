@@ -25,7 +25,8 @@ void expect_refused(const std::string& override, const std::string& key, const s
     FAIL() << override;
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("ci.toml"), std::string::npos) << m;
+    // The value came from --set: the message names the override (docs/config.md).
+    EXPECT_EQ(m.rfind("--set '" + override + "'", 0), 0u) << m;
     EXPECT_NE(m.find(key), std::string::npos) << m;
     EXPECT_NE(m.find(value), std::string::npos) << m;
   }
