@@ -6,7 +6,8 @@
 
 namespace pipelines {
 
-void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& default_out) {
+void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& default_out,
+                        const std::string& set_example) {
   o.out = default_out;
   cmd.add_option("-o,--out", o.out, "results folder")->capture_default_str();
   cmd.add_flag("--force", o.force, "replace the files of an existing results folder");
@@ -15,8 +16,8 @@ void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& defa
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--set", o.set,
-                 "override a config key KEY=VALUE (a TOML value), e.g. --set "
-                 "compression.rate=\"0.05 m/s\" for samples/compress/ci.toml")
+                 "override a config key KEY=VALUE (a TOML value; docs/config.md)" +
+                     (set_example.empty() ? std::string() : ", e.g. --set " + set_example))
       ->take_all();
   cmd.add_option("--threads", o.threads, "OpenMP threads (0 = all cores)")
       ->capture_default_str()

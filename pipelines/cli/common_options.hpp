@@ -28,7 +28,10 @@ struct CommonOptions {
 };
 
 /// Adds --out (default `default_out`), --force, --seed, --set and --threads to cmd.
-void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& default_out);
+/// `set_example`: a KEY=VALUE of this subcommand's own configuration shown in --set's help
+/// (empty: none).
+void add_common_options(CLI::App& cmd, CommonOptions& o, const std::string& default_out,
+                        const std::string& set_example = "");
 /// Applies --threads to OpenMP.
 void apply_threads(int threads);
 

@@ -172,7 +172,7 @@ void register_compress_command(CLI::App& app) {
   cmd->add_option("--resume", args->resume,
                   "continue the interrupted run in this results folder from its checkpoint.bin")
       ->check(CLI::ExistingDirectory);
-  add_common_options(*cmd, args->common, "out/compress");
+  add_common_options(*cmd, args->common, "out/compress", R"(compression.rate="0.05 m/s")");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->callback([args] { run_compress(*args); });
 }

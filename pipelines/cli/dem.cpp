@@ -132,7 +132,7 @@ void register_dem_command(CLI::App& app) {
   cmd->add_option("scenario", args->scenario, "scenario file (TOML, docs/scenario.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_common_options(*cmd, args->common, "out/dem");
+  add_common_options(*cmd, args->common, "out/dem", R"(simulation.duration="0.1 s")");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->callback([args] { run_dem(*args); });
 }

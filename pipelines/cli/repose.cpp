@@ -58,7 +58,7 @@ void register_repose_command(CLI::App& app) {
   cmd->add_option("config", args->config, "test configuration (TOML, docs/repose.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_common_options(*cmd, args->common, "out/repose");
+  add_common_options(*cmd, args->common, "out/repose", R"(cylinder.lift_speed="0.05 m/s")");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->callback([args] { run_repose_command(*args); });
 }

@@ -481,7 +481,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("project", args->project,
                   "project file (TOML, docs/run.md); default: the samples")
       ->check(CLI::ExistingFile);
-  add_common_options(*cmd, args->common, "out/run");
+  add_common_options(*cmd, args->common, "out/run", R"(compress.compression.rate="0.05 m/s")");
   cmd->callback([args] { run_project(*args); });
 }
 

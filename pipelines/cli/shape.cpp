@@ -458,7 +458,7 @@ void register_shape_command(CLI::App& app) {
                   "auto (detected per photo, shape/bed.hpp), separate (particles apart on a "
                   "background; also 'plain') or packed (touching grains in a matrix)")
       ->capture_default_str();
-  add_common_options(*cmd, args->common, "out/shape");
+  add_common_options(*cmd, args->common, "out/shape", "segment.min_area_px=300");
   cmd->add_flag("-q,--quiet", args->quiet, "no summary output");
   cmd->callback([args] { run_shape(*args); });
 }

@@ -131,7 +131,7 @@ void register_sweep_command(CLI::App& app) {
   cmd->add_option("--partition", args->partition, "slurm: sbatch --partition");
   cmd->add_option("--account", args->account, "slurm: sbatch --account");
   cmd->add_option("--time", args->time_limit, "slurm: sbatch --time per run (HH:MM:SS)");
-  add_common_options(*cmd, args->common, "out/sweep");
+  add_common_options(*cmd, args->common, "out/sweep", R"(compression.rate="0.05 m/s")");
   cmd->callback([args] { run_sweep(*args); });
 }
 

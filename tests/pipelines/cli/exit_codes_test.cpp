@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/pipelines/subprocess_util.hpp"
@@ -110,6 +111,17 @@ TEST(ExitCodes, HelpAndVersionAreZero) {
   const Outcome r = gangue({"compress", "--help"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("compression.rate=\"0.05 m/s\""), std::string::npos) << r.output;
+  // Each subcommand's --set help shows a key of its own configuration, not compress's.
+  for (const auto& [cmd, key] :
+       std::vector<std::pair<std::string, std::string>>{{"dem", "simulation.duration"},
+                                                        {"shape", "segment.min_area_px"},
+                                                        {"repose", "cylinder.lift_speed"},
+                                                        {"clump", "--set"}}) {
+    const Outcome h = gangue({cmd, "--help"});
+    EXPECT_EQ(h.code, 0) << h.output;
+    EXPECT_NE(h.output.find(key), std::string::npos) << cmd << ": " << h.output;
+    EXPECT_EQ(h.output.find("compression.rate"), std::string::npos) << cmd << ": " << h.output;
+  }
 }
 
 // gangue grade is a calculator: it prints the table twice in a row and writes nothing without
