@@ -184,6 +184,15 @@ int main(int argc, char** argv) {
     std::printf("Z_pp=%.4f\nke_J=%.6g\nerot_J=%.6g\nzave_m=%.6f\nrebuilds=%ld\n",
                 2.0 * sys.n_pair_contacts() / n, e.kinetic_translational, e.kinetic_rotational,
                 zsum / n, sys.n_rebuilds());
+    // Where the stepping time went (wall time per phase, ms per 1000 steps).
+    const dem::PhaseTimes& pt = sys.phase_times();
+    const double per_k = 1e6 / double(steps);
+    std::printf(
+        "phase_rebuild_ms_per_kstep=%.2f\nphase_pairs_ms_per_kstep=%.2f\n"
+        "phase_gather_ms_per_kstep=%.2f\nphase_integrate_ms_per_kstep=%.2f\n"
+        "phase_other_ms_per_kstep=%.2f\n",
+        pt.rebuild * per_k, pt.pairs * per_k, pt.gather * per_k, pt.integrate * per_k,
+        pt.other * per_k);
     std::printf("memory_bytes_per_sphere=%.1f\npeak_rss_MiB=%.1f\n",
                 double(sys.memory_bytes()) / sys.n_spheres(), peak_rss_mib());
     return 0;

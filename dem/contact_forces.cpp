@@ -107,7 +107,7 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
   const uint8_t* __restrict single = d.single;
   const uint8_t* __restrict fixed = d.fixed;
   // Rows of the half list: each row's pairs are written only by the thread that owns i.
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     const int k_end = start[i + 1];
     Vec3 row_f{}, row_t{};
@@ -212,7 +212,7 @@ void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays&
   const Vec3 g = setup.gravity;
   const bool liggghts_rolling = setup.rolling == RollingModel::kLiggghtsCdt;
   std::fill(d.block_wall, d.block_wall + static_cast<std::size_t>(n_blocks) * nw, Vec3{});
-#pragma omp parallel for schedule(dynamic, 256) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
   for (int blk = 0; blk < n_blocks; ++blk) {
     const int b_end = std::min(nb, (blk + 1) * kBlock);
     for (int b = blk * kBlock; b < b_end; ++b) {

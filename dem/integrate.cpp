@@ -34,7 +34,7 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
   const double h = 0.5 * dt;
   const int nb = bodies.size();
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_d2) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     if (bodies.fixed[b]) continue;  // never moves: its spheres stay where they were built
     bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
@@ -70,7 +70,7 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
 void half_kick(BodyArrays& bodies, double dt) {
   const double h = 0.5 * dt;
   const int nb = bodies.size();
-#pragma omp parallel for schedule(dynamic, 256) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b) {
     if (bodies.fixed[b]) continue;
     bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
@@ -87,7 +87,7 @@ double place_spheres(const BodyArrays& bodies, SphereArrays& spheres,
                      const std::vector<Vec3>& reference) {
   const int nb = bodies.size();
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_d2) if (nb >= kParallelMin)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
   for (int b = 0; b < nb; ++b)
     max_d2 = std::max(max_d2, place_body_spheres(bodies, spheres, reference, b));
   return max_d2;

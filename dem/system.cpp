@@ -1,6 +1,7 @@
 #include "dem/system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -326,16 +327,29 @@ void System::check_finite() const {
 
 void System::step(int n) {
   if (!initialized_) throw std::logic_error("step() before initialize()");
+  using Clock = std::chrono::steady_clock;
+  auto lap = [t = Clock::now()](double& phase) mutable {
+    const Clock::time_point now = Clock::now();
+    phase += std::chrono::duration<double>(now - t).count();
+    t = now;
+  };
+  PhaseTimes& pt = phase_times_;
   for (int s = 0; s < n; ++s) {
     // (1) half kick, drift, rotation, sphere placement; rebuild the lists past skin/2.
     apply_wall_programs();
+    lap(pt.other);
     const double max_d2 = kick_drift(bodies_, spheres_, dt_, neighbours_.positions_at_build());
     drift_walls(walls_, dt_);
+    lap(pt.integrate);
     if (neighbours_.needs_rebuild(max_d2, walls_)) rebuild();
+    lap(pt.rebuild);
     // (2) pair kernel; (3) per body: gather with the wall kernel, second half kick.
     forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);
+    lap(pt.pairs);
     forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_);
+    lap(pt.gather);
     half_kick(bodies_, dt_);
+    lap(pt.integrate);
     update_servo_walls();
     ++step_;
     time_ += dt_;
@@ -343,6 +357,7 @@ void System::step(int n) {
       check_finite();
       check_contact_time_step();
     }
+    lap(pt.other);
   }
 }
 

@@ -66,6 +66,17 @@ struct BodyState {
   Vec3 angular_velocity;  ///< [rad/s], world frame
 };
 
+/// Wall time spent in each phase of step() since initialize() [s] (steady clock, read once
+/// per phase per step: ~0.1 us a step). For profiling; never affects the results.
+struct PhaseTimes {
+  double rebuild = 0;    ///< neighbour and wall candidate lists, contact layout
+  double pairs = 0;      ///< sphere-sphere kernel
+  double gather = 0;     ///< per-body sums with the wall kernel
+  double integrate = 0;  ///< half kicks, drift, rotation, sphere placement
+  double other = 0;      ///< wall programs and servos, finite checks
+  double total() const { return rebuild + pairs + gather + integrate + other; }
+};
+
 /// Energy bookkeeping [J].
 struct Energy {
   double kinetic_translational = 0, kinetic_rotational = 0, potential = 0, elastic = 0;
@@ -105,6 +116,8 @@ class System {
   int n_spheres() const { return spheres_.size(); }
   int n_walls() const { return static_cast<int>(walls_.size()); }
   long n_rebuilds() const { return neighbours_.n_rebuilds(); }
+  /// Wall time per phase of step() so far.
+  const PhaseTimes& phase_times() const { return phase_times_; }
 
   /// Body arrays, indexed by body index (== the order of add_*; the run keeps it).
   const std::vector<Vec3>& body_position() const { return bodies_.position; }
@@ -188,6 +201,7 @@ class System {
   double dt_ = 0.0, rayleigh_min_ = 0.0, time_ = 0.0, max_radius_ = 0.0;
   long step_ = 0;
   bool contact_dt_warned_ = false;
+  PhaseTimes phase_times_;
 
   BodyArrays bodies_;
   SphereArrays spheres_;  // offsets in the body's principal frame

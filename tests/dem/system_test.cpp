@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -248,13 +249,16 @@ std::vector<Wall> box_walls(double side) {
   return w;
 }
 
-void fill_box(System& sys, int n, double side, unsigned seed) {
+/// Drops n bodies at random, non-overlapping, into the box: spheres of radius 2-3 mm, or,
+/// with `clump` >= 0, every second body a clump of that template (bounding radius <= 3 mm).
+void fill_box(System& sys, int n, double side, unsigned seed, int clump = -1) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Vec3> placed;
   std::vector<double> radii;
   while (static_cast<int>(placed.size()) < n) {
-    const double r = 2e-3 + 1e-3 * (u(rng) + 1) / 2;
+    const bool as_clump = clump >= 0 && placed.size() % 2 == 1;
+    const double r = as_clump ? 3e-3 : 2e-3 + 1e-3 * (u(rng) + 1) / 2;
     const Vec3 p{u(rng) * (side / 2 - r), u(rng) * (side / 2 - r),
                  side / 2 + u(rng) * (side / 2 - r)};
     bool ok = true;
@@ -263,7 +267,15 @@ void fill_box(System& sys, int n, double side, unsigned seed) {
     if (!ok) continue;
     placed.push_back(p);
     radii.push_back(r);
-    sys.add_sphere(r, 0, {p, {}, {u(rng) * 0.5, u(rng) * 0.5, u(rng) * 0.5}, {}});
+    const Vec3 v{u(rng) * 0.5, u(rng) * 0.5, u(rng) * 0.5};
+    if (as_clump)
+      sys.add_clump(clump, 0,
+                    {p,
+                     normalized(Quat{u(rng), u(rng), u(rng), u(rng)}),
+                     v,
+                     {20 * u(rng), 20 * u(rng), 20 * u(rng)}});
+    else
+      sys.add_sphere(r, 0, {p, {}, v, {}});
   }
 }
 
@@ -289,27 +301,56 @@ TEST(Validation, ElasticFrictionlessBoxConservesTotalEnergy) {
 
 TEST(Determinism, ResultsDoNotDependOnTheThreadCount) {
 #ifdef _OPENMP
+  // 700 bodies, half of them spinning three-sphere clumps: above the serial threshold
+  // (kParallelMin = 512), so every loop of the step really runs on the threads.
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     Settings s;
     System sys(s, study_materials());
-    for (const Wall& w : box_walls(0.04)) sys.add_wall(w);
-    fill_box(sys, 300, 0.04, 11);
+    for (const Wall& w : box_walls(0.06)) sys.add_wall(w);
+    BodyTemplate t;
+    t.centers = {{-1.4e-3, 0, 0}, {0.6e-3, 0.8e-3, 0}, {0.6e-3, -0.5e-3, 0.9e-3}};
+    t.radii = {1.6e-3, 1.4e-3, 1.2e-3};
+    fill_box(sys, 700, 0.06, 11, sys.add_template(t));
     sys.initialize();
     sys.step(2000);
-    return std::vector<Vec3>(sys.body_position());
+    return std::make_pair(std::vector<Vec3>(sys.body_position()),
+                          std::vector<Quat>(sys.body_orientation()));
   };
-  const std::vector<Vec3> a = run(1), b = run(2);
+  const auto a = run(1), b = run(2);
   omp_set_num_threads(omp_get_num_procs());
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].x, b[k].x);
-    EXPECT_EQ(a[k].y, b[k].y);
-    EXPECT_EQ(a[k].z, b[k].z);
+  ASSERT_EQ(a.first.size(), 700u);
+  ASSERT_EQ(a.first.size(), b.first.size());
+  for (std::size_t k = 0; k < a.first.size(); ++k) {
+    EXPECT_EQ(a.first[k].x, b.first[k].x);
+    EXPECT_EQ(a.first[k].y, b.first[k].y);
+    EXPECT_EQ(a.first[k].z, b.first[k].z);
+    EXPECT_EQ(a.second[k].w, b.second[k].w);
+    EXPECT_EQ(a.second[k].x, b.second[k].x);
   }
 #else
   GTEST_SKIP() << "built without OpenMP";
 #endif
+}
+
+TEST(Profiling, PhaseTimesAddUpToTheSteppingTime) {
+  Settings s;
+  System sys(s, study_materials());
+  for (const Wall& w : box_walls(0.04)) sys.add_wall(w);
+  fill_box(sys, 100, 0.04, 5);
+  sys.initialize();
+  EXPECT_EQ(sys.phase_times().total(), 0.0);  // initialize() is not a step
+  const auto t0 = std::chrono::steady_clock::now();
+  sys.step(500);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PhaseTimes& p = sys.phase_times();
+  EXPECT_GT(p.pairs, 0.0);
+  EXPECT_GT(p.gather, 0.0);
+  EXPECT_GT(p.integrate, 0.0);
+  EXPECT_GE(p.rebuild, 0.0);
+  EXPECT_GE(p.other, 0.0);
+  EXPECT_LE(p.total(), wall);
+  EXPECT_GT(p.total(), 0.9 * wall);  // nothing of the step is left out
 }
 
 TEST(SystemErrors, TooLargeTimeStepIsRefusedNamingTheRayleighTime) {
