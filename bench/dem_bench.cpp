@@ -3,13 +3,21 @@
 //
 //   gangue_dem_bench b1 PARTICLES.txt [--steps 20000] [--threads N] [--rolling 0|1]
 //   gangue_dem_bench b2 SPHERES.txt   [--steps 5000]  [--threads N]
+//   gangue_dem_bench scale PARTICLES.txt --spheres N [--steps 500] [--threads N]
 //
 // B1: 10,000 spheres (id x y z r) settled in a 120 mm steel cylinder; B2: 10,000 rigid
 // four-sphere clumps (clump_id sphere_id x y z r). Contact parameters of BENCHMARK.md section 1.
+// scale: the size-scaling case. Copies of the settled B1 bed (b1s_particles.txt), each in its
+// own 120 mm drum, stand side by side on one floor (drum axes 130 mm apart on a square grid)
+// until the run holds at least N spheres: the same load-bearing bed (Z = 4.0) at any size, so
+// throughput and bytes per sphere compare across sizes; not a periodic or a larger drum (a bed
+// cut out of a drum loses its lateral support and relaxes: Z fell from 4.0 to 2.5 in 300 steps).
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -78,14 +86,54 @@ void add_drum(dem::System& sys) {
   sys.add_wall(cyl);
 }
 
-/// Order of items by a coarse z-y-x cell key (cells of `h`), so neighbours sit close in memory.
+/// The bed of the scaling case: ceil(n / 10,000) copies of the B1 bed, each in its own drum
+/// (an inner cylinder wall: a sphere outside it does not see it), on one floor.
+std::vector<Row> drum_array(const std::vector<Row>& b1, long n, dem::System& sys) {
+  constexpr double pitch = 0.130;  // drum axis spacing [m]: 10 mm between 120 mm drums
+  const long copies = (n + static_cast<long>(b1.size()) - 1) / static_cast<long>(b1.size());
+  const long cols = static_cast<long>(std::ceil(std::sqrt(double(copies))));
+  dem::Wall floor;
+  floor.name = "floor";
+  floor.material = 1;
+  sys.add_wall(floor);
+  std::vector<Row> bed;
+  bed.reserve(static_cast<std::size_t>(copies) * b1.size());
+  for (long c = 0; c < copies; ++c) {
+    const dem::Vec3 o{double(c % cols) * pitch, double(c / cols) * pitch, 0};
+    dem::Wall cyl;
+    cyl.name = "drum" + std::to_string(c);
+    cyl.kind = dem::WallKind::kCylinder;
+    cyl.material = 1;
+    cyl.point = o;
+    cyl.radius = 0.060;
+    sys.add_wall(cyl);
+    for (const Row& r : b1) bed.push_back({r.id, 0, r.x + o, r.r});
+  }
+  return bed;
+}
+
+/// Spreads the low 21 bits of v to every third bit (Morton interleave).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+/// Order of items along a Morton (Z-order) curve over cells of `h` [m], so neighbours sit
+/// close in memory at any bed size (a z-major order puts a sphere's upper neighbours a whole
+/// layer of the bed away: ~45,000 spheres at 10^6).
 std::vector<int> spatial_order(const std::vector<dem::Vec3>& p, double h) {
-  std::vector<long long> key(p.size());
+  dem::Vec3 lo{1e300, 1e300, 1e300};
+  for (const dem::Vec3& x : p) lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+  std::vector<std::uint64_t> key(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const long long cx = static_cast<long long>((p[i].x + 1.0) / h);
-    const long long cy = static_cast<long long>((p[i].y + 1.0) / h);
-    const long long cz = static_cast<long long>((p[i].z + 1.0) / h);
-    key[i] = (cz * 4096 + cy) * 4096 + cx;
+    auto cell = [&](double v, double v0) { return static_cast<std::uint64_t>((v - v0) / h); };
+    key[i] = spread_bits(cell(p[i].x, lo.x)) | spread_bits(cell(p[i].y, lo.y)) << 1 |
+             spread_bits(cell(p[i].z, lo.z)) << 2;
   }
   std::vector<int> order(p.size());
   std::iota(order.begin(), order.end(), 0);
@@ -109,7 +157,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string which = argv[1], input = argv[2];
-    long steps = which == "b1" ? 20000 : 5000;
+    long steps = which == "b1" ? 20000 : which == "b2" ? 5000 : 500;
+    long n_target = 0;
     int threads = 0;
     double rolling = 0.0;
     for (int a = 3; a + 1 < argc; a += 2) {
@@ -118,6 +167,8 @@ int main(int argc, char** argv) {
         steps = std::atol(argv[a + 1]);
       else if (k == "--threads")
         threads = std::atoi(argv[a + 1]);
+      else if (k == "--spheres")
+        n_target = std::atol(argv[a + 1]);
       else if (k == "--rolling")
         rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
       else
@@ -134,10 +185,17 @@ int main(int argc, char** argv) {
     s.skin = 1.0e-3;
     s.rolling = dem::RollingModel::kLiggghtsCdt;  // parity with LIGGGHTS `rolling_friction cdt`
     s.finite_check_interval = 1000;
+    if (which != "b1" && which != "b2" && which != "scale")
+      throw std::invalid_argument("unknown case " + which + " (b1, b2 or scale)");
+    if (which == "scale" && n_target <= 0)
+      throw std::invalid_argument("scale needs --spheres N (N > 0)");
     dem::System sys(s, benchmark_materials(rolling));
-    add_drum(sys);
     const bool clumps = which == "b2";
-    const std::vector<Row> rows = read_rows(input, clumps);
+    std::vector<Row> rows = read_rows(input, clumps);
+    if (which == "scale")
+      rows = drum_array(rows, n_target, sys);
+    else
+      add_drum(sys);
     if (!clumps) {
       std::vector<dem::Vec3> p;
       for (const Row& r : rows) p.push_back(r.x);

@@ -5,9 +5,14 @@ on the same start states in the same invocation, checks that the final states ag
 prints one table plus key=value lines (our throughput over theirs).
 
   python3 bench/run_dem_bench.py [--shared ../shared] [--bin build/bin/gangue_dem_bench]
-                                 [--quick] [--no-peers]
+                                 [--quick] [--no-peers] [--scaling]
 
 --quick runs 1/10 of the steps (for a smoke test; ratios then carry more noise).
+--scaling adds the size-scaling case (gangue only, 2 threads): copies of the settled B1 bed,
+each in its own drum, side by side on one floor, to 1e4, 1e5 and 1e6 spheres (1, 10 and 100
+drums), 1,000 steps each; prints the throughput and bytes per sphere at each size and the
+spread of the throughput (max / min - 1; the target is <= 0.2).
+Each gangue run also prints where its stepping time went (phase table, ms per 1,000 steps).
 Peers come from the Debian packages liggghts, lammps, yade, openmpi-bin, time
 (scripts/setup.sh --bench installs them).
 """
@@ -60,6 +65,19 @@ def run_mpi2(cmd, cwd, env):
         return p.stdout, rss
 
 
+PHASES = ("rebuild", "pairs", "gather", "integrate", "other")
+
+
+def scaling(binary, inp, spheres, steps, threads):
+    out, rss = run([binary, "scale", inp, "--spheres", str(spheres), "--steps", str(steps),
+                    "--threads", str(threads)])
+    kv = dict(l.split("=", 1) for l in out.splitlines() if "=" in l)
+    return {"spheres": int(kv["spheres"]), "rate": float(kv["sphere_steps_per_s"]),
+            "bytes_per_sphere": float(kv["memory_bytes_per_sphere"]), "rss": rss,
+            "Z": float(kv["Z_pp"]), "wall": float(kv["wall_s"]),
+            "phases": {p: float(kv["phase_%s_ms_per_kstep" % p]) for p in PHASES}}
+
+
 def ours(binary, bench, inp, steps, threads, rolling=0):
     out, rss = run([binary, bench, inp, "--steps", str(steps), "--threads", str(threads),
                     "--rolling", str(rolling)])
@@ -67,7 +85,8 @@ def ours(binary, bench, inp, steps, threads, rolling=0):
     return {"code": "gangue", "threads": threads, "wall": float(kv["wall_s"]),
             "rate": float(kv["particle_steps_per_s"]), "Z": float(kv["Z_pp"]),
             "zave": float(kv["zave_m"]), "rss": rss,
-            "bytes_per_sphere": float(kv["memory_bytes_per_sphere"]), "steps": steps}
+            "bytes_per_sphere": float(kv["memory_bytes_per_sphere"]), "steps": steps,
+            "phases": {p: float(kv["phase_%s_ms_per_kstep" % p]) for p in PHASES}}
 
 
 def parse_lammps(text, n_bodies, clump_factor=1):
@@ -103,6 +122,7 @@ def main():
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "gangue_dem_bench"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-peers", action="store_true")
+    ap.add_argument("--scaling", action="store_true")
     a = ap.parse_args()
     peers_src = os.path.join(a.shared, "bench", "peers")
     if not os.path.isdir(peers_src):
@@ -115,6 +135,7 @@ def main():
     subprocess.run(["chmod", "-R", "u+w", peers])
     b1_in = os.path.join(peers, "inputs", "b1s_particles.txt")
     b2_in = os.path.join(peers, "inputs", "b2s_spheres.txt")
+    b1_in_keep = os.path.join(peers_src, "inputs", "b1s_particles.txt")  # read-only use after
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMP_NUM_THREADS="1")
     rows = {}
@@ -218,6 +239,35 @@ def main():
         "b1_bytes_per_sphere": rows["ours_b1_1t"]["bytes_per_sphere"],
         "b2_bytes_per_sphere": rows["ours_b2_1t"]["bytes_per_sphere"],
     }
+    # Where our stepping time goes, per run (ms of wall time per 1,000 steps).
+    print("| run | " + " | ".join(PHASES) + " | total |")
+    print("|---|" + "---|" * (len(PHASES) + 1))
+    for k, r in rows.items():
+        if "phases" in r:
+            ph = r["phases"]
+            print("| %s | %s | %.0f |" % (k, " | ".join("%.0f" % ph[p] for p in PHASES),
+                                         sum(ph.values())))
+    print()
+    if a.scaling:
+        steps = 1000 // scale
+        sizes = {"1e4": 10000, "1e5": 100000, "1e6": 1000000}
+        srows = {}
+        for name, n in sizes.items():
+            print("scaling %s ..." % name, file=sys.stderr)
+            srows[name] = scaling(a.bin, b1_in_keep, n, steps, 2)
+        print("| size | spheres | steps | sphere-steps/s | Z (pp) | bytes/sphere | peak RSS MiB | "
+              "pairs ms/kstep |")
+        print("|---|---|---|---|---|---|---|---|")
+        for name, r in srows.items():
+            print("| %s | %d | %d | %.3g | %.3f | %.1f | %.1f | %.0f |" % (
+                name, r["spheres"], steps, r["rate"], r["Z"], r["bytes_per_sphere"], r["rss"],
+                r["phases"]["pairs"]))
+        print()
+        rates = [r["rate"] for r in srows.values()]
+        for name, r in srows.items():
+            kv["scale_rate_%s" % name] = r["rate"]
+            kv["scale_bytes_per_sphere_%s" % name] = r["bytes_per_sphere"]
+        kv["scale_throughput_spread"] = max(rates) / min(rates) - 1.0
     for k, v in kv.items():
         print("%s=%.4g" % (k, v))
 
