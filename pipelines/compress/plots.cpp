@@ -453,7 +453,10 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
         char b[64];
         std::snprintf(b, sizeof b, "%s (%.3f, %.2f MPa)", t.name.c_str(), t.strain,
                       t.stress * 1e-6);
-        pls.ptex(t.strain, t.stress * 1e-6 + 0.035 * s1, 1, 0, 1.0, b);
+        // Right of the point in the left third of the axis, left of it elsewhere: a label
+        // ending at a point near zero strain ran off the frame ("A (0.016, ..." lost its A).
+        const bool left_part = t.strain < 0.35 * std::max(e1 * 1.05, 1e-3);
+        pls.ptex(t.strain, t.stress * 1e-6 + 0.035 * s1, 1, 0, left_part ? 0.0 : 1.0, b);
       }
       // Legend and moduli at the right.
       pls.vpor(0, 1, 0, 1);
@@ -490,7 +493,8 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
         ly -= 0.045;
       }
       ly -= 0.02;
-      std::vector<std::string> lines = {"secant moduli E#ds#u:"};
+      // No subscript in the heading: its E_s sat on the first modulus line.
+      std::vector<std::string> lines = {"secant moduli:"};
       for (const ModulusInterval& m : macro.moduli) {
         char b[80];
         std::snprintf(b, sizeof b, "%.1f-%.1f MPa: %.0f MPa", m.stress_lo * 1e-6,
