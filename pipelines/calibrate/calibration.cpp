@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/compress/plots.hpp"
+#include "pipelines/repose/repose_spec.hpp"
 
 namespace pipelines {
 namespace fs = std::filesystem;
@@ -85,10 +87,44 @@ std::vector<fs::path> replicate_dirs(const CalibrationSpec& spec, const fs::path
   return dirs;
 }
 
+/// The run folders of angle target t (0-based) of one evaluation: repose_<t+1>/, with
+/// seed_<s>/ inside for several seeds.
+std::vector<fs::path> repose_dirs(const CalibrationSpec& spec, const fs::path& eval_dir,
+                                  std::size_t t) {
+  return replicate_dirs(spec, eval_dir / ("repose_" + std::to_string(t + 1)));
+}
+
 bool finished(const CalibrationSpec& spec, const fs::path& eval_dir) {
   for (const fs::path& d : replicate_dirs(spec, eval_dir))
     if (!fs::exists(d / "summary.json")) return false;
+  for (std::size_t t = 0; t < spec.repose_targets.size(); ++t)
+    for (const fs::path& d : repose_dirs(spec, eval_dir, t))
+      if (!fs::exists(d / "summary.json")) return false;
   return true;
+}
+
+nlohmann::json read_summary(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+  if (s.is_discarded()) throw std::runtime_error(file.string() + ": not valid JSON");
+  return s;
+}
+
+/// The mean angles [rad] of the replicate repose runs of angle target t.
+std::vector<double> read_angles(const CalibrationSpec& spec, const fs::path& eval_dir,
+                                std::size_t t) {
+  std::vector<double> angles;
+  for (const fs::path& d : repose_dirs(spec, eval_dir, t)) {
+    const nlohmann::json s = read_summary(d / "summary.json");
+    const nlohmann::json* mean = nullptr;
+    if (s.contains("angle_deg") && s["angle_deg"].contains("mean")) mean = &s["angle_deg"]["mean"];
+    if (!mean || !mean->is_number())
+      throw std::runtime_error((d / "summary.json").string() +
+                               ": no angle_deg.mean (the heap gave no fitted sector)");
+    angles.push_back(mean->get<double>() * std::numbers::pi / 180.0);
+  }
+  return angles;
 }
 
 std::vector<std::vector<std::pair<double, double>>> read_curves(const CalibrationSpec& spec,
@@ -104,7 +140,9 @@ void score_run(const fs::path& dir, const CalibrationSpec& spec, Evaluation& e) 
   const auto sims = read_curves(spec, dir);
   e.errors.clear();
   for (const CurveTarget& t : spec.targets) e.errors.push_back(curve_error(sims, t));
-  e.objective = calibration_objective(e.errors, spec.targets);
+  for (std::size_t t = 0; t < spec.repose_targets.size(); ++t)
+    e.errors.push_back(angle_error(read_angles(spec, dir, t), spec.repose_targets[t]));
+  e.objective = calibration_objective(e.errors, spec.targets, spec.repose_targets);
   e.status = "ok";
   e.wall_s = 0;
   for (const fs::path& d : replicate_dirs(spec, dir)) {
@@ -114,6 +152,14 @@ void score_run(const fs::path& dir, const CalibrationSpec& spec, Evaluation& e) 
     if (s.contains("bed")) e.wall_s += s["bed"].value("deposition_wall_s", 0.0);
     if (s.contains("loading")) e.wall_s += s["loading"].value("wall_s", 0.0);
   }
+  for (std::size_t t = 0; t < spec.repose_targets.size(); ++t)
+    for (const fs::path& d : repose_dirs(spec, dir, t)) {
+      std::ifstream in(d / "summary.json");
+      const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+      if (s.is_discarded() || !s.contains("times") || !s["times"].contains("wall_seconds"))
+        continue;
+      e.wall_s += s["times"]["wall_seconds"].value("total", 0.0);
+    }
 }
 
 /// The objective a failed run is told as: twice the worst seen (at least 1), so the search
@@ -140,6 +186,10 @@ std::string identity_text(const CalibrationSpec& spec) {
     for (const auto& [sig, eps] : t.points) s << " (" << full(sig) << " Pa, " << full(eps) << ")";
     s << "\n";
   }
+  for (const ReposeTarget& t : spec.repose_targets)
+    s << "repose target " << t.name << " weight " << full(t.weight) << ": " << full(t.angle)
+      << " rad\n[resolved repose configuration " << t.name << "]\n"
+      << Config::load(t.config, t.set).resolved_toml() << "\n";
   s << "[resolved test configuration]\n"
     << Config::load(spec.config, spec.set).resolved_toml() << "\n";
   return s.str();
@@ -206,6 +256,19 @@ void write_outputs(const CalibrationSpec& spec, const CalibrationResult& r, cons
     j["targets"].push_back(jt);
     curves.push_back(m);
   }
+  for (std::size_t t = 0; t < spec.repose_targets.size(); ++t) {
+    const ReposeTarget& tg = spec.repose_targets[t];
+    const std::vector<double> a = read_angles(spec, out / best.run_dir, t);
+    double mean = 0;
+    for (double v : a) mean += v / static_cast<double>(a.size());
+    j["targets"].push_back({{"name", tg.name},
+                            {"type", "repose"},
+                            {"weight", tg.weight},
+                            {"error", best.errors[spec.targets.size() + t]},
+                            {"angle_deg", tg.angle * 180.0 / std::numbers::pi},
+                            {"angle_best_deg", mean * 180.0 / std::numbers::pi},
+                            {"config", tg.config.string()}});
+  }
   write_file_atomic(out / "calibration.json", j.dump(2) + "\n");
   write_line_plot(out / "best_curve.png", "calibration: best run against the targets", "strain [-]",
                   "stress [MPa]", curves);
@@ -262,12 +325,28 @@ double mean_strain_at(const std::vector<std::vector<std::pair<double, double>>>&
 
 double calibration_objective(const std::vector<double>& errors,
                              const std::vector<CurveTarget>& targets) {
+  return calibration_objective(errors, targets, {});
+}
+
+double calibration_objective(const std::vector<double>& errors,
+                             const std::vector<CurveTarget>& targets,
+                             const std::vector<ReposeTarget>& repose_targets) {
   double num = 0, den = 0;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    num += targets[t].weight * errors[t] * errors[t];
-    den += targets[t].weight;
-  }
+  auto add = [&](double w, double e) {
+    num += w * e * e;
+    den += w;
+  };
+  for (std::size_t t = 0; t < targets.size(); ++t) add(targets[t].weight, errors.at(t));
+  for (std::size_t t = 0; t < repose_targets.size(); ++t)
+    add(repose_targets[t].weight, errors.at(targets.size() + t));
   return num / den;
+}
+
+double angle_error(const std::vector<double>& angles, const ReposeTarget& target) {
+  if (angles.empty()) throw std::invalid_argument("angle_error: no simulated angle");
+  double mean = 0;
+  for (double a : angles) mean += a / static_cast<double>(angles.size());
+  return (mean - target.angle) / target.angle;
 }
 
 CalibrationSpec read_calibration_spec(const Config& cfg) {
@@ -346,11 +425,28 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   for (std::size_t i = 0; i < nt; ++i) {
     const std::string k = "targets." + std::to_string(i);
     const std::string type = cfg.string_or(k + ".type", "curve");
-    if (type == "repose")
-      cfg.fail(k + ".type",
-               "an angle-of-repose target needs `gangue repose`, which is not built "
-               "yet (issue 15, item 1); use a 'curve' target");
-    if (type != "curve") cfg.fail(k + ".type", "'" + type + "' is not 'curve'");
+    if (type == "repose") {
+      ReposeTarget t;
+      t.name = cfg.string_or(k + ".name", "target " + std::to_string(i + 1));
+      t.weight = cfg.number_or(k + ".weight", Unit::kNone, 1.0);
+      if (!(t.weight > 0)) cfg.fail(k + ".weight", "must be > 0");
+      if (!cfg.has(k + ".angle"))
+        cfg.fail(k, "an angle-of-repose target needs 'angle' (e.g. \"32 deg\")");
+      t.angle = cfg.number(k + ".angle", Unit::kAngle);
+      if (!(t.angle > 0 && t.angle < std::numbers::pi / 2))
+        cfg.fail(k + ".angle", "must lie between 0 and 90 deg");
+      if (!cfg.has(k + ".config"))
+        cfg.fail(k, "an angle-of-repose target needs 'config' (a `gangue repose` configuration)");
+      t.config = cfg.path(k + ".config");
+      if (!fs::exists(t.config)) cfg.fail(k + ".config", "file not found: " + t.config.string());
+      if (cfg.has(k + ".set")) t.set = cfg.strings(k + ".set");
+      for (const char* key : {"csv", "stress", "strain"})
+        if (cfg.has(k + "." + key))
+          cfg.fail(k + "." + key, "is a key of curve targets, not of a repose target");
+      s.repose_targets.push_back(t);
+      continue;
+    }
+    if (type != "curve") cfg.fail(k + ".type", "'" + type + "' is not 'curve' or 'repose'");
     CurveTarget t;
     t.name = cfg.string_or(k + ".name", "target " + std::to_string(i + 1));
     t.weight = cfg.number_or(k + ".weight", Unit::kNone, 1.0);
@@ -379,6 +475,10 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
 
   // The test must accept both bounds of every parameter and load past every target stress.
   const CompressSpec base = read_compress_spec(Config::load(s.config, s.set));
+  if (s.targets.empty())
+    throw ConfigError(cfg.origin() +
+                      ": no curve target: the compression test is always run, give at least "
+                      "one [[targets]] of type 'curve'");
   double top = 0;
   for (const CurveTarget& t : s.targets)
     for (const auto& pt : t.points) top = std::max(top, pt.first);
@@ -399,6 +499,20 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
         throw ConfigError(cfg.origin() + ": parameter '" + s.parameters[k].key + "' = " + brief(v) +
                           " is refused by the test configuration: " + e.what());
       }
+      for (const ReposeTarget& t : s.repose_targets) {
+        std::vector<std::string> set = t.set;
+        for (std::size_t q = 0; q < s.parameters.size(); ++q)
+          set.push_back(s.parameters[q].key + "=" + full(vals[q]));
+        try {
+          const Config c = Config::load(t.config, set);
+          read_repose_spec(c);
+          c.check_unused();
+        } catch (const std::exception& e) {
+          throw ConfigError(
+              cfg.origin() + ": parameter '" + s.parameters[k].key + "' = " + brief(v) +
+              " is refused by the repose configuration of target '" + t.name + "': " + e.what());
+        }
+      }
     }
   return s;
 }
@@ -409,6 +523,7 @@ std::string evaluations_csv(const std::vector<Evaluation>& evals, const Calibrat
   for (const CalibrationParameter& p : spec.parameters) o << ',' << p.key;
   o << ",objective";
   for (const CurveTarget& t : spec.targets) o << ",error:" << t.name;
+  for (const ReposeTarget& t : spec.repose_targets) o << ",error:" << t.name;
   o << ",status,wall_s,run_dir\n";
   for (const Evaluation& e : evals) {
     o << e.index;
@@ -431,7 +546,8 @@ std::vector<Evaluation> read_evaluations_csv(const fs::path& file, const Calibra
                                 "' is not that of this calibration ('" +
                                 expected.substr(0, expected.size() - 1) + "')");
   std::vector<Evaluation> out;
-  const std::size_t np = spec.parameters.size(), nt = spec.targets.size();
+  const std::size_t np = spec.parameters.size(),
+                    nt = spec.targets.size() + spec.repose_targets.size();
   int ln = 1;
   while (std::getline(in, line)) {
     ++ln;
@@ -566,6 +682,30 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
           t.argv.insert(t.argv.end(), {"--set", s});
         tasks.push_back(t);
       }
+      // The angle targets: one `gangue repose` per seed with the same parameters.
+      for (std::size_t r_t = 0; r_t < spec.repose_targets.size(); ++r_t) {
+        const ReposeTarget& rt = spec.repose_targets[r_t];
+        const std::vector<fs::path> rdirs = repose_dirs(spec, dir, r_t);
+        for (std::size_t k = 0; k < rdirs.size(); ++k) {
+          Task t;
+          t.argv = {gangue.string(),
+                    "repose",
+                    fs::absolute(rt.config).string(),
+                    "--out",
+                    fs::absolute(rdirs[k]).string(),
+                    "--force",
+                    "--quiet",
+                    "--seed",
+                    std::to_string(spec.seeds[k]),
+                    "--threads",
+                    std::to_string(spec.threads)};
+          for (const std::string& s : rt.set) t.argv.insert(t.argv.end(), {"--set", s});
+          for (std::size_t q = 0; q < spec.parameters.size(); ++q)
+            t.argv.insert(t.argv.end(),
+                          {"--set", spec.parameters[q].key + "=" + full(e.values[q])});
+          tasks.push_back(t);
+        }
+      }
       batch.push_back(e);
     }
     ExecutorOptions xo = spec.executor;
@@ -574,9 +714,10 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
         run_tasks(tasks, xo, out / "exec" / ("from_" + eval_dir_name(batch.front().index)));
     for (std::size_t b = 0; b < batch.size(); ++b) {
       Evaluation& e = batch[b];
+      // Each evaluation's tasks: its compress runs, then its repose runs (per target, seed).
+      const std::size_t per_eval = spec.seeds.size() * (1 + spec.repose_targets.size());
       bool ok = true;
-      for (std::size_t k = 0; k < spec.seeds.size(); ++k)
-        ok = ok && res[b * spec.seeds.size() + k].ok();
+      for (std::size_t k = 0; k < per_eval; ++k) ok = ok && res[b * per_eval + k].ok();
       if (ok) {
         try {
           score_run(out / e.run_dir, spec, e);
@@ -587,7 +728,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
       }
       if (!ok) {
         e.status = "failed";
-        e.errors.assign(spec.targets.size(), kNaN);
+        e.errors.assign(spec.targets.size() + spec.repose_targets.size(), kNaN);
         e.objective = failure_penalty(r.evaluations);
       }
       requests[b].set(-e.objective);

@@ -2,9 +2,10 @@
 /// \file `gangue calibrate`: contact parameters by inversion. Any keys of a compression-test
 /// configuration (bounds, linear or log scale) are searched by dlib's global_function_search
 /// (the MaxLIPO + trust-region method behind find_min_global) so that the simulated
-/// stress-strain curve matches target curves; every evaluation is one `gangue compress` run,
-/// run through an executor (locally N at a time, or a Slurm job array), kept in
-/// evaluations.csv and never rerun. docs/calibration.md.
+/// stress-strain curve matches target curves and the simulated angle of repose matches target
+/// angles; every evaluation is one `gangue compress` run per seed (and one `gangue repose` run
+/// per seed and angle target), run through an executor (locally N at a time, or a Slurm job array),
+/// kept in evaluations.csv and never rerun. docs/calibration.md.
 
 #include <cstdint>
 #include <filesystem>
@@ -34,14 +35,25 @@ struct CurveTarget {
   double weight = 1.0;                            ///< > 0
 };
 
+/// A target angle of repose: the mean angle of `gangue repose` on its own configuration, with
+/// the same searched parameters (their keys must exist there too).
+struct ReposeTarget {
+  std::string name;
+  double angle = 0;              ///< target mean angle [rad], in (0, pi/2)
+  double weight = 1.0;           ///< > 0
+  std::filesystem::path config;  ///< the `gangue repose` configuration
+  std::vector<std::string> set;  ///< its fixed `--set` overrides
+};
+
 /// The calibration file, resolved (paths absolute or relative to the working directory).
 struct CalibrationSpec {
   std::filesystem::path config;  ///< the compression test configuration being calibrated
   std::vector<std::string> set;  ///< fixed `--set` overrides of that configuration
   std::vector<CalibrationParameter> parameters;
   std::vector<CurveTarget> targets;
-  int budget = 20;  ///< evaluations in all (including resumed ones), >= 1
-  int batch = 1;    ///< evaluations asked of the optimizer at a time, >= 1
+  std::vector<ReposeTarget> repose_targets;  ///< after the curves in every list of errors
+  int budget = 20;                           ///< evaluations in all (including resumed ones), >= 1
+  int batch = 1;                             ///< evaluations asked of the optimizer at a time, >= 1
   /// Seeds of the runs of every evaluation (common random numbers: the same placements for
   /// every parameter set). Several seeds make each evaluation that many replicate runs, whose
   /// strains are averaged at each target stress, so the packing's noise is averaged out.
@@ -79,13 +91,21 @@ double mean_strain_at(const std::vector<std::vector<std::pair<double, double>>>&
 /// Weighted mean of the squared target errors: sum w_t e_t^2 / sum w_t.
 double calibration_objective(const std::vector<double>& errors,
                              const std::vector<CurveTarget>& targets);
+/// The same over the curve targets, then the angle targets (errors in that order).
+double calibration_objective(const std::vector<double>& errors,
+                             const std::vector<CurveTarget>& targets,
+                             const std::vector<ReposeTarget>& repose_targets);
+
+/// Relative error of the mean simulated angle over replicate runs against a target:
+/// (mean_k angle_k - target) / target. \throws std::invalid_argument if `angles` is empty.
+double angle_error(const std::vector<double>& angles, const ReposeTarget& target);
 
 /// One evaluation (a row of evaluations.csv).
 struct Evaluation {
   int index = 0;               ///< 1, 2, ... (run folder eval_<index>)
   std::vector<double> values;  ///< one per parameter [SI]
   double objective = 0;        ///< as told to the optimizer (failed runs: a penalty)
-  std::vector<double> errors;  ///< one per target (NaN for a failed run)
+  std::vector<double> errors;  ///< one per curve target, then per angle target (NaN: failed)
   std::string status;          ///< "ok" or "failed"
   double wall_s = 0;  ///< wall time of its runs (deposition + loading, summed over seeds) [s]
   std::string
@@ -110,11 +130,11 @@ struct CalibrationResult {
 /// exec/ (executor logs), best.toml (the test configuration with the best parameters),
 /// calibration.json, convergence.png, best_curve.png and identity.txt (what makes two
 /// calibrations the same: the resolved test configuration, parameters, targets, seeds).
-/// `gangue` is the executable that runs an evaluation (`gangue compress`). An existing `out`
-/// with the same identity is resumed: finished evaluations are read back, never rerun, and
-/// only the rest of the budget runs (a larger budget continues a finished calibration). A
-/// different identity is refused unless `force` (then evaluations.csv starts anew).
-/// \throws std::runtime_error when no evaluation succeeded.
+/// `gangue` is the executable that runs an evaluation (`gangue compress`, `gangue repose`). An
+/// existing `out` with the same identity is resumed: finished evaluations are read back, never
+/// rerun, and only the rest of the budget runs (a larger budget continues a finished calibration).
+/// A different identity is refused unless `force` (then evaluations.csv starts anew). \throws
+/// std::runtime_error when no evaluation succeeded.
 CalibrationResult calibrate(const CalibrationSpec& spec, const std::filesystem::path& out,
                             const std::filesystem::path& gangue, bool force, bool quiet);
 

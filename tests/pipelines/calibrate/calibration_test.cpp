@@ -78,7 +78,7 @@ TEST(Calibration, BadFilesAreRefusedNamingTheKey) {
     return std::string("no error");
   };
   EXPECT_NE(message("[executor]\nkind = 'pbs'\n").find("executor.kind"), std::string::npos);
-  EXPECT_NE(message("[[targets]]\ntype = 'repose'\n").find("gangue repose"), std::string::npos);
+  EXPECT_NE(message("[[targets]]\ntype = 'repose'\n").find("needs 'angle'"), std::string::npos);
   EXPECT_NE(message("[[targets]]\nstress = ['1 MPa']\nstrain = [0.1]\n").find("0.4 MPa"),
             std::string::npos);
   EXPECT_NE(message("[[parameters]]\nkey = 'materials.gangue.frcition'\nmin = 0.1\nmax = 0.5\n")
@@ -89,6 +89,53 @@ TEST(Calibration, BadFilesAreRefusedNamingTheKey) {
           .find("parameters.1.max"),
       std::string::npos);
   EXPECT_NE(message("[calibration.typo]\nx = 1\n").find("typo"), std::string::npos);
+}
+
+const std::string kRepose = std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml";
+
+TEST(Calibration, AngleErrorAndObjectiveWithAReposeTarget) {
+  const ReposeTarget angle{"heap", 0.5, 2.0, kRepose, {}};
+  EXPECT_NEAR(angle_error({0.55, 0.45, 0.53}, angle), (0.51 - 0.5) / 0.5, 1e-14);
+  EXPECT_THROW(angle_error({}, angle), std::invalid_argument);
+  const std::vector<CurveTarget> curves{{"a", {{1, 1}}, 1.0}};
+  // Curve errors first, then the angle's: (1 * 0.1^2 + 2 * 0.3^2) / 3.
+  EXPECT_NEAR(calibration_objective({0.1, 0.3}, curves, {angle}), (0.01 + 2 * 0.09) / 3, 1e-15);
+}
+
+TEST(Calibration, ReposeTargetIsReadAndItsConfigurationChecked) {
+  const CalibrationSpec s = spec_of(
+      "[[targets]]\ntype = 'repose'\nname = 'heap'\nangle = '32 deg'\n"
+      "weight = 0.5\nconfig = '" +
+      kRepose +
+      "'\n"
+      "set = ['sample.mass=\"0.05 kg\"']\n");
+  ASSERT_EQ(s.targets.size(), 1u);
+  ASSERT_EQ(s.repose_targets.size(), 1u);
+  EXPECT_NEAR(s.repose_targets[0].angle, 32 * std::acos(-1.0) / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(s.repose_targets[0].weight, 0.5);
+  EXPECT_EQ(s.repose_targets[0].set.size(), 1u);
+  auto message = [](const std::string& extra) {
+    try {
+      spec_of(extra);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "[[targets]]\ntype = 'repose'\nconfig = '" + kRepose + "'\n";
+  EXPECT_NE(message(head + "angle = '95 deg'\n").find("targets.1.angle"), std::string::npos);
+  EXPECT_NE(message(head + "angle = '30 mm'\n").find("targets.1.angle"), std::string::npos);
+  EXPECT_NE(message(head + "angle = '30 deg'\nstress = ['0.1 MPa']\n").find("targets.1.stress"),
+            std::string::npos);
+  EXPECT_NE(message("[[targets]]\ntype = 'repose'\nangle = '30 deg'\nconfig = 'nope.toml'\n")
+                .find("targets.1.config"),
+            std::string::npos);
+  // A searched key the repose configuration does not have is refused, naming the target.
+  const std::string m = message(head +
+                                "name = 'heap'\nangle = '30 deg'\n[[parameters]]\n"
+                                "key = 'compression.rate'\nmin = 0.05\nmax = 0.2\n");
+  EXPECT_NE(m.find("repose configuration of target 'heap'"), std::string::npos) << m;
+  EXPECT_NE(m.find("compression"), std::string::npos) << m;
 }
 
 TEST(Calibration, EvaluationsTableReadsBackWhatWasWritten) {
@@ -171,6 +218,47 @@ TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
   }
   EXPECT_NE(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0);
   EXPECT_NE(test_subprocess::slurp(log).find("another calibration"), std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST(CalibrateCli, AReposeTargetRunsGangueReposeBesideEachEvaluationSlow) {
+  const fs::path d =
+      fs::temp_directory_path() / ("gangue_calib_repose_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "cal.toml");
+    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\n"
+      << "set = ['sample.mass=\"0.03 kg\"']\n"
+      << "[executor]\njobs = 2\n"
+      << "[[parameters]]\nkey = 'interactions.0.static_friction'\nmin = 0.3\nmax = 0.6\n"
+      << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n"
+      << "[[targets]]\ntype = 'repose'\nname = 'heap'\nangle = '30 deg'\nconfig = '" << kRepose
+      << "'\nset = ['sample.mass=\"0.05 kg\"', 'cylinder.lift_speed=\"0.3 m/s\"']\n";
+  }
+  const fs::path out = d / "out", log = d / "log.txt";
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
+      << test_subprocess::slurp(log);
+  for (const char* e : {"eval_0001", "eval_0002"}) {
+    EXPECT_TRUE(fs::exists(out / e / "summary.json")) << e;
+    EXPECT_TRUE(fs::exists(out / e / "repose_1" / "summary.json")) << e;
+  }
+  // The repose run took the evaluation's friction.
+  const nlohmann::json p =
+      nlohmann::json::parse(std::ifstream(out / "eval_0001" / "parameters.json"));
+  const Config used = Config::load(out / "eval_0001" / "repose_1" / "config.resolved.toml", {});
+  EXPECT_DOUBLE_EQ(used.number("interactions.0.static_friction", Unit::kNone),
+                   p["interactions.0.static_friction"].get<double>());
+  const std::string csv = test_subprocess::slurp(out / "evaluations.csv");
+  EXPECT_NE(csv.find(",error:lab,error:heap,"), std::string::npos) << csv;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(out / "calibration.json"));
+  ASSERT_EQ(j["targets"].size(), 2u);
+  EXPECT_EQ(j["targets"][1]["type"], "repose");
+  EXPECT_NEAR(j["targets"][1]["angle_deg"].get<double>(), 30.0, 1e-9);
+  const double best_angle = j["targets"][1]["angle_best_deg"].get<double>();
+  EXPECT_GT(best_angle, 5.0);
+  EXPECT_LT(best_angle, 60.0);
+  EXPECT_NEAR(j["targets"][1]["error"].get<double>(), (best_angle - 30.0) / 30.0, 1e-9);
   fs::remove_all(d);
 }
 
