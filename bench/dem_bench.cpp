@@ -2,6 +2,7 @@
 // gangue DEM core and prints its figures as key=value lines.
 //
 //   gangue_dem_bench b1 PARTICLES.txt [--steps 20000] [--threads N] [--rolling 0|1]
+//   (every case also takes --kernel scalar|batch: the pair kernel, scalar by default)
 //   gangue_dem_bench b2 SPHERES.txt   [--steps 5000]  [--threads N]
 //   gangue_dem_bench scale PARTICLES.txt --spheres N [--steps 500] [--threads N]
 //
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
     const std::string which = argv[1], input = argv[2];
     long steps = which == "b1" ? 20000 : which == "b2" ? 5000 : 500;
     long n_target = 0;
+    dem::PairKernel kernel = dem::PairKernel::kScalar;
     int threads = 0;
     double rolling = 0.0;
     for (int a = 3; a + 1 < argc; a += 2) {
@@ -167,7 +169,12 @@ int main(int argc, char** argv) {
         steps = std::atol(argv[a + 1]);
       else if (k == "--threads")
         threads = std::atoi(argv[a + 1]);
-      else if (k == "--spheres")
+      else if (k == "--kernel") {
+        const std::string v = argv[a + 1];
+        if (v != "scalar" && v != "batch")
+          throw std::invalid_argument("--kernel " + v + ": scalar or batch");
+        kernel = v == "batch" ? dem::PairKernel::kBatch : dem::PairKernel::kScalar;
+      } else if (k == "--spheres")
         n_target = std::atol(argv[a + 1]);
       else if (k == "--rolling")
         rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
@@ -185,6 +192,7 @@ int main(int argc, char** argv) {
     s.skin = 1.0e-3;
     s.rolling = dem::RollingModel::kLiggghtsCdt;  // parity with LIGGGHTS `rolling_friction cdt`
     s.finite_check_interval = 1000;
+    s.pair_kernel = kernel;
     if (which != "b1" && which != "b2" && which != "scale")
       throw std::invalid_argument("unknown case " + which + " (b1, b2 or scale)");
     if (which == "scale" && n_target <= 0)
@@ -237,6 +245,9 @@ int main(int argc, char** argv) {
     const int n = sys.n_bodies();
     std::printf("code=gangue\nbench=%s\nthreads=%d\nrolling=%g\nsteps=%ld\nbodies=%d\nspheres=%d\n",
                 which.c_str(), threads, rolling, steps, n, sys.n_spheres());
+    std::printf("kernel=%s\n", kernel == dem::PairKernel::kBatch
+                                   ? (std::string("batch/") + dem::batch_kernel_target()).c_str()
+                                   : "scalar");
     std::printf("wall_s=%.4f\nsetup_s=%.4f\nparticle_steps_per_s=%.6g\nsphere_steps_per_s=%.6g\n",
                 wall, setup, n * double(steps) / wall, sys.n_spheres() * double(steps) / wall);
     std::printf("Z_pp=%.4f\nke_J=%.6g\nerot_J=%.6g\nzave_m=%.6f\nrebuilds=%ld\n",

@@ -4,6 +4,10 @@
 #include <cmath>
 
 #include "dem/parallel.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include "dem/rolling_friction.hpp"
 
 namespace dem {
@@ -188,6 +192,135 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
   }
 }
 
+/// The batch kernel's write-back: each contact's spring, its j side to its slot, and its i
+/// side added to its row in list order (the scalar kernel's order of summation).
+void write_back(const PairKernelData& d, const ContactBatch& b) {
+  for (int c = 0; c < b.n; ++c) {
+    const int k = b.pair[c], i = b.row[c];
+    d.spring[k] = {b.sx[c], b.sy[c], b.sz[c]};
+    const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
+    d.jside_force[d.slot[k]] = -f;
+    d.jside_torque[d.slot[k]] = {b.tjx[c], b.tjy[c], b.tjz[c]};
+    d.row_force[i] += f;
+    d.row_torque[i] += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+  }
+}
+
+/// Evaluates the batch and writes it back; the padding lanes repeat the last contact.
+void flush(const PairKernelData& d, ContactBatch& b, double dt, BatchRolling rolling) {
+  if (b.n == 0) return;
+  const int last = b.n - 1;
+  for (int c = b.n; c < b.n + kBatchPadding && c < ContactBatch::kSize; ++c) {
+    double* arrays[] = {b.dx,   b.dy,   b.dz,   b.dist2, b.ri,  b.rj,  b.m_star, b.oix,
+                        b.oiy,  b.oiz,  b.ojx,  b.ojy,   b.ojz, b.dvx, b.dvy,    b.dvz,
+                        b.wix,  b.wiy,  b.wiz,  b.wjx,   b.wjy, b.wjz, b.e_star, b.g_star,
+                        b.beta, b.mu_s, b.mu_r, b.ratio, b.sx,  b.sy,  b.sz};
+    for (double* a : arrays) a[c] = a[last];
+  }
+  hertz_mindlin_batch(b, dt, rolling);
+  write_back(d, b);
+  b.n = 0;
+}
+
+/// The pair kernel with the batch law: each thread walks its own contiguous rows, gathers
+/// every touching pair's inputs into its batch (the near misses are handled here, as in the
+/// scalar kernel) and evaluates full batches with SIMD.
+void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
+                         BatchRolling rolling,
+                         std::vector<std::unique_ptr<ContactBatch>>& batches) {
+  const int32_t* __restrict start = d.start;
+  const int32_t* __restrict pj = d.pj;
+  const Vec3* __restrict x = d.x;
+  const double* __restrict rad = d.rad;
+  const int32_t* __restrict body = d.body;
+  const int32_t* __restrict mat = d.mat;
+  const Vec3* __restrict com = d.com;
+  const Vec3* __restrict vel = d.vel;
+  const Vec3* __restrict omega = d.omega;
+  const double* __restrict mass = d.mass;
+  const uint8_t* __restrict fixed = d.fixed;
+#pragma omp parallel if (n >= kParallelMin)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    const int lo = static_cast<int>(static_cast<long>(n) * t / nt);
+    const int hi = static_cast<int>(static_cast<long>(n) * (t + 1) / nt);
+    ContactBatch& b = *batches[t];
+    b.n = 0;
+    for (int i = lo; i < hi; ++i) {
+      d.row_force[i] = {};
+      d.row_torque[i] = {};
+    }
+    for (int i = lo; i < hi; ++i) {
+      const Vec3 xi = x[i];
+      const double ri = rad[i];
+      const int bi = body[i];
+      const int mat_i = mat[i];
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const int j = pj[k];
+        const Vec3 dij = xi - x[j];
+        const double rj = rad[j];
+        const double sum = ri + rj;
+        const double dist2 = norm2(dij);
+        if (dist2 >= sum * sum) {
+          if (d.active[k]) {
+            d.active[k] = 0;
+            d.spring[k] = {};
+            d.jside_force[d.slot[k]] = {};
+            d.jside_torque[d.slot[k]] = {};
+          }
+          continue;
+        }
+        d.active[k] = 1;
+        const int bj = body[j];
+        const int c = b.n;
+        b.pair[c] = k;
+        b.row[c] = i;
+        b.dx[c] = dij.x;
+        b.dy[c] = dij.y;
+        b.dz[c] = dij.z;
+        b.dist2[c] = dist2;
+        b.ri[c] = ri;
+        b.rj[c] = rj;
+        b.m_star[c] = pair_effective_mass(mass[bi], mass[bj], fixed[bi], fixed[bj]);
+        const Vec3 oi = xi - com[bi], oj = x[j] - com[bj];
+        b.oix[c] = oi.x;
+        b.oiy[c] = oi.y;
+        b.oiz[c] = oi.z;
+        b.ojx[c] = oj.x;
+        b.ojy[c] = oj.y;
+        b.ojz[c] = oj.z;
+        const Vec3 dv = vel[bi] - vel[bj], wi = omega[bi], wj = omega[bj];
+        b.dvx[c] = dv.x;
+        b.dvy[c] = dv.y;
+        b.dvz[c] = dv.z;
+        b.wix[c] = wi.x;
+        b.wiy[c] = wi.y;
+        b.wiz[c] = wi.z;
+        b.wjx[c] = wj.x;
+        b.wjy[c] = wj.y;
+        b.wjz[c] = wj.z;
+        const PairParams& p = materials.pair(mat_i, mat[j]);
+        b.e_star[c] = p.e_star;
+        b.g_star[c] = p.g_star;
+        b.beta[c] = p.beta;
+        b.mu_s[c] = p.mu_s;
+        b.mu_r[c] = p.mu_r;
+        b.ratio[c] = p.stiffness_ratio_sqrt;
+        const Vec3 sp = d.spring[k];
+        b.sx[c] = sp.x;
+        b.sy[c] = sp.y;
+        b.sz[c] = sp.z;
+        if (++b.n == kBatchCapacity) flush(d, b, dt, rolling);
+      }
+    }
+    flush(d, b, dt, rolling);
+  }
+}
+
 /// Everything the gather reads and writes besides the walls and materials.
 struct GatherData {
   const Vec3* row_force;
@@ -307,6 +440,24 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
                          bodies.mass.data(),      spheres.single.data(),
                          bodies.fixed.data()};
   const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
+  if (setup_.pair_kernel == PairKernel::kBatch && setup_.law == ContactLaw::kHertzMindlin) {
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    // Made once (the first step, or when the thread count grows), never inside the loop.
+    while (static_cast<int>(batches_.size()) < threads)
+      batches_.push_back(std::make_unique<ContactBatch>());
+    bool rolling = false;
+    for (int a = 0; a < materials.size(); ++a)
+      for (int b = 0; b < materials.size(); ++b)
+        rolling = rolling || (materials.has_interaction(a, b) && materials.pair(a, b).mu_r > 0.0);
+    const BatchRolling mode = !rolling   ? BatchRolling::kNone
+                              : liggghts ? BatchRolling::kLiggghts
+                                         : BatchRolling::kEdem;
+    pair_kernel_batched(d, spheres.size(), materials, setup_.dt, mode, batches_);
+    return;
+  }
   with_contact_model(setup_.law, [&](auto model) {
     pair_kernel<decltype(model)>(d, spheres.size(), materials, setup_.dt, liggghts);
   });

@@ -11,9 +11,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dem/body_arrays.hpp"
+#include "dem/contact_batch.hpp"
 #include "dem/contact_model.hpp"
 #include "dem/material.hpp"
 #include "dem/neighbour_list.hpp"
@@ -52,11 +54,19 @@ struct StiffestContact {
 };
 
 /// What the kernels read besides the state: fixed for a run.
+/// Which pair kernel evaluates the sphere-sphere contacts.
+enum class PairKernel {
+  kScalar,  ///< one contact at a time, the reference (contact_hertz_mindlin.hpp)
+  kBatch,   ///< touching contacts gathered in batches, SIMD with run-time dispatch
+            ///< (contact_batch.hpp): equal to the scalar one to rounding, not bitwise
+};
+
 struct ContactSetup {
   ContactLaw law = ContactLaw::kHertzMindlin;
   RollingModel rolling = RollingModel::kEdemCdt;
   double dt = 0.0;  ///< time step [s] (tangential spring increment)
   Vec3 gravity;     ///< [m/s^2], added first in every body's sum
+  PairKernel pair_kernel = PairKernel::kScalar;
 };
 
 class ContactForces {
@@ -112,6 +122,8 @@ class ContactForces {
   // Per block of bodies and wall: partial wall sums; then the totals.
   std::vector<Vec3> block_wall_, wall_force_;
   int n_blocks_ = 0;
+  // The batch kernel's per-thread batches (~90 kB each), made before the first step.
+  std::vector<std::unique_ptr<ContactBatch>> batches_;
 };
 
 }  // namespace dem

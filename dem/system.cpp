@@ -289,8 +289,9 @@ void System::initialize() {
     dt_ = settings_.dt_fraction * rayleigh_min_;
   }
   neighbours_.set_skin(settings_.skin > 0.0 ? settings_.skin : 0.25 * r_sum / n_spheres());
-  forces_.configure({settings_.contact_law, settings_.rolling, dt_, settings_.gravity}, n_bodies(),
-                    n_walls());
+  forces_.configure(
+      {settings_.contact_law, settings_.rolling, dt_, settings_.gravity, settings_.pair_kernel},
+      n_bodies(), n_walls());
   initialized_ = true;
   apply_wall_programs();
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());

@@ -39,6 +39,8 @@ struct Settings {
   double skin = 0.0;              ///< Verlet skin [m]; 0 = a quarter of the mean sphere radius
   RollingModel rolling = RollingModel::kEdemCdt;
   ContactLaw contact_law = ContactLaw::kHertzMindlin;  ///< chosen once (contact_model.hpp)
+  /// Sphere-sphere kernel: the scalar reference or the SIMD batch (contact_forces.hpp).
+  PairKernel pair_kernel = PairKernel::kScalar;
   int finite_check_interval = 100;  ///< steps between non-finite and contact time-step checks
   /// Load-aware step: every finite_check_interval steps, warn once when dt exceeds this
   /// fraction of the critical step 2 sqrt(m*/k_n) of the stiffest current contact

@@ -14,6 +14,7 @@ packages=(
   clang libclang-rt-14-dev
   slurmctld slurmd slurm-client munge   # scripts/slurm/start.sh: the local cluster of the Slurm tests
   libdlib-dev                           # gangue calibrate's optimizer (docs/calibration.md)
+  libhwy-dev                            # dem's batch contact kernel: SIMD with run-time dispatch
 )
 
 # --bench adds the peer DEM codes the benchmark compares against (bench/run_dem_bench.py).

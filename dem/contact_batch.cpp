@@ -1,0 +1,167 @@
+// Hertz-Mindlin over a batch of contacts with Highway's run-time dispatch: this file is
+// compiled once per instruction set (foreach_target.h) and HWY_DYNAMIC_DISPATCH picks the
+// best the CPU runs.
+#include "dem/contact_batch.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "dem/contact_batch.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "dem/contact_hertz_mindlin.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace dem {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+
+struct V3 {
+  V x, y, z;
+};
+
+HWY_INLINE V3 load3(D d, const double* x, const double* y, const double* z, int c) {
+  return {hn::LoadU(d, x + c), hn::LoadU(d, y + c), hn::LoadU(d, z + c)};
+}
+HWY_INLINE void store3(D d, const V3& v, double* x, double* y, double* z, int c) {
+  hn::StoreU(v.x, d, x + c);
+  hn::StoreU(v.y, d, y + c);
+  hn::StoreU(v.z, d, z + c);
+}
+HWY_INLINE V dot(const V3& a, const V3& b) {
+  return hn::MulAdd(a.x, b.x, hn::MulAdd(a.y, b.y, hn::Mul(a.z, b.z)));
+}
+HWY_INLINE V3 scale(V s, const V3& a) {
+  return {hn::Mul(s, a.x), hn::Mul(s, a.y), hn::Mul(s, a.z)};
+}
+HWY_INLINE V3 add(const V3& a, const V3& b) {
+  return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)};
+}
+HWY_INLINE V3 sub(const V3& a, const V3& b) {
+  return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)};
+}
+/// a + s b
+HWY_INLINE V3 add_scaled(const V3& a, V s, const V3& b) {
+  return {hn::MulAdd(s, b.x, a.x), hn::MulAdd(s, b.y, a.y), hn::MulAdd(s, b.z, a.z)};
+}
+HWY_INLINE V3 cross(const V3& a, const V3& b) {
+  return {hn::MulSub(a.y, b.z, hn::Mul(a.z, b.y)), hn::MulSub(a.z, b.x, hn::Mul(a.x, b.z)),
+          hn::MulSub(a.x, b.y, hn::Mul(a.y, b.x))};
+}
+HWY_INLINE V3 select(hn::Mask<D> m, const V3& a, const V3& b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+
+/// Constant directional torque -mu_r F_n lever w/|w| (rolling_torque_cdt), lane-wise; zero
+/// where w = 0, F_n <= 0 or mu_r <= 0.
+HWY_INLINE V3 rolling(D d, V mu_r, V f_n, V lever, const V3& w) {
+  const V zero = hn::Zero(d);
+  const V w2 = dot(w, w);
+  const auto on = hn::And(hn::And(hn::Gt(w2, zero), hn::Gt(f_n, zero)), hn::Gt(mu_r, zero));
+  const V safe = hn::IfThenElse(on, w2, hn::Set(d, 1.0));
+  const V s =
+      hn::IfThenElseZero(on, hn::Div(hn::Neg(hn::Mul(hn::Mul(mu_r, f_n), lever)), hn::Sqrt(safe)));
+  return scale(s, w);
+}
+
+void HertzMindlinBatch(ContactBatch& b, double dt, int rolling_mode) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5);
+  const V vdt = hn::Set(d, dt);
+  const V four_thirds = hn::Set(d, 4.0 / 3.0);
+  const V damp_factor = hn::Set(d, -kTwoSqrtFiveSixths);
+  for (int c = 0; c < b.n; c += lanes) {
+    const V3 dij = load3(d, b.dx, b.dy, b.dz, c);
+    const V dist = hn::Sqrt(hn::LoadU(d, b.dist2 + c));
+    const V3 n = scale(hn::Div(one, dist), dij);
+    const V ri = hn::LoadU(d, b.ri + c), rj = hn::LoadU(d, b.rj + c);
+    const V sum = hn::Add(ri, rj);
+    const V overlap = hn::Sub(sum, dist);
+    const V arm_i = hn::NegMulAdd(half, overlap, ri), arm_j = hn::NegMulAdd(half, overlap, rj);
+    // Levers from each body's centre of mass to the middle of the overlap.
+    const V3 lever_i = sub(load3(d, b.oix, b.oiy, b.oiz, c), scale(arm_i, n));
+    const V3 lever_j = add_scaled(load3(d, b.ojx, b.ojy, b.ojz, c), arm_j, n);
+    const V3 wi = load3(d, b.wix, b.wiy, b.wiz, c), wj = load3(d, b.wjx, b.wjy, b.wjz, c);
+    const V3 v_rel =
+        sub(add(load3(d, b.dvx, b.dvy, b.dvz, c), cross(wi, lever_i)), cross(wj, lever_j));
+    const V r_star = hn::Div(hn::Mul(ri, rj), sum);
+    const V m_star = hn::LoadU(d, b.m_star + c);
+    const V e_star = hn::LoadU(d, b.e_star + c), g_star = hn::LoadU(d, b.g_star + c);
+
+    // hertz_mindlin(), lane-wise.
+    const V a = hn::Sqrt(hn::Mul(r_star, overlap));
+    const V s_n = hn::Mul(hn::Add(e_star, e_star), a);
+    const V s_t = hn::Mul(hn::Mul(hn::Set(d, 8.0), g_star), a);
+    const V v_n = dot(v_rel, n);
+    const V3 v_t = add_scaled(v_rel, hn::Neg(v_n), n);
+    const V f_elastic = hn::Mul(hn::Mul(hn::Mul(four_thirds, e_star), a), overlap);
+    const V damp_n =
+        hn::Mul(hn::Mul(damp_factor, hn::LoadU(d, b.beta + c)), hn::Sqrt(hn::Mul(s_n, m_star)));
+    const V damp_t = hn::Mul(damp_n, hn::LoadU(d, b.ratio + c));
+    const V f_n = hn::NegMulAdd(damp_n, v_n, f_elastic);
+
+    V3 spring = load3(d, b.sx, b.sy, b.sz, c);
+    const V old_len2 = dot(spring, spring);
+    const V3 in_plane = add_scaled(spring, hn::Neg(dot(spring, n)), n);
+    const V new_len2 = dot(in_plane, in_plane);
+    const auto rescale = hn::And(hn::Gt(old_len2, zero), hn::Gt(new_len2, zero));
+    const V factor = hn::Sqrt(hn::Div(old_len2, hn::IfThenElse(rescale, new_len2, one)));
+    spring =
+        select(hn::Gt(old_len2, zero), select(rescale, scale(factor, in_plane), in_plane), spring);
+    spring = add_scaled(spring, vdt, v_t);
+
+    V3 f_t = sub(scale(hn::Neg(s_t), spring), scale(damp_t, v_t));
+    const V cap = hn::Mul(hn::LoadU(d, b.mu_s + c), hn::Max(f_n, zero));
+    const V f_t2 = dot(f_t, f_t);
+    const auto sliding = hn::Gt(f_t2, hn::Mul(cap, cap));
+    const auto shrink = hn::And(sliding, hn::Gt(f_t2, zero));
+    const V ratio = hn::Div(cap, hn::Sqrt(hn::IfThenElse(shrink, f_t2, one)));
+    f_t = select(shrink, scale(ratio, f_t), f_t);
+    const auto stiff = hn::Gt(s_t, zero);
+    const V inv_st = hn::Div(hn::Set(d, -1.0), hn::IfThenElse(stiff, s_t, one));
+    spring = select(sliding, select(stiff, scale(inv_st, f_t), V3{zero, zero, zero}), spring);
+
+    const V3 force = add_scaled(f_t, f_n, n);
+    V3 ti = cross(lever_i, force);
+    V3 tj = cross(force, lever_j);  // lever_j x (-F)
+    if (rolling_mode != 0) {
+      const V mu_r = hn::LoadU(d, b.mu_r + c);
+      if (rolling_mode == static_cast<int>(BatchRolling::kLiggghts)) {
+        const V3 roll = rolling(d, mu_r, f_n, r_star, sub(wi, wj));
+        ti = add(ti, roll);
+        tj = sub(tj, roll);
+      } else {
+        ti = add(ti, rolling(d, mu_r, f_n, hn::Sqrt(dot(lever_i, lever_i)), wi));
+        tj = add(tj, rolling(d, mu_r, f_n, hn::Sqrt(dot(lever_j, lever_j)), wj));
+      }
+    }
+    store3(d, spring, b.sx, b.sy, b.sz, c);
+    store3(d, force, b.fx, b.fy, b.fz, c);
+    store3(d, ti, b.tix, b.tiy, b.tiz, c);
+    store3(d, tj, b.tjx, b.tjy, b.tjz, c);
+  }
+}
+
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dem
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dem {
+
+HWY_EXPORT(HertzMindlinBatch);
+HWY_EXPORT(TargetName);
+
+void hertz_mindlin_batch(ContactBatch& b, double dt, BatchRolling rolling) {
+  HWY_DYNAMIC_DISPATCH(HertzMindlinBatch)(b, dt, static_cast<int>(rolling));
+}
+
+const char* batch_kernel_target() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+
+}  // namespace dem
+#endif
