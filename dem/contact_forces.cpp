@@ -446,8 +446,9 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
     threads = omp_get_max_threads();
 #endif
     // Made once (the first step, or when the thread count grows), never inside the loop.
-    while (static_cast<int>(batches_.size()) < threads)
-      batches_.push_back(std::make_unique<ContactBatch>());
+    std::vector<std::unique_ptr<ContactBatch>>& batches = scratch_.batches;
+    while (static_cast<int>(batches.size()) < threads)
+      batches.push_back(std::make_unique<ContactBatch>());
     bool rolling = false;
     for (int a = 0; a < materials.size(); ++a)
       for (int b = 0; b < materials.size(); ++b)
@@ -455,7 +456,7 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
     const BatchRolling mode = !rolling   ? BatchRolling::kNone
                               : liggghts ? BatchRolling::kLiggghts
                                          : BatchRolling::kEdem;
-    pair_kernel_batched(d, spheres.size(), materials, setup_.dt, mode, batches_);
+    pair_kernel_batched(d, spheres.size(), materials, setup_.dt, mode, batches);
     return;
   }
   with_contact_model(setup_.law, [&](auto model) {

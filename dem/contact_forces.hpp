@@ -122,8 +122,17 @@ class ContactForces {
   // Per block of bodies and wall: partial wall sums; then the totals.
   std::vector<Vec3> block_wall_, wall_force_;
   int n_blocks_ = 0;
-  // The batch kernel's per-thread batches (~90 kB each), made before the first step.
-  std::vector<std::unique_ptr<ContactBatch>> batches_;
+  // The batch kernel's per-thread batches (~90 kB each), made before the first step. Scratch
+  // space: a copy of the system starts without them and makes its own.
+  struct Scratch {
+    std::vector<std::unique_ptr<ContactBatch>> batches;
+    Scratch() = default;
+    Scratch(const Scratch&) {}
+    Scratch& operator=(const Scratch&) { return *this; }
+    Scratch(Scratch&&) = default;
+    Scratch& operator=(Scratch&&) = default;
+  };
+  Scratch scratch_;
 };
 
 }  // namespace dem

@@ -166,6 +166,13 @@ dem::Settings read_settings(const Config& cfg, const std::string& p) {
     s.rolling = dem::RollingModel::kLiggghtsCdt;
   else
     cfg.fail(p + ".rolling_model", "expected \"edem\" (default) or \"liggghts\"");
+  const std::string kernel = cfg.string_or(p + ".pair_kernel", "scalar");
+  if (kernel == "scalar")
+    s.pair_kernel = dem::PairKernel::kScalar;
+  else if (kernel == "batch")
+    s.pair_kernel = dem::PairKernel::kBatch;
+  else
+    cfg.fail(p + ".pair_kernel", "expected \"scalar\" (default) or \"batch\" (SIMD)");
   return s;
 }
 

@@ -31,8 +31,11 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace dem {
 namespace {
 
-TEST(Step, AllocatesNothingBetweenRebuilds) {
+class Step : public ::testing::TestWithParam<PairKernel> {};
+
+TEST_P(Step, AllocatesNothingBetweenRebuilds) {
   Settings s;
+  s.pair_kernel = GetParam();
   System sys(s, testing::study_materials());
   sys.add_wall(testing::floor_plane());
   Wall drum;
@@ -64,6 +67,9 @@ TEST(Step, AllocatesNothingBetweenRebuilds) {
   EXPECT_LT(sys.wall_force(0).z, 0.0);  // the layer rests on the floor
   EXPECT_EQ(allocated, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothKernels, Step,
+                         ::testing::Values(PairKernel::kScalar, PairKernel::kBatch));
 
 }  // namespace
 }  // namespace dem

@@ -90,6 +90,21 @@ TEST(Scenario, WallAndParticleKeysOfTheCoreAreReadAndBuilt) {
   EXPECT_GT(sys.walls()[2].point.z, 0.0);      // the post is lifted
 }
 
+TEST(Scenario, ThePairKernelIsChosenBySimulationPairKernel) {
+  const Config plain = Config::parse("[simulation]\ndt_fraction = 0.2\n", "s.toml", {});
+  EXPECT_EQ(read_settings(plain, "simulation").pair_kernel, dem::PairKernel::kScalar);
+  const Config batch = Config::parse("[simulation]\npair_kernel = \"batch\"\n", "s.toml", {});
+  EXPECT_EQ(read_settings(batch, "simulation").pair_kernel, dem::PairKernel::kBatch);
+  const Config bad = Config::parse("[simulation]\npair_kernel = \"simd\"\n", "s.toml", {});
+  try {
+    read_settings(bad, "simulation");
+    FAIL() << "\"simd\" was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.pair_kernel"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("s.toml"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, ABadCylinderSideIsRefusedNamingTheKey) {
   std::string text = kScenario;
   text.replace(text.find("side = \"outer\""), 14, "side = \"outr\"");
