@@ -10,6 +10,7 @@ add_library(gangue_compress
   common/body_template.cpp
   common/dem_output.cpp
   common/vtk_polydata.cpp
+  common/binary_file.cpp
   compress/grading.cpp
   compress/particle_factory.cpp
   compress/sample_spec.cpp
