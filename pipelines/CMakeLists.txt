@@ -11,6 +11,7 @@ add_library(gangue_compress
   common/dem_output.cpp
   common/vtk_polydata.cpp
   common/binary_file.cpp
+  common/dem_state.cpp
   compress/grading.cpp
   compress/particle_factory.cpp
   compress/sample_spec.cpp

@@ -8,6 +8,7 @@
 #include "pipelines/cli/commands.hpp"
 #include "pipelines/common/config.hpp"
 #include "pipelines/common/dem_output.hpp"
+#include "pipelines/common/dem_state.hpp"
 #include "pipelines/common/output.hpp"
 #include "pipelines/common/scenario.hpp"
 
@@ -30,7 +31,18 @@ void run_dem(const DemArgs& a) {
   const Config cfg = Config::load(a.scenario, a.common.set);
   const DemScenario scenario = read_dem_scenario(cfg, a.common.seed);
   dem::System sys = build_system(scenario);
+  std::vector<std::string> start_warnings;
+  if (!scenario.start_state.empty()) {
+    try {
+      start_warnings = restore_dem_state(sys, scenario.start_state);
+    } catch (const std::exception& e) {
+      cfg.fail("start.state", e.what());
+    }
+  }
+  const double start_time = sys.time();
+  const long start_step = sys.step_count();
   for (const std::string& w : sys.warnings()) std::cerr << "gangue dem: warning: " << w << "\n";
+  for (const std::string& w : start_warnings) std::cerr << "gangue dem: warning: " << w << "\n";
 
   prepare_output_dir(a.common.out, a.common.force);
   write_file_atomic(a.common.out / "scenario.resolved.toml", cfg.resolved_toml());
@@ -81,6 +93,7 @@ void run_dem(const DemArgs& a) {
   bodies.commit();
   walls.commit();
   if (contacts) contacts->commit();
+  write_dem_state(a.common.out / "state.bin", sys);
 
   const dem::Energy e = sys.energy();
   int threads = 1;
@@ -95,6 +108,12 @@ void run_dem(const DemArgs& a) {
   j["dt_s"] = sys.dt();
   j["rayleigh_time_min_s"] = sys.rayleigh_time_min();
   j["steps"] = sys.step_count();
+  if (!scenario.start_state.empty()) {
+    j["start_state"] = scenario.start_state.string();
+    j["start_time_s"] = start_time;
+    j["start_step"] = start_step;
+  }
+  j["state_file"] = "state.bin";
   j["time_s"] = sys.time();
   j["threads"] = threads;
   j["stepping_wall_s"] = stepping_s;
@@ -115,7 +134,9 @@ void run_dem(const DemArgs& a) {
     j["vtk_files"] = vtk->files();
     j["vtk_frames"] = vtk->frames();
   }
-  j["warnings"] = sys.warnings();
+  std::vector<std::string> warnings = start_warnings;
+  warnings.insert(warnings.end(), sys.warnings().begin(), sys.warnings().end());
+  j["warnings"] = warnings;
   write_file_atomic(a.common.out / "summary.json", j.dump(2) + "\n");
   if (!a.quiet)
     std::cout << "gangue dem: " << sys.n_bodies() << " bodies, " << total_steps << " steps of "

@@ -243,6 +243,11 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
   if (!(s.vtk_interval > 0))
     cfg.fail("output.vtk_interval", "must be > 0 s (set output.vtk = false for no VTK)");
   s.vtk_contacts = cfg.boolean_or("output.vtk_contacts", true);
+  if (cfg.has("start.state")) {
+    s.start_state = cfg.path("start.state");
+    if (!std::filesystem::is_regular_file(s.start_state))
+      cfg.fail("start.state", "no such file: " + s.start_state.string());
+  }
   s.materials = read_materials(cfg);
   s.walls = read_walls(cfg, s.materials);
 

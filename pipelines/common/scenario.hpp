@@ -48,6 +48,8 @@ struct DemScenario {
   bool vtk = true;
   double vtk_interval = 0;  ///< [s]
   bool vtk_contacts = true;
+  /// `[start] state`: a state file (dem_state.hpp) the run continues from; empty = none.
+  std::filesystem::path start_state;
 };
 
 /// Reads and validates a scenario; random fills use `seed`. Refuses unknown keys.

@@ -25,6 +25,7 @@ add_executable(test_pipelines
   cli/repose_cli_test.cpp
   cli/dem_vtk_test.cpp
   cli/help_examples_test.cpp
+  cli/dem_restart_test.cpp
 )
 target_link_libraries(test_pipelines PRIVATE gangue_cli gangue_warnings GTest::gtest_main opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(test_pipelines PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
