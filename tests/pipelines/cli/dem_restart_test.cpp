@@ -20,9 +20,23 @@ namespace {
 namespace fs = std::filesystem;
 using test_subprocess::slurp;
 
-// 300 spheres thrown down onto a floor inside a drum, under a servo platen: floor, drum and
-// pair contacts (with tangential springs) and a wall that sets its own speed. dt is explicit,
-// so 25 ms are 1250 steps exactly.
+// 300 spheres, and 4 spinning two-sphere clumps thrown faster after them, down onto a floor inside
+// a drum, under a servo platen: floor, drum and pair contacts (with tangential springs), rotating
+// bodies and a wall that sets its own speed. dt is explicit, so 25 ms are 1250 steps exactly.
+const char* kPairTemplate = R"({"format": "gangue-clump-template", "version": 1, "name": "pair",
+  "length_unit": "mm",
+  "spheres": [{"center": [-1.0, 0.0, 0.0], "radius": 2.0}, {"center": [1.0, 0.0, 0.0], "radius": 2.0}]})";
+
+std::string clumps() {
+  std::string s;
+  for (int k = 0; k < 4; ++k)
+    s += "[[clumps]]\ntemplate = \"pair\"\nmaterial = \"gangue\"\nposition = [" +
+         std::to_string(-0.012 + 0.008 * k) + ", 0.0, 0.056]\nrotation = [0.0, 0.3, " +
+         std::to_string(0.5 * k) + "]\nvelocity = [0.0, 0.0, -1.5]\nangular_velocity = [" +
+         std::to_string(20 - 10 * k) + ", 30.0, 5.0]\n";
+  return s;
+}
+
 std::string scenario(long count, const std::string& duration, const std::string& start) {
   return R"(
 [simulation]
@@ -61,7 +75,7 @@ radius = "21 mm"
 [walls.platen]
 type = "plane"
 material = "gangue"
-point = [0.0, 0.0, 0.052]
+point = [0.0, 0.0, 0.062]
 normal = [0.0, 0.0, -1.0]
 servo_force = "0.5 N"
 servo_max_speed = "0.2 m/s"
@@ -77,7 +91,11 @@ region_radius = "20 mm"
 z_min = "0 mm"
 z_max = "50 mm"
 velocity = [0.3, 0.0, -0.5]
-)" + start;
+
+[templates.pair]
+file = "pair.json"
+)" + clumps() +
+         start;
 }
 
 struct DemRun {
@@ -110,6 +128,7 @@ DemRun run_dem(const std::string& name, const std::string& toml,
   const fs::path dir = test_dir() / name;
   fs::create_directories(dir);
   std::ofstream(dir / "s.toml") << toml;
+  std::ofstream(dir / "pair.json") << kPairTemplate;
   r.out = dir / "out";
   const fs::path log = dir / "log.txt";
   fs::remove(log);
@@ -151,13 +170,19 @@ TEST(DemRestart, TwoHalvesFromTheStateFileEqualOneContinuousRunBitwise) {
   ASSERT_EQ(half.code, 0) << half.log;
   const pipelines::DemStateFile mid = pipelines::read_dem_state(half.out / "state.bin");
   EXPECT_EQ(mid.state.step, 1250);
-  EXPECT_EQ(mid.n_bodies, 300u);
+  EXPECT_EQ(mid.n_bodies, 304u);
+  EXPECT_EQ(mid.n_spheres, 308u);
   // The split falls among loaded contacts, so the springs carried over matter.
   ASSERT_GT(mid.state.pair_spring.size(), 20u);
   ASSERT_GT(mid.state.wall_spring.size(), 5u);
   int loaded = 0;
   for (const dem::Vec3& s : mid.state.pair_spring) loaded += dem::norm(s) > 0;
   EXPECT_GT(loaded, 10);
+  // The clumps (spheres 300 to 307) are among them.
+  bool clump_contact = false;
+  for (const auto& [key, spring] : springs(mid.state))
+    clump_contact = clump_contact || key.first >= 300 || key.second >= 300;
+  EXPECT_TRUE(clump_contact);
 
   const DemRun whole = run_dem("whole", scenario(300, "50 ms", ""));
   ASSERT_EQ(whole.code, 0) << whole.log;
@@ -225,8 +250,8 @@ TEST(DemRestart, RefusesATruncatedStateFile) {
 TEST(DemRestart, RefusesAStateOfOtherCounts) {
   ASSERT_EQ(first_half().code, 0) << first_half().log;
   const DemRun r = start_from("counts", slurp(first_half().out / "state.bin"), 299);
-  expect_refused(r, "the state holds 300 bodies, 300 spheres and 3 walls");
-  EXPECT_NE(r.log.find("the scenario builds 299 bodies"), std::string::npos) << r.log;
+  expect_refused(r, "the state holds 304 bodies, 308 spheres and 3 walls");
+  EXPECT_NE(r.log.find("the scenario builds 303 bodies, 307 spheres"), std::string::npos) << r.log;
 }
 
 TEST(DemRestart, RefusesAStateOfOtherSpheres) {
