@@ -15,6 +15,7 @@ add_library(gangue_compress
   compress/sample_spec.cpp
   compress/compress_spec.cpp
   compress/stress_program.cpp
+  compress/deposition.cpp
   compress/compression.cpp
   compress/checkpoint.cpp
   compress/analysis.cpp

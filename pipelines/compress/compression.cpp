@@ -3,31 +3,22 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/checkpoint.hpp"
+#include "pipelines/compress/deposition.hpp"
 
 namespace pipelines {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 
 /// The platen is seated when its stress stays at or above compression.seating_stress over
 /// the first row and this many more (docs/compress.md).
 constexpr int kSeatRows = 5;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
 
 /// The state now; `keep_contacts` false drops the contact list (animation frames), the
 /// resultant force per body is kept either way.
@@ -235,36 +226,14 @@ void settle(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say, 
   CompressionRun& run = bed.run;
   const ParticleSet& ps = run.particles;
   const auto t_dep = Clock::now();
-  const int n_check =
-      std::max(1, static_cast<int>(std::lround(spec.deposition.check_interval / sys.dt())));
-  auto last_print = Clock::now();
-  bool settled = false;
   double counted = 0;  // wall seconds of this session already added to the cursor
-  while (sys.time() < spec.deposition.max_time) {
-    sys.step(n_check);
-    const dem::Energy e = sys.energy();
-    run.bed.rms_speed = std::sqrt(2 * (e.kinetic_translational + e.kinetic_rotational) / ps.mass);
-    if (seconds_since(last_print) > 2.0) {
-      say(fmt("deposition: t = %.3f s, rms speed %.4f m/s (stop below %.4f), %.0f s elapsed",
-              sys.time(), run.bed.rms_speed, spec.deposition.settle_speed, seconds_since(t_dep)));
-      last_print = Clock::now();
-    }
-    if (sys.time() >= spec.deposition.min_time &&
-        run.bed.rms_speed < spec.deposition.settle_speed) {
-      settled = true;
-      break;
-    }
-    cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
-    counted = seconds_since(t_dep);
-    ck.at_boundary(sys, run, cursor, say);
-  }
-  if (!settled) {
-    std::ostringstream s;
-    s << "deposition did not settle within deposition.max_time = " << spec.deposition.max_time
-      << " s (rms speed " << run.bed.rms_speed << " m/s > settle_speed "
-      << spec.deposition.settle_speed << " m/s); raise max_time or settle_speed";
-    throw std::runtime_error(s.str());
-  }
+  run.bed.rms_speed =
+      deposit_until_settled(sys, spec.deposition, ps.mass, "deposition", say, [&](double v) {
+        run.bed.rms_speed = v;
+        cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+        counted = seconds_since(t_dep);
+        ck.at_boundary(sys, run, cursor, say);
+      });
   run.bed.time = sys.time();
   run.bed.steps = sys.step_count();
   cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;

@@ -11,13 +11,11 @@
 #include <vector>
 
 #include "dem/system.hpp"
+#include "pipelines/common/progress.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/compress/run_records.hpp"
 
 namespace pipelines {
-
-/// Receives progress lines (the library never prints).
-using ProgressFn = std::function<void(const std::string&)>;
 
 /// Checkpointing and interruption of a run. Checkpoints are taken between deposition checks
 /// and between curve rows, every spec.checkpoint interval, and when stop_requested() is true

@@ -3,27 +3,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "pipelines/common/progress.hpp"
 #include "pipelines/compress/compression.hpp"
+#include "pipelines/compress/deposition.hpp"
 
 namespace pipelines {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
+using Clock = SteadyClock;
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
@@ -141,10 +132,6 @@ ReposeRun run_repose(const ReposeSpec& spec, std::uint64_t seed,
   std::vector<int> mine;
   for (int s = 0; s < sys.n_spheres(); ++s)
     if (sys.sphere_body()[s] < n_bodies) mine.push_back(s);
-  auto rms_speed = [&] {
-    const dem::Energy e = sys.energy();  // fixed plate spheres carry none
-    return std::sqrt(2 * (e.kinetic_translational + e.kinetic_rotational) / ps.mass);
-  };
   auto highest_top = [&] {
     double top = 0;
     for (int s : mine) top = std::max(top, sys.sphere_position()[s].z + sys.sphere_radius()[s]);
@@ -153,31 +140,7 @@ ReposeRun run_repose(const ReposeSpec& spec, std::uint64_t seed,
 
   // --- 1. filling: deposition in the cylinder ------------------------------------------
   auto t0 = Clock::now();
-  auto last_print = Clock::now();
-  const DepositionSpec& dep = spec.deposition;
-  const int n_fill = std::max(1, static_cast<int>(std::lround(dep.check_interval / sys.dt())));
-  double v = 0;
-  bool settled = false;
-  while (sys.time() < dep.max_time) {
-    sys.step(n_fill);
-    v = rms_speed();
-    if (seconds_since(last_print) > 2.0) {
-      say(fmt("filling: t = %.3f s, rms speed %.4f m/s (rest below %.4f)", sys.time(), v,
-              dep.settle_speed));
-      last_print = Clock::now();
-    }
-    if (sys.time() >= dep.min_time && v < dep.settle_speed) {
-      settled = true;
-      break;
-    }
-  }
-  if (!settled) {
-    std::ostringstream s;
-    s << "the filling did not settle within deposition.max_time = " << dep.max_time
-      << " s (rms speed " << v << " m/s > deposition.settle_speed " << dep.settle_speed
-      << " m/s); raise deposition.max_time or deposition.settle_speed";
-    throw std::runtime_error(s.str());
-  }
+  double v = deposit_until_settled(sys, spec.deposition, ps.mass, "filling", say);
   run.fill_end = sys.time();
   run.fill_wall_seconds = seconds_since(t0);
   run.fill_top = highest_top();
@@ -202,10 +165,11 @@ ReposeRun run_repose(const ReposeSpec& spec, std::uint64_t seed,
   const double lift_start = sys.time();
   t0 = Clock::now();
   sys.set_wall_velocity(cyl_wall, {0, 0, spec.cylinder.lift_speed});
+  auto last_print = Clock::now();
   bool clear = false, at_rest = false;
   while (sys.time() - lift_start < rest.max_time) {
     sys.step(n_check);
-    v = rms_speed();
+    v = rms_speed(sys, ps.mass);  // fixed plate spheres carry none
     if (!clear && sys.walls()[cyl_wall].point.z > highest_top()) {
       clear = true;
       sys.set_wall_velocity(cyl_wall, {0, 0, 0});

@@ -8,6 +8,7 @@ add_executable(test_pipelines
   compress/compress_spec_test.cpp
   compress/stress_program_test.cpp
   compress/compress_summary_test.cpp
+  compress/deposition_test.cpp
   compress/compression_test.cpp
   compress/vtk_output_test.cpp
   compress/plots_test.cpp
