@@ -228,6 +228,21 @@ void System::set_wall_servo(int w, const ServoControl& servo) {
   walls_[w].servo = servo;
 }
 
+void System::set_wall_servo_target(int w, double target_force_N) {
+  Wall& wall = walls_.at(w);
+  if (!wall.servo.enabled)
+    throw std::invalid_argument("wall '" + wall.name +
+                                "': no servo control to set a target force for; give it one "
+                                "with set_wall_servo first");
+  if (!(std::isfinite(target_force_N) && target_force_N >= 0.0)) {
+    std::ostringstream s;
+    s << "wall '" << wall.name << "': servo.target_force = " << target_force_N
+      << "; expected a finite force >= 0 N";
+    throw std::invalid_argument(s.str());
+  }
+  wall.servo.target_force = target_force_N;
+}
+
 void System::apply_wall_programs() {
   for (Wall& w : walls_) {
     if (w.program.empty()) continue;

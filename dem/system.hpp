@@ -150,6 +150,11 @@ class System {
   /// new target); the speed follows it from the end of the next step. Switched off, the
   /// wall keeps its last velocity. \throws std::invalid_argument as validate(Wall).
   void set_wall_servo(int w, const ServoControl& servo);
+  /// Sets only the target force of servo wall w [N] (a stress program's update before each
+  /// step), with no copy and validation of the whole wall; the response is set_wall_servo's
+  /// with the same target. \throws std::invalid_argument when wall w has no servo control
+  /// or target_force_N is not finite and >= 0.
+  void set_wall_servo_target(int w, double target_force_N);
   /// Sets the state of body b (velocities and pose), e.g. to freeze a bed.
   void set_body_velocity(int b, const Vec3& v, const Vec3& w);
   /// Makes body b a fixed particle: it stays where it is, at rest, and acts on others

@@ -344,10 +344,15 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     double fp = 0, ff = 0;
     z_row_start = sys.walls()[run.platen_wall].point.z;
     for (long k = 0; k < record_every; ++k) {
-      if (stress_control && cursor.seated)
-        sys.set_wall_servo(
-            run.platen_wall,
-            servo_for(stress_target(L.program, L.seating_stress, program_time()).stress));
+      if (stress_control && cursor.seated) {
+        // The servo is switched on at the first seated step (or restored on with a
+        // checkpoint); after that only its target follows the program.
+        const double target = stress_target(L.program, L.seating_stress, program_time()).stress;
+        if (sys.walls()[run.platen_wall].servo.enabled)
+          sys.set_wall_servo_target(run.platen_wall, target * run.platen_area);
+        else
+          sys.set_wall_servo(run.platen_wall, servo_for(target));
+      }
       sys.step(1);
       fp += sys.wall_force(run.platen_wall).z;
       ff -= sys.wall_force(run.floor_wall).z;

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "dem/system.hpp"
 #include "test_util.hpp"
@@ -77,6 +80,70 @@ TEST(ServoWall, ColumnCarriesTheSetForceWithinOnePercentAtRest) {
   RecordProperty("settle_time_s", std::to_string(r.settle_time));
   std::printf("servo: load %.4f N (target %.1f), floor %.4f N, overshoot %.3f, settled %.4f s\n",
               r.platen_load, target, r.floor_load, r.overshoot, r.settle_time);
+}
+
+/// A column of three spheres on a floor under a servo platen touching it (target 0 N).
+struct Column {
+  System sys;
+  int platen = 0;
+};
+Column servo_column_system() {
+  System sys(Settings{}, testing::study_materials(0.16, 0.44, 0.0, 0.23, 0.0, 0.0));
+  sys.add_wall(testing::floor_plane());
+  double top = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double r = 3.0e-3 + 1e-4 * k;
+    sys.add_sphere(r, 0, {{0, 0, top + r}, {}, {}, {}});
+    top += 2 * r;
+  }
+  Wall platen;
+  platen.name = "platen";
+  platen.material = 1;
+  platen.normal = {0, 0, -1};
+  platen.radius = 0.0036;
+  platen.point = {0, 0, top - 2e-6};  // touching: the servo acts from the first step
+  platen.servo = {true, 0.0, 0.05, 0.5};
+  const int p = sys.add_wall(platen);
+  sys.initialize();
+  return {std::move(sys), p};
+}
+
+TEST(ServoWall, TargetOnlySetterRespondsAsSetWallServoWithTheSameTarget) {
+  Column a = servo_column_system(), b = servo_column_system();
+  const ServoControl base = a.sys.walls()[a.platen].servo;
+  for (int k = 0; k < 1000; ++k) {
+    const double target = 5.0 + 0.01 * k;  // a ramp [N], as a stress program sets it
+    ServoControl c = base;
+    c.target_force = target;
+    a.sys.set_wall_servo(a.platen, c);
+    b.sys.set_wall_servo_target(b.platen, target);
+    a.sys.step();
+    b.sys.step();
+  }
+  EXPECT_EQ(b.sys.walls()[b.platen].servo.target_force, a.sys.walls()[a.platen].servo.target_force);
+  EXPECT_EQ(b.sys.walls()[b.platen].point.z, a.sys.walls()[a.platen].point.z);
+  EXPECT_EQ(b.sys.wall_force(b.platen).z, a.sys.wall_force(a.platen).z);
+  EXPECT_GT(a.sys.wall_force(a.platen).z, 0.0);  // the platen did reach the column
+}
+
+TEST(ServoWall, TargetOnlySetterRefusesAWallWithoutServoAndABadTarget) {
+  Column c = servo_column_system();
+  EXPECT_THROW(c.sys.set_wall_servo_target(0, 1.0), std::invalid_argument);  // the floor
+  EXPECT_THROW(c.sys.set_wall_servo_target(c.platen, -1.0), std::invalid_argument);
+  EXPECT_THROW(c.sys.set_wall_servo_target(c.platen, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(c.sys.set_wall_servo_target(c.platen, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  EXPECT_THROW(c.sys.set_wall_servo_target(7, 1.0), std::out_of_range);
+  c.sys.set_wall_servo_target(c.platen, 3.5);
+  EXPECT_EQ(c.sys.walls()[c.platen].servo.target_force, 3.5);
+  try {
+    c.sys.set_wall_servo_target(c.platen, -2.0);
+    ADD_FAILURE() << "a negative target was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'platen'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-2"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(c.sys.walls()[c.platen].servo.target_force, 3.5);  // a refused target changes nothing
 }
 
 }  // namespace
