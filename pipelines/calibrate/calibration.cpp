@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -38,9 +39,17 @@ std::string brief(double v) {
   return buf;
 }
 
+/// Where an error about several tables comes from: the --set overrides of the first of
+/// `tables` one touched (source_of_table), else the file.
+std::string first_override(const Config& cfg, std::initializer_list<const char*> tables) {
+  for (const char* t : tables)
+    if (cfg.source_of_table(t) != cfg.origin()) return cfg.source_of_table(t);
+  return cfg.origin();
+}
+
 /// A bound: a plain number (SI) or a string with a unit of any kind ("20 MPa", "4 mm").
 double bound(const Config& cfg, const std::string& key) {
-  if (!cfg.has(key)) throw ConfigError(cfg.origin() + ": missing key '" + key + "'");
+  if (!cfg.has(key)) throw ConfigError(cfg.source_of(key) + ": missing key '" + key + "'");
   try {
     return cfg.number(key, Unit::kNone);
   } catch (const ConfigError&) {
@@ -273,7 +282,7 @@ double calibration_objective(const std::vector<double>& errors,
 CalibrationSpec read_calibration_spec(const Config& cfg) {
   CalibrationSpec s;
   if (!cfg.has("calibration.config"))
-    throw ConfigError(cfg.origin() +
+    throw ConfigError(cfg.source_of("calibration.config") +
                       ": missing key 'calibration.config' (the compression test "
                       "configuration to calibrate)");
   s.config = cfg.path("calibration.config");
@@ -307,7 +316,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
 
   ExecutorOptions& x = s.executor;
   x.kind = parse_executor_kind(cfg.string_or("executor.kind", "local"),
-                               cfg.origin() + ": key 'executor.kind'");
+                               cfg.source_of("executor.kind") + ": key 'executor.kind'");
   x.jobs = static_cast<int>(cfg.integer_or("executor.jobs", 0));
   if (x.jobs < 0) cfg.fail("executor.jobs", "must be >= 0");
   x.max_attempts = static_cast<int>(cfg.integer_or("executor.max_attempts", x.max_attempts));
@@ -321,7 +330,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   x.job_name = "gangue-calibrate";
 
   const std::size_t np = cfg.array_size("parameters");
-  if (np == 0) throw ConfigError(cfg.origin() + ": no [[parameters]] to calibrate");
+  if (np == 0) throw ConfigError(cfg.source_of("parameters") + ": no [[parameters]] to calibrate");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < np; ++i) {
     const std::string k = "parameters." + std::to_string(i);
@@ -342,7 +351,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   }
 
   const std::size_t nt = cfg.array_size("targets");
-  if (nt == 0) throw ConfigError(cfg.origin() + ": no [[targets]] to match");
+  if (nt == 0) throw ConfigError(cfg.source_of("targets") + ": no [[targets]] to match");
   for (std::size_t i = 0; i < nt; ++i) {
     const std::string k = "targets." + std::to_string(i);
     const std::string type = cfg.string_or(k + ".type", "curve");
@@ -383,7 +392,8 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
   for (const CurveTarget& t : s.targets)
     for (const auto& pt : t.points) top = std::max(top, pt.first);
   if (top > base.loading.target_stress)
-    throw ConfigError(cfg.origin() + ": the targets go up to " + brief(top * 1e-6) + " MPa but " +
+    throw ConfigError(first_override(cfg, {"targets", "calibration.config", "calibration.set"}) +
+                      ": the targets go up to " + brief(top * 1e-6) + " MPa but " +
                       s.config.string() + " stops at compression.target_stress = " +
                       brief(base.loading.target_stress * 1e-6) + " MPa");
   for (std::size_t k = 0; k < s.parameters.size(); ++k)
@@ -396,7 +406,8 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
         read_compress_spec(c);
         c.check_unused();
       } catch (const std::exception& e) {
-        throw ConfigError(cfg.origin() + ": parameter '" + s.parameters[k].key + "' = " + brief(v) +
+        throw ConfigError(cfg.source_of_table("parameters." + std::to_string(k)) + ": parameter '" +
+                          s.parameters[k].key + "' = " + brief(v) +
                           " is refused by the test configuration: " + e.what());
       }
     }

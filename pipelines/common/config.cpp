@@ -181,6 +181,17 @@ std::string Config::source_of(std::string_view key) const {
   }
 }
 
+std::string Config::source_of_table(std::string_view table) const {
+  std::string s = source_of(table);
+  if (s != origin_) return s;
+  const std::string inside = std::string(table) + ".";
+  s.clear();
+  for (auto it = overrides_.lower_bound(inside);
+       it != overrides_.end() && it->first.compare(0, inside.size(), inside) == 0; ++it)
+    s += (s.empty() ? "--set '" : ", --set '") + it->second + "'";
+  return s.empty() ? origin_ : s;
+}
+
 void Config::fail(std::string_view key, std::string_view message) const {
   const toml::node* n = impl_->find(key);
   std::string s = source_of(key) + ": key '" + std::string(key) + "'";

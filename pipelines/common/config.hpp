@@ -88,6 +88,10 @@ class Config {
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;
   /// "--set 'K=V'" of the override that gave `key` its value, or "FILE".
   std::string source_of(std::string_view key) const;
+  /// For an error about a whole table or array element (a rule across its keys, a missing
+  /// or wrong-typed table): source_of(table) when an override set it or a table above it,
+  /// else the --set overrides of keys inside it ("--set 'A=1', --set 'B=2'"), else "FILE".
+  std::string source_of_table(std::string_view table) const;
 
  private:
   Config();

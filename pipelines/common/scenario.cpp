@@ -51,7 +51,7 @@ int material_of(const Config& cfg, const dem::MaterialTable& m, const std::strin
 dem::MaterialTable read_materials(const Config& cfg) {
   dem::MaterialTable table;
   const std::vector<std::string> names = cfg.table_keys("materials");
-  if (names.empty()) throw ConfigError(cfg.origin() + ": no [materials.NAME] table");
+  if (names.empty()) throw ConfigError(cfg.source_of("materials") + ": no [materials.NAME] table");
   for (const std::string& name : names) {
     const std::string k = "materials." + name;
     dem::Material m;
@@ -63,7 +63,7 @@ dem::MaterialTable read_materials(const Config& cfg) {
     try {
       table.add(m);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(cfg.origin() + ": [" + k + "]: " + e.what());
+      throw ConfigError(cfg.source_of_table(k) + ": [" + k + "]: " + e.what());
     }
   }
   const std::size_t n = cfg.array_size("interactions");
@@ -85,7 +85,7 @@ dem::MaterialTable read_materials(const Config& cfg) {
     try {
       table.set_interaction(a, b, c);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(cfg.origin() + ": [[interactions]] #" + std::to_string(i) + ": " +
+      throw ConfigError(cfg.source_of_table(k) + ": [[interactions]] #" + std::to_string(i) + ": " +
                         e.what());
     }
   }
@@ -142,7 +142,7 @@ std::vector<dem::Wall> read_walls(const Config& cfg, const dem::MaterialTable& m
     try {
       dem::validate(w);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(cfg.origin() + ": [" + k + "]: " + e.what());
+      throw ConfigError(cfg.source_of_table(k) + ": [" + k + "]: " + e.what());
     }
     walls.push_back(w);
   }
@@ -283,7 +283,8 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     try {
       pos = place_spheres_in_cylinder(radii, base, cyl_r, z0, z1, seed + 104729 * f);
     } catch (const std::runtime_error& e) {
-      throw ConfigError(cfg.origin() + ": [[fill]] #" + std::to_string(f) + ": " + e.what());
+      throw ConfigError(cfg.source_of_table(k) + ": [[fill]] #" + std::to_string(f) + ": " +
+                        e.what());
     }
     for (long i = 0; i < count; ++i) {
       SphereSpec sp;
@@ -322,8 +323,13 @@ DemScenario read_dem_scenario(const Config& cfg, std::uint64_t seed) {
     c.fixed = cfg.boolean_or(k + ".fixed", false);
     s.clumps.push_back(c);
   }
-  if (s.spheres.empty() && s.clumps.empty())
-    throw ConfigError(cfg.origin() + ": no particles: add [[spheres]], [[fill]] or [[clumps]]");
+  if (s.spheres.empty() && s.clumps.empty()) {
+    // Emptied by an override (`--set fill=[]`), or never there: the file.
+    std::string where = cfg.origin();
+    for (const char* table : {"spheres", "fill", "clumps"})
+      if (cfg.source_of(table) != cfg.origin()) where = cfg.source_of(table);
+    throw ConfigError(where + ": no particles: add [[spheres]], [[fill]] or [[clumps]]");
+  }
   cfg.check_unused();
   return s;
 }

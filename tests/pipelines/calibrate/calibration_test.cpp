@@ -22,15 +22,19 @@ namespace fs = std::filesystem;
 
 const std::string kTiny = std::string(GANGUE_SOURCE_DIR) + "/samples/calibrate/tiny.toml";
 
+/// A calibration file of one parameter and one target on the tiny sample, then `extra`.
+std::string cal_text(const std::string& extra) {
+  return "[calibration]\nconfig = '" + kTiny +
+         "'\nbudget = 3\n"
+         "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\n"
+         "min = '20 MPa'\nmax = '200 MPa'\nscale = 'log'\n"
+         "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.3 MPa']\n"
+         "strain = [0.1, 0.2]\n" +
+         extra;
+}
+
 CalibrationSpec spec_of(const std::string& extra) {
-  const std::string text = "[calibration]\nconfig = '" + kTiny +
-                           "'\nbudget = 3\n"
-                           "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\n"
-                           "min = '20 MPa'\nmax = '200 MPa'\nscale = 'log'\n"
-                           "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.3 MPa']\n"
-                           "strain = [0.1, 0.2]\n" +
-                           extra;
-  return read_calibration_spec(Config::parse(text, "cal.toml"));
+  return read_calibration_spec(Config::parse(cal_text(extra), "cal.toml"));
 }
 
 TEST(Calibration, CurveErrorIsTheRelativeRmsStrainErrorAtTheTargetStresses) {
@@ -55,6 +59,37 @@ TEST(Calibration, CurveErrorIsTheRelativeRmsStrainErrorAtTheTargetStresses) {
 TEST(Calibration, ObjectiveIsTheWeightedMeanOfSquaredErrors) {
   const std::vector<CurveTarget> targets{{"a", {{1, 1}}, 1.0}, {"b", {{1, 1}}, 3.0}};
   EXPECT_NEAR(calibration_objective({0.1, 0.2}, targets), (0.01 + 3 * 0.04) / 4, 1e-15);
+}
+
+/// The message of read_calibration_spec refusing cal_text(extra) with `overrides`.
+std::string refusal(const std::vector<std::string>& overrides, const std::string& extra = "") {
+  try {
+    read_calibration_spec(Config::parse(cal_text(extra), "cal.toml", overrides));
+  } catch (const std::invalid_argument& e) {  // ConfigError, or executor.kind's refusal
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Calibration, AWholeTableErrorCausedByAnOverrideNamesTheOverride) {
+  // Issue 17: the user has to look at the command line, not at cal.toml.
+  const std::string too_high = "targets.0.stress=['0.1 MPa', '900 MPa']";
+  std::string m = refusal({too_high});
+  EXPECT_EQ(m.rfind("--set '" + too_high + "': the targets go up to 900 MPa", 0), 0u) << m;
+  m = refusal({"parameters=[]"});
+  EXPECT_EQ(m.rfind("--set 'parameters=[]': no [[parameters]]", 0), 0u) << m;
+  m = refusal({"targets=[]"});
+  EXPECT_EQ(m.rfind("--set 'targets=[]': no [[targets]]", 0), 0u) << m;
+  m = refusal({"executor.kind='pbs'"});
+  EXPECT_EQ(m.rfind("--set 'executor.kind='pbs'': key 'executor.kind'", 0), 0u) << m;
+  m = refusal({"calibration={budget=3}"});
+  EXPECT_EQ(m.rfind("--set 'calibration={budget=3}': missing key 'calibration.config'", 0), 0u)
+      << m;
+  // The same rules broken in the file name the file.
+  m = refusal({}, "[[targets]]\nstress = ['900 MPa']\nstrain = [0.3]\n");
+  EXPECT_EQ(m.rfind("cal.toml: the targets go up to 900 MPa", 0), 0u) << m;
+  m = refusal({}, "[executor]\nkind = 'pbs'\n");
+  EXPECT_EQ(m.rfind("cal.toml: key 'executor.kind'", 0), 0u) << m;
 }
 
 TEST(Calibration, FileIsReadWithUnitsAndScales) {

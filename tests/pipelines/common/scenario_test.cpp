@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "pipelines/common/config.hpp"
 
 namespace pipelines {
@@ -100,6 +103,43 @@ TEST(Scenario, ABadCylinderSideIsRefusedNamingTheKey) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("walls.post.side"), std::string::npos) << e.what();
   }
+}
+
+/// The message of read_dem_scenario refusing kScenario with `overrides`.
+std::string refusal(const std::string& text, const std::vector<std::string>& overrides) {
+  try {
+    read_dem_scenario(Config::parse(text, "s.toml", overrides), 1);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Scenario, AWholeTableErrorCausedByAnOverrideNamesTheOverride) {
+  // Issue 17: a rule across a table's keys broken by --set is the command line's fault.
+  std::string m = refusal(kScenario, {"materials.gangue.poisson_ratio=0.7"});
+  EXPECT_EQ(m.rfind("--set 'materials.gangue.poisson_ratio=0.7': [materials.gangue]", 0), 0u) << m;
+  m = refusal(kScenario, {"walls.platen.servo_relaxation=2"});
+  EXPECT_EQ(m.rfind("--set 'walls.platen.servo_relaxation=2': [walls.platen]", 0), 0u) << m;
+  m = refusal(kScenario, {"interactions.0.restitution=0"});
+  EXPECT_EQ(m.rfind("--set 'interactions.0.restitution=0': [[interactions]] #0", 0), 0u) << m;
+  m = refusal(kScenario, {"spheres=[]"});
+  EXPECT_EQ(m.rfind("--set 'spheres=[]': no particles", 0), 0u) << m;
+  m = refusal(kScenario, {"materials={}"});
+  EXPECT_EQ(m.rfind("--set 'materials={}': no [materials.NAME] table", 0), 0u) << m;
+  // Two overrides inside the table are both named; an override elsewhere is not.
+  m = refusal(kScenario, {"walls.platen.servo_relaxation=2", "walls.platen.mass='1 kg'",
+                          "simulation.duration='0.02 s'"});
+  EXPECT_EQ(m.rfind("--set 'walls.platen.mass='1 kg'', --set 'walls.platen.servo_relaxation=2'"
+                    ": [walls.platen]",
+                    0),
+            0u)
+      << m;
+  // The same rule broken in the file names the file.
+  std::string text = kScenario;
+  text.replace(text.find("poisson_ratio = 0.19"), 20, "poisson_ratio = 0.70");
+  m = refusal(text, {"simulation.duration='0.02 s'"});
+  EXPECT_EQ(m.rfind("s.toml: [materials.gangue]", 0), 0u) << m;
 }
 
 }  // namespace
