@@ -2,14 +2,11 @@
 // what is expected, before any output is written (issue 7, item 4). Most checks drive the
 // `gangue` binary (GANGUE_BIN) on tiny inputs in a temporary folder, as a user would.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +15,7 @@
 #include "pipelines/common/config.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "shape/image.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace pipelines {
 namespace {
@@ -26,7 +24,7 @@ namespace fs = std::filesystem;
 
 // A compression test small enough to run in seconds: ~20 ellipsoids of 5-8 mm in a 30 mm
 // drum, loaded to a tiny strain. Same materials as samples/compress/ci.toml.
-const char* kTinyCompress = R"(
+const std::string kTinyCompress = R"(
 [sample]
 mass = "0.01 kg"
 [grading]
@@ -51,10 +49,7 @@ snapshot_strain = 0.005
 [output]
 plots = false
 vtk = false
-[materials.gangue]
-density = "2700 kg/m^3"
-youngs_modulus = "15 GPa"
-poisson_ratio = 0.19
+)" + test_util::kGangueMaterial + R"(
 [materials.steel]
 density = "7850 kg/m^3"
 youngs_modulus = "193 GPa"
@@ -73,54 +68,28 @@ rolling_friction = 0.05
 
 class BadInput : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string templ = (fs::temp_directory_path() / "gangue_bad_input_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(templ.data()), nullptr);
-    dir_ = templ;
-  }
+  void SetUp() override { dir_ = test_util::make_temp_dir("gangue_bad_input_"); }
   void TearDown() override {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
 
   fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
+    return test_util::write_file(dir_, name, content);
   }
 
-  struct Result {
-    int status = -1;
-    std::string output;  // stdout and stderr
-  };
+  using Result = test_util::GangueRun;
 
-  /// Runs `gangue ARGS` (arguments single-quoted for the shell) and collects its output.
+  /// Runs `gangue ARGS` and collects its output.
   Result gangue(const std::vector<std::string>& args) const {
-    std::string cmd = std::string("'") + GANGUE_BIN + "'";
-    for (const std::string& a : args) {
-      std::string q;
-      for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      cmd += " '" + q + "'";
-    }
-    const fs::path log = dir_ / "gangue.log";
-    cmd += " > '" + log.string() + "' 2>&1";
-    Result r;
-    const int raw = std::system(("OMP_NUM_THREADS=1 " + cmd).c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    r.output = s.str();
-    fs::remove(log);
-    return r;
+    return test_util::run_gangue(args, dir_ / "gangue.log");
   }
 
   /// Expects a refusal (non-zero exit) whose message holds every one of `parts`, and no
   /// results folder `out`.
   void expect_refused(const Result& r, const std::vector<std::string>& parts,
                       const fs::path& out) const {
-    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.code, 0) << r.output;
     for (const std::string& p : parts)
       EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' not in: " << r.output;
     EXPECT_FALSE(fs::exists(out)) << out << " was created: " << r.output;
@@ -340,7 +309,7 @@ TEST_F(BadInput, DrumTooSmallForALongTemplateFileIsRefused) {
 
 TEST_F(BadInput, TargetStressNeverReachedEndsClearlyAndKeepsTheResults) {
   const Result r = compress({});
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: target stress 5e+03 MPa NOT reached"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("strain limit 0.010"), std::string::npos) << r.output;
@@ -371,12 +340,12 @@ TEST_F(BadInput, DepositionThatNeverSettlesNamesTheConfigAndLeavesNoFolder) {
 TEST_F(BadInput, ABadReposeValueIsRefusedWithExitCodeTwo) {
   const std::string ci = std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml";
   Result r = gangue({"repose", ci, "--out", out().string(), "-q", "--set", "angle.sectors=5"});
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   // A value from --set is blamed on the override, not on the file (docs/config.md).
   expect_refused(r, {"--set 'angle.sectors=5'", "angle.sectors", "5", "even"}, out());
   r = gangue(
       {"repose", ci, "--out", out().string(), "-q", "--set", "cylinder.lift_speed=\"-1 mm/s\""});
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   expect_refused(r, {"--set 'cylinder.lift_speed=\"-1 mm/s\"'", "-1 mm/s"}, out());
 }
 
@@ -385,7 +354,7 @@ TEST_F(BadInput, AHeapThatNeverRestsNamesRestMaxTimeAndLeavesNoFolder) {
   const Result r =
       gangue({"repose", ci, "--out", out().string(), "-q", "--set", "sample.mass=\"0.03 kg\"",
               "--set", "rest.max_time=\"0.01 s\"", "--set", "rest.min_time=0"});
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.code, 1) << r.output;
   expect_refused(r, {"ci.toml", "rest.max_time", "never cleared the heap"}, out());
 }
 

@@ -2,7 +2,6 @@
 // by the executable, its .pvd listing one frame per vtk_interval, each .vtp declaring one point
 // per sphere; VTK's reader and scripts/render.py load it where python3-vtk9 is installed.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "tests/pipelines/subprocess_util.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace {
 
@@ -20,30 +20,15 @@ namespace fs = std::filesystem;
 using test_subprocess::slurp;
 
 // Six spheres falling onto a floor: 4 ms simulated, CSV rows every 2 ms, VTK every 1 ms.
-const char* kScenario = R"(
+const std::string kScenario = R"(
 [simulation]
 duration = "4 ms"
 output_interval = "2 ms"
 
 [output]
 vtk_interval = "1 ms"
-
-[materials.gangue]
-density = "2700 kg/m^3"
-youngs_modulus = "15 GPa"
-poisson_ratio = 0.19
-
-[[interactions]]
-materials = ["gangue", "gangue"]
-restitution = 0.5
-static_friction = 0.4
-
-[walls.floor]
-type = "plane"
-material = "gangue"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
+)" + test_util::kGangueOnAFloor +
+                              R"(
 [[fill]]
 count = 6
 radius_min = "2 mm"
@@ -64,16 +49,14 @@ struct DemRun {
 DemRun run_dem(const std::string& name, const std::string& extra_toml,
                const std::vector<std::string>& extra_args = {}) {
   DemRun r;
-  r.dir = fs::temp_directory_path() / ("gangue_dem_vtk_" + name + std::to_string(::getpid()));
-  fs::remove_all(r.dir);
-  fs::create_directories(r.dir);
-  std::ofstream(r.dir / "s.toml") << kScenario << extra_toml;
+  r.dir = test_util::make_temp_dir("gangue_dem_vtk_" + name + "_");
+  const fs::path scenario = test_util::write_file(r.dir, "s.toml", kScenario + extra_toml);
   r.out = r.dir / "out";
-  std::vector<std::string> a = {GANGUE_BIN, "dem",          (r.dir / "s.toml").string(),
-                                "--out",    r.out.string(), "-q"};
+  std::vector<std::string> a = {"dem", scenario.string(), "--out", r.out.string(), "-q"};
   a.insert(a.end(), extra_args.begin(), extra_args.end());
-  r.code = test_subprocess::wait_for(test_subprocess::spawn(a, r.dir / "log.txt"));
-  r.log = slurp(r.dir / "log.txt");
+  const test_util::GangueRun run = test_util::run_gangue(a, r.dir / "log.txt");
+  r.code = run.code;
+  r.log = run.output;
   return r;
 }
 

@@ -8,31 +8,17 @@
 #include <vector>
 
 #include "pipelines/common/config.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace pipelines {
 namespace {
 
-const char* kScenario = R"(
+const std::string kScenario = R"(
 [simulation]
 duration = "0.01 s"
 output_interval = "0.01 s"
-
-[materials.gangue]
-density = "2700 kg/m^3"
-youngs_modulus = "15 GPa"
-poisson_ratio = 0.19
-
-[[interactions]]
-materials = ["gangue", "gangue"]
-restitution = 0.5
-static_friction = 0.4
-
-[walls.floor]
-type = "plane"
-material = "gangue"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
+)" + test_util::kGangueOnAFloor +
+                              R"(
 [walls.platen]
 type = "plane"
 material = "gangue"

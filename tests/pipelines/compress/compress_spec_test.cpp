@@ -5,30 +5,18 @@
 #include <fstream>
 
 #include "core/shape_library.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace pipelines {
 namespace {
 
-std::string sample_text() {
-  std::ifstream in(std::string(GANGUE_SOURCE_DIR) + "/samples/compress/n04.toml");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string sample_text() { return test_util::source_text("samples/compress/n04.toml"); }
 
 /// Expects read_compress_spec to refuse the sample with `override`, naming the override (not
 /// the file: the bad value is on the command line), the key and the value.
 void expect_refused(const std::string& override, const std::string& key, const std::string& value) {
-  const Config cfg = Config::parse(sample_text(), "n04.toml", {override});
-  try {
-    read_compress_spec(cfg);
-    FAIL() << override;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(m.rfind("--set '" + override + "'", 0), 0u) << m;
-    EXPECT_NE(m.find(key), std::string::npos) << m;
-    EXPECT_NE(m.find(value), std::string::npos) << m;
-  }
+  test_util::expect_override_refused([](const Config& c) { read_compress_spec(c); }, sample_text(),
+                                     "n04.toml", override, key, value);
 }
 
 TEST(CompressSpec, TheSampleReadsWithTheStudyDefaults) {

@@ -2,34 +2,19 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "pipelines/repose/repose_spec.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace pipelines {
 namespace {
 
-std::string ci_text() {
-  std::ifstream in(std::string(GANGUE_SOURCE_DIR) + "/samples/repose/ci.toml");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ci_text() { return test_util::source_text("samples/repose/ci.toml"); }
 
-/// Expects read_repose_spec to refuse the CI sample with `override`, naming key and value.
+/// Expects read_repose_spec to refuse the CI sample with `override`, naming the override (the
+/// value came from --set), the key and the value.
 void expect_refused(const std::string& override, const std::string& key, const std::string& value) {
-  const Config cfg = Config::parse(ci_text(), "ci.toml", {override});
-  try {
-    read_repose_spec(cfg);
-    FAIL() << override;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    // The value came from --set: the message names the override (docs/config.md).
-    EXPECT_EQ(m.rfind("--set '" + override + "'", 0), 0u) << m;
-    EXPECT_NE(m.find(key), std::string::npos) << m;
-    EXPECT_NE(m.find(value), std::string::npos) << m;
-  }
+  test_util::expect_override_refused([](const Config& c) { read_repose_spec(c); }, ci_text(),
+                                     "ci.toml", override, key, value);
 }
 
 TEST(ReposeSpec, TheCiSampleReadsWithTheCompressSampleKeys) {
