@@ -88,6 +88,20 @@ TEST(Config, OverrideErrorsNameTheOverrideNotTheFile) {
   EXPECT_EQ(m, "t.toml: key 't.y' = 2: bad");
 }
 
+TEST(Config, SourceOfATableNamesOverridesOfItItsParentsAndKeysInsideIt) {
+  const std::string text = "[a]\nx = 1\n[a.b]\ny = 2\n[ab]\nz = 3\n";
+  auto source = [&](const std::vector<std::string>& ov, const char* table) {
+    return Config::parse(text, "t.toml", ov).source_of_table(table);
+  };
+  EXPECT_EQ(source({}, "a"), "t.toml");
+  EXPECT_EQ(source({"a.x=5"}, "a"), "--set 'a.x=5'");            // a key inside
+  EXPECT_EQ(source({"a.b.y=5"}, "a"), "--set 'a.b.y=5'");        // deeper inside
+  EXPECT_EQ(source({"a={x = 2}"}, "a.b"), "--set 'a={x = 2}'");  // a table above
+  EXPECT_EQ(source({"a.x=5", "a.b.y=6"}, "a"), "--set 'a.b.y=6', --set 'a.x=5'");
+  EXPECT_EQ(source({"ab.z=5"}, "a"), "t.toml");   // a sibling whose name starts alike
+  EXPECT_EQ(source({"a.x=5"}, "a.b"), "t.toml");  // beside the table, not in it
+}
+
 TEST(Config, SyntaxErrorsGiveFileAndLine) {
   try {
     Config::parse("a = 1\nb = = 2\n", "bad.toml");
