@@ -12,3 +12,7 @@ target_compile_definitions(shape_eval PRIVATE GANGUE_SOURCE_DIR="${PROJECT_SOURC
 
 add_executable(shape_train_packed shape_train_packed.cpp)
 target_link_libraries(shape_train_packed PRIVATE gangue::shape gangue_warnings)
+
+# Regenerates the shipped renders samples/photos/render_* (samples/photos/SOURCES.md).
+add_executable(render_sample_photos render_sample_photos.cpp)
+target_link_libraries(render_sample_photos PRIVATE gangue::clump gangue::shape gangue_warnings)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -228,6 +229,81 @@ TEST(GangueShape, EverySegmenterSettingIsSettableAndChecked) {
     EXPECT_FALSE(fs::exists(dir / "bad")) << expect;
   }
   fs::remove_all(dir);
+}
+
+/// Rows of a CSV file with a header line, as name -> value (no quoted commas).
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> head = split(line);
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < head.size() && k < f.size(); ++k) row[head[k]] = f[k];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// The shipped renders (samples/photos/renders, bench/render_sample_photos.cpp) with their disc
+// marker: every photo is scaled by the marker (0.3 mm/px rendered), every one of the five
+// classes is found in mm size classes, and each rendered parametric particle, found at its
+// rendered plan centroid, is recognised as its class.
+TEST(GangueShape, ShippedRendersGiveEveryClassInMillimetres) {
+  const fs::path renders = fs::path(GANGUE_SOURCE_DIR) / "samples" / "photos" / "renders";
+  const fs::path dir =
+      fs::temp_directory_path() / ("gangue_shape_renders_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path log = dir.string() + ".log";
+  ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "shape", renders.string(), "--marker", "disc:25", "--out",
+                            dir.string(), "--quiet"},
+                           log)),
+            0)
+      << slurp(log);
+  const auto rep = nlohmann::json::parse(slurp(dir / "report.json"));
+  ASSERT_EQ(rep.at("photos").size(), 4u);
+  for (const auto& ph : rep.at("photos")) {
+    EXPECT_EQ(ph.at("scale_source"), "marker") << ph.at("photo");
+    EXPECT_NEAR(ph.at("mm_per_px").get<double>(), 0.3, 0.003) << ph.at("photo");
+    EXPECT_TRUE(ph.contains("side_view")) << ph.at("photo");
+  }
+  const auto found = read_csv(dir / "particles.csv");
+  std::set<std::string> classes;
+  for (const auto& f : found) {
+    classes.insert(f.at("class"));
+    EXPECT_TRUE(f.at("size_class") == "10-20 mm" || f.at("size_class") == "20-30 mm" ||
+                f.at("size_class") == "30-40 mm")
+        << f.at("photo") << " particle " << f.at("id") << ": " << f.at("size_class");
+    EXPECT_EQ(f.at("thickness_source"), "side view");
+  }
+  EXPECT_EQ(classes, (std::set<std::string>{"cone", "cylinder", "ellipsoid", "prism", "sheet"}));
+  std::map<std::string, int> n_rendered, n_recognised;
+  for (const auto& t : read_csv(renders / "render_truth.csv")) {
+    const std::string& cls = t.at("rendered");
+    if (cls.rfind("mesh:", 0) == 0) continue;  // scanned stones have no class to recover
+    ++n_rendered[cls];
+    for (const auto& f : found)
+      if (f.at("photo") == t.at("photo") &&
+          std::hypot(std::stod(f.at("centroid_x_px")) - std::stod(t.at("centroid_x_px")),
+                     std::stod(f.at("centroid_y_px")) - std::stod(t.at("centroid_y_px"))) < 2 &&
+          f.at("class") == cls)
+        ++n_recognised[cls];
+  }
+  ASSERT_EQ(n_rendered.size(), 5u);
+  for (const auto& [cls, n] : n_rendered) {
+    EXPECT_GE(n, 6) << cls;
+    EXPECT_GE(n_recognised[cls], n - 1) << cls << ": " << n_recognised[cls] << " of " << n;
+  }
+  fs::remove_all(dir);
+  fs::remove(log);
 }
 
 }  // namespace
