@@ -186,24 +186,16 @@ std::vector<Body> photo_bodies(int k, Rng& rng, const clump::TriMesh& stone,
       const int slot = (2 * k + j + 3 * c) % 8;
       const double I = 11 + slot * 3.8 + rng.uniform(-0.8, 0.8);
       const auto cls = core::kShapeClasses[std::size_t(c)];
-      double il = 0, si = 0;  // I/L, S/I inside the classifier's ramps (shape/classify.hpp)
-      switch (cls) {
-        case clump::ShapeClass::kEllipsoid:
-          il = rng.uniform(0.62, 0.85), si = rng.uniform(0.7, 0.9);
-          break;
-        case clump::ShapeClass::kCone:
-          il = rng.uniform(0.62, 0.85), si = rng.uniform(0.7, 0.95);
-          break;
-        case clump::ShapeClass::kSheet:
-          il = rng.uniform(0.6, 0.85), si = rng.uniform(0.22, 0.34);
-          break;
-        case clump::ShapeClass::kPrism:
-          il = rng.uniform(0.65, 0.88), si = rng.uniform(0.7, 0.95);
-          break;
-        case clump::ShapeClass::kCylinder:
-          il = rng.uniform(0.28, 0.4), si = rng.uniform(0.88, 1.0);
-          break;
-      }
+      // I/L and S/I ranges per class (core order), inside the classifier's ramps
+      // (shape/classify.hpp): {I/L low, high, S/I low, high}.
+      constexpr double kRange[core::kNumShapeClasses][4] = {{0.62, 0.85, 0.7, 0.9},   // ellipsoid
+                                                            {0.62, 0.85, 0.7, 0.95},  // cone
+                                                            {0.6, 0.85, 0.22, 0.34},  // sheet
+                                                            {0.65, 0.88, 0.7, 0.95},  // prism
+                                                            {0.28, 0.4, 0.88, 1.0}};  // cylinder
+      const double* r = kRange[static_cast<int>(cls)];
+      const double il = rng.uniform(r[0], r[1]);
+      const double si = rng.uniform(r[2], r[3]);
       out.push_back(parametric_body(cls, I / il, I, I * si));
     }
   out.push_back(mesh_body(stone, "ibois_stone_low_res_0.ply", 14 + 6 * k + rng.uniform(-1, 1)));
