@@ -245,7 +245,7 @@ void render_photo(int k, const std::vector<Body>& bodies, Rng& rng, const fs::pa
     if (!ok) continue;
     Canvas plan(W * kSuper, H * kSuper);
     {
-      // The marker: a flat disc, drawn as a many-sided prism of zero height seen from above.
+      // The marker: a flat printed disc, unshaded.
       const Placed& m = placed[0];
       for (int y = 0; y < plan.h; ++y)
         for (int x = 0; x < plan.w; ++x)

@@ -256,7 +256,7 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {
 // The shipped renders (samples/photos/renders, bench/render_sample_photos.cpp) with their disc
 // marker: every photo is scaled by the marker (0.3 mm/px rendered), every one of the five
 // classes is found in mm size classes, and each rendered parametric particle, found at its
-// rendered plan centroid, is recognised as its class.
+// rendered plan centroid, is recognised as its class with its rendered dimensions.
 TEST(GangueShape, ShippedRendersGiveEveryClassInMillimetres) {
   const fs::path renders = fs::path(GANGUE_SOURCE_DIR) / "samples" / "photos" / "renders";
   const fs::path dir =
@@ -290,12 +290,21 @@ TEST(GangueShape, ShippedRendersGiveEveryClassInMillimetres) {
     const std::string& cls = t.at("rendered");
     if (cls.rfind("mesh:", 0) == 0) continue;  // scanned stones have no class to recover
     ++n_rendered[cls];
-    for (const auto& f : found)
-      if (f.at("photo") == t.at("photo") &&
+    for (const auto& f : found) {
+      if (f.at("photo") != t.at("photo") ||
           std::hypot(std::stod(f.at("centroid_x_px")) - std::stod(t.at("centroid_x_px")),
-                     std::stod(f.at("centroid_y_px")) - std::stod(t.at("centroid_y_px"))) < 2 &&
-          f.at("class") == cls)
-        ++n_recognised[cls];
+                     std::stod(f.at("centroid_y_px")) - std::stod(t.at("centroid_y_px"))) >= 2)
+        continue;
+      if (f.at("class") == cls) ++n_recognised[cls];
+      // Dimensions within 3 % of the rendered bounding box; not a cone's L and I: its plan
+      // triangle's minimum Feret width is its shortest altitude, ~6 % below the base width.
+      const std::vector<std::string> dims = cls == "cone"
+                                                ? std::vector<std::string>{"S_mm"}
+                                                : std::vector<std::string>{"L_mm", "I_mm", "S_mm"};
+      for (const std::string& d : dims)
+        EXPECT_NEAR(std::stod(f.at(d)), std::stod(t.at(d)), 0.03 * std::stod(t.at(d)))
+            << t.at("photo") << " " << cls << " at x " << t.at("centroid_x_px") << ": " << d;
+    }
   }
   ASSERT_EQ(n_rendered.size(), 5u);
   for (const auto& [cls, n] : n_rendered) {
