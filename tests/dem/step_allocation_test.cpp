@@ -31,11 +31,9 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace dem {
 namespace {
 
-class Step : public ::testing::TestWithParam<PairKernel> {};
-
-TEST_P(Step, AllocatesNothingBetweenRebuilds) {
+void expect_no_allocation_between_rebuilds(PairKernel kernel) {
   Settings s;
-  s.pair_kernel = GetParam();
+  s.pair_kernel = kernel;
   System sys(s, testing::study_materials());
   sys.add_wall(testing::floor_plane());
   Wall drum;
@@ -68,8 +66,13 @@ TEST_P(Step, AllocatesNothingBetweenRebuilds) {
   EXPECT_EQ(allocated, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothKernels, Step,
-                         ::testing::Values(PairKernel::kScalar, PairKernel::kBatch));
+TEST(Step, AllocatesNothingBetweenRebuilds) {
+  expect_no_allocation_between_rebuilds(PairKernel::kScalar);
+}
+
+TEST(Step, AllocatesNothingBetweenRebuildsWithTheBatchKernel) {
+  expect_no_allocation_between_rebuilds(PairKernel::kBatch);
+}
 
 }  // namespace
 }  // namespace dem
