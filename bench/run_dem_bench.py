@@ -78,11 +78,12 @@ def scaling(binary, inp, spheres, steps, threads):
             "phases": {p: float(kv["phase_%s_ms_per_kstep" % p]) for p in PHASES}}
 
 
-def ours(binary, bench, inp, steps, threads, rolling=0):
+def ours(binary, bench, inp, steps, threads, rolling=0, kernel="scalar"):
     out, rss = run([binary, bench, inp, "--steps", str(steps), "--threads", str(threads),
-                    "--rolling", str(rolling)])
+                    "--rolling", str(rolling), "--kernel", kernel])
     kv = dict(l.split("=", 1) for l in out.splitlines() if "=" in l)
     return {"code": "gangue", "threads": threads, "wall": float(kv["wall_s"]),
+            "kernel": kv.get("kernel", kernel),
             "rate": float(kv["particle_steps_per_s"]), "Z": float(kv["Z_pp"]),
             "zave": float(kv["zave_m"]), "rss": rss,
             "bytes_per_sphere": float(kv["memory_bytes_per_sphere"]), "steps": steps,
@@ -151,6 +152,14 @@ def main():
         add("ours_b1_%dt" % t, ours(a.bin, "b1", b1_in, b1_steps, t), "gangue", t, "B1")
         add("ours_b1rf_%dt" % t, ours(a.bin, "b1", b1_in, b1_steps, t, 1), "gangue", t, "B1+rf")
         add("ours_b2_%dt" % t, ours(a.bin, "b2", b2_in, b2_steps, t), "gangue", t, "B2")
+    # The same with the SIMD batch kernel (simulation.pair_kernel = "batch").
+    for t in (1, 2):
+        r = ours(a.bin, "b1", b1_in, b1_steps, t, 0, "batch")
+        add("batch_b1_%dt" % t, r, "gangue", t, "B1", r["kernel"])
+        r = ours(a.bin, "b1", b1_in, b1_steps, t, 1, "batch")
+        add("batch_b1rf_%dt" % t, r, "gangue", t, "B1+rf", r["kernel"])
+        r = ours(a.bin, "b2", b2_in, b2_steps, t, 0, "batch")
+        add("batch_b2_%dt" % t, r, "gangue", t, "B2", r["kernel"])
 
     have = lambda exe: shutil.which(exe) is not None
     if not a.no_peers and have("liggghts"):
@@ -211,7 +220,9 @@ def main():
     print("| run | code | bench | threads | steps | stepping wall s | particle-steps/s | Z (pp) | mean z m | peak RSS MiB | physics vs peer |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     peer_of = {"ours_b1_1t": "lig_b1_1t", "ours_b1_2t": "lig_b1_2t", "ours_b1rf_1t": "lig_b1rf_1t",
-               "ours_b1rf_2t": "lig_b1rf_2t", "ours_b2_1t": "lmp_b2_1t", "ours_b2_2t": "lmp_b2_2t"}
+               "ours_b1rf_2t": "lig_b1rf_2t", "ours_b2_1t": "lmp_b2_1t", "ours_b2_2t": "lmp_b2_2t",
+               "batch_b1_1t": "lig_b1_1t", "batch_b1_2t": "lig_b1_2t", "batch_b1rf_1t": "lig_b1rf_1t",
+               "batch_b1rf_2t": "lig_b1rf_2t", "batch_b2_1t": "lmp_b2_1t", "batch_b2_2t": "lmp_b2_2t"}
     for k, r in rows.items():
         phys = check(k, peer_of[k]) if k in peer_of else ""
         print("| %s | %s | %s | %d%s | %d | %.2f | %.3g | %.3f | %.6f | %.1f | %s |" % (
@@ -232,6 +243,15 @@ def main():
         "b2_ratio_lammps_1t": ratio("ours_b2_1t", "lmp_b2_1t"),
         "b2_ratio_lammps_2t": ratio("ours_b2_2t", "lmp_b2_2t"),
         "b2_ratio_yade": ratio("ours_b2_2t", "yade_b2_2t"),
+        "batch_b1_ratio_liggghts_1t": ratio("batch_b1_1t", "lig_b1_1t"),
+        "batch_b1_ratio_liggghts_2t": ratio("batch_b1_2t", "lig_b1_2t"),
+        "batch_b1rf_ratio_liggghts_1t": ratio("batch_b1rf_1t", "lig_b1rf_1t"),
+        "batch_b1rf_ratio_liggghts_2t": ratio("batch_b1rf_2t", "lig_b1rf_2t"),
+        "batch_b1_speedup_2t": ratio("batch_b1_2t", "batch_b1_1t"),
+        "batch_b2_ratio_lammps_1t": ratio("batch_b2_1t", "lmp_b2_1t"),
+        "batch_b2_ratio_lammps_2t": ratio("batch_b2_2t", "lmp_b2_2t"),
+        "batch_over_scalar_b1_1t": ratio("batch_b1_1t", "ours_b1_1t"),
+        "batch_over_scalar_b2_1t": ratio("batch_b2_1t", "ours_b2_1t"),
         "b1_rate_1t": rows["ours_b1_1t"]["rate"],
         "b1_rate_2t": rows["ours_b1_2t"]["rate"],
         "b2_clump_rate_1t": rows["ours_b2_1t"]["rate"],
