@@ -43,6 +43,10 @@ void run_calibrate(const CalibrateArgs& a) {
   for (std::size_t t = 0; t < spec.targets.size(); ++t)
     std::cout << "  target '" << spec.targets[t].name << "': relative strain error "
               << best.errors[t] << "\n";
+  for (std::size_t t = 0; t < spec.repose_targets.size(); ++t)
+    std::cout << "  target '" << spec.repose_targets[t].name << "': relative angle error "
+              << best.errors[spec.targets.size() + t] << " (target "
+              << spec.repose_targets[t].angle * 180.0 / 3.14159265358979323846 << " deg)\n";
   std::cout << "best configuration: " << (a.out / "best.toml").string() << "\nresults in "
             << a.out.string() << "\n";
 }

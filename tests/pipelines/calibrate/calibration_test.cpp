@@ -274,6 +274,9 @@ TEST(CalibrateCli, AReposeTargetRunsGangueReposeBesideEachEvaluationSlow) {
   const fs::path out = d / "out", log = d / "log.txt";
   ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
       << test_subprocess::slurp(log);
+  EXPECT_NE(test_subprocess::slurp(log).find("target 'heap': relative angle error"),
+            std::string::npos)
+      << test_subprocess::slurp(log);
   for (const char* e : {"eval_0001", "eval_0002"}) {
     EXPECT_TRUE(fs::exists(out / e / "summary.json")) << e;
     EXPECT_TRUE(fs::exists(out / e / "repose_1" / "summary.json")) << e;
