@@ -82,6 +82,9 @@ std::optional<FlankFit> fit_flank(const std::vector<ProfilePoint>& points, doubl
   if (!(srr > 0)) return std::nullopt;
   FlankFit f;
   f.slope = srz / srr;
+  // A line that does not fall outward is no flank: a sector of a few stragglers gave -3.3 deg
+  // and pulled the mean down; it is a sector without a fit.
+  if (!(f.slope < 0)) return std::nullopt;
   f.intercept = mz - f.slope * mr;
   f.angle = std::atan(-f.slope);
   f.n_points = static_cast<int>(use.size());

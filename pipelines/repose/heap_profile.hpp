@@ -10,7 +10,8 @@
 ///    may hold only a low sphere) and ends at the first empty bin: particles beyond a gap are
 ///    stragglers that rolled away, not the heap.
 /// 2. Flank fit: the least-squares line z = a + b r through a profile's points whose height
-///    above the base lies in [low, high] x the heap height; the angle is atan(-b).
+///    above the base lies in [low, high] x the heap height; the angle is atan(-b). A line that
+///    does not fall outward (b >= 0) is no flank: the sector has no fit.
 /// 3. Over the sectors: mean and standard deviation (n - 1) of the angles; sectors k and
 ///    k + N/2 are the two sides of one vertical section.
 
@@ -55,7 +56,8 @@ struct FlankFit {
 };
 
 /// Fits z = a + b r to the points with z in [z_low, z_high] [m]. Empty when fewer than 3
-/// points qualify or they all share one r (no line).
+/// points qualify, they all share one r (no line), or the line does not fall outward (b >= 0:
+/// no flank, an angle <= 0).
 std::optional<FlankFit> fit_flank(const std::vector<ProfilePoint>& points, double z_low,
                                   double z_high);
 

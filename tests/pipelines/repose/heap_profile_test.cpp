@@ -117,6 +117,10 @@ TEST(HeapProfile, TheProfileKeepsTheHighestTopOfEachBin) {
 
 TEST(HeapProfile, TooFewPointsGiveNoFitAndBadArgumentsAreRefused) {
   EXPECT_FALSE(fit_flank({{0.01, 0.02}, {0.02, 0.01}}, 0, 1).has_value());
+  // Points rising outward (stragglers on a low crest) are no flank: no fit, not a negative
+  // angle.
+  EXPECT_FALSE(fit_flank({{0.01, 0.010}, {0.02, 0.012}, {0.03, 0.015}}, 0, 1).has_value());
+  EXPECT_FALSE(fit_flank({{0.01, 0.010}, {0.02, 0.010}, {0.03, 0.010}}, 0, 1).has_value());
   EXPECT_FALSE(fit_flank({{0.01, 0.02}, {0.01, 0.01}, {0.01, 0.015}}, 0, 1).has_value());
   EXPECT_THROW(surface_profiles({{0, 0, 0}}, {}, {0, 0, 0}, 4, 0.01), std::invalid_argument);
   EXPECT_THROW(surface_profiles({{0, 0, 0}}, {0.1}, {0, 0, 0}, 0, 0.01), std::invalid_argument);
