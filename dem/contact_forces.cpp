@@ -88,6 +88,14 @@ void for_each_touching_wall(const NeighbourList& nl, const SphereArrays& spheres
     }
 }
 
+/// A list entry whose contact just ended: its history and j-side outputs go back to zero.
+inline void end_contact(const PairKernelData& d, int k) {
+  d.active[k] = 0;
+  d.spring[k] = {};
+  d.jside_force[d.slot[k]] = {};
+  d.jside_torque[d.slot[k]] = {};
+}
+
 template <class Model>
 void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
                  bool liggghts_rolling) {
@@ -128,12 +136,7 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
       if (dist2 >= sum * sum) {
         // Most list entries are near misses inside the skin: touch their data only when
         // the contact just ended.
-        if (active[k]) {
-          active[k] = 0;
-          spring[k] = {};
-          jside_force[slot[k]] = {};
-          jside_torque[slot[k]] = {};
-        }
+        if (active[k]) end_contact(d, k);
         continue;
       }
       active[k] = 1;
@@ -266,12 +269,7 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
         const double sum = ri + rj;
         const double dist2 = norm2(dij);
         if (dist2 >= sum * sum) {
-          if (d.active[k]) {
-            d.active[k] = 0;
-            d.spring[k] = {};
-            d.jside_force[d.slot[k]] = {};
-            d.jside_torque[d.slot[k]] = {};
-          }
+          if (d.active[k]) end_contact(d, k);
           continue;
         }
         d.active[k] = 1;

@@ -67,12 +67,37 @@ double bound(const Config& cfg, const std::string& key) {
   cfg.fail(key, "'" + text + "' is not a number or a number with a known unit");
 }
 
-/// The --set overrides of one evaluation: the fixed ones, then key=value (SI) per parameter.
-std::vector<std::string> overrides(const CalibrationSpec& spec, const std::vector<double>& v) {
-  std::vector<std::string> set = spec.set;
+/// The --set overrides of one evaluation of a configuration: its fixed ones, then
+/// key=value (SI) per parameter.
+std::vector<std::string> overrides(std::vector<std::string> set, const CalibrationSpec& spec,
+                                   const std::vector<double>& v) {
   for (std::size_t k = 0; k < spec.parameters.size(); ++k)
     set.push_back(spec.parameters[k].key + "=" + full(v[k]));
   return set;
+}
+/// The same for the compression test configuration.
+std::vector<std::string> overrides(const CalibrationSpec& spec, const std::vector<double>& v) {
+  return overrides(spec.set, spec, v);
+}
+
+/// One run of `gangue SUBCOMMAND CONFIG` into `out` with a seed and overrides.
+Task gangue_task(const fs::path& gangue, const char* subcommand, const fs::path& config,
+                 const fs::path& out, std::uint64_t seed, int threads,
+                 const std::vector<std::string>& set) {
+  Task t;
+  t.argv = {gangue.string(),
+            subcommand,
+            fs::absolute(config).string(),
+            "--out",
+            fs::absolute(out).string(),
+            "--force",
+            "--quiet",
+            "--seed",
+            std::to_string(seed),
+            "--threads",
+            std::to_string(threads)};
+  for (const std::string& s : set) t.argv.insert(t.argv.end(), {"--set", s});
+  return t;
 }
 
 double to_search(const CalibrationParameter& p, double v) {
@@ -511,11 +536,8 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
                           " is refused by the test configuration: " + e.what());
       }
       for (const ReposeTarget& t : s.repose_targets) {
-        std::vector<std::string> set = t.set;
-        for (std::size_t q = 0; q < s.parameters.size(); ++q)
-          set.push_back(s.parameters[q].key + "=" + full(vals[q]));
         try {
-          const Config c = Config::load(t.config, set);
+          const Config c = Config::load(t.config, overrides(t.set, s, vals));
           read_repose_spec(c);
           c.check_unused();
         } catch (const std::exception& e) {
@@ -677,44 +699,16 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
       write_file_atomic(dir / "parameters.json", pj.dump(2) + "\n");
       const std::vector<fs::path> runs = replicate_dirs(spec, dir);
       for (std::size_t k = 0; k < runs.size(); ++k) {
-        Task t;
-        t.argv = {gangue.string(),
-                  "compress",
-                  fs::absolute(spec.config).string(),
-                  "--out",
-                  fs::absolute(runs[k]).string(),
-                  "--force",
-                  "--quiet",
-                  "--seed",
-                  std::to_string(spec.seeds[k]),
-                  "--threads",
-                  std::to_string(spec.threads)};
-        for (const std::string& s : overrides(spec, e.values))
-          t.argv.insert(t.argv.end(), {"--set", s});
-        tasks.push_back(t);
+        tasks.push_back(gangue_task(gangue, "compress", spec.config, runs[k], spec.seeds[k],
+                                    spec.threads, overrides(spec, e.values)));
       }
       // The angle targets: one `gangue repose` per seed with the same parameters.
       for (std::size_t r_t = 0; r_t < spec.repose_targets.size(); ++r_t) {
         const ReposeTarget& rt = spec.repose_targets[r_t];
         const std::vector<fs::path> rdirs = repose_dirs(spec, dir, r_t);
         for (std::size_t k = 0; k < rdirs.size(); ++k) {
-          Task t;
-          t.argv = {gangue.string(),
-                    "repose",
-                    fs::absolute(rt.config).string(),
-                    "--out",
-                    fs::absolute(rdirs[k]).string(),
-                    "--force",
-                    "--quiet",
-                    "--seed",
-                    std::to_string(spec.seeds[k]),
-                    "--threads",
-                    std::to_string(spec.threads)};
-          for (const std::string& s : rt.set) t.argv.insert(t.argv.end(), {"--set", s});
-          for (std::size_t q = 0; q < spec.parameters.size(); ++q)
-            t.argv.insert(t.argv.end(),
-                          {"--set", spec.parameters[q].key + "=" + full(e.values[q])});
-          tasks.push_back(t);
+          tasks.push_back(gangue_task(gangue, "repose", rt.config, rdirs[k], spec.seeds[k],
+                                      spec.threads, overrides(rt.set, spec, e.values)));
         }
       }
       batch.push_back(e);
