@@ -10,7 +10,9 @@ seconds=${FUZZ_SECONDS:-60}
 # for longer campaigns.
 seed=${FUZZ_SEED:-20261219}
 dir=build-fuzz
+# -O1 -g1, as libFuzzer's documentation suggests: the build (CGAL under ASan) is most of the cost.
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DGANGUE_BUILD_BENCH=OFF \
   -DGANGUE_FUZZ=ON -DGANGUE_BUILD_TESTS=OFF -DGANGUE_WITH_OPENMP=OFF >/dev/null
 # OpenCV allocates the size an image header declares before reading any pixels, up to its own
 # cap of 2^30 px (3 GB in colour; OPENCV_IO_MAX_IMAGE_PIXELS sets it, read once at start-up): a
