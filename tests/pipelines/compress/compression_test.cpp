@@ -266,10 +266,26 @@ TEST(Compression, IndenterStressIsItsForceOverItsAreaSlow) {
   EXPECT_LT(last.stress_bottom, 0.5 * last.stress) << "the floor stress is spread over 4x the area";
 }
 
+/// The highest row stress of a curve before its first skeleton collapse (a row below 85 % of
+/// the running maximum, once that maximum is past 20 % of `target` [Pa]); its maximum if none.
+double stress_before_first_drop(const std::vector<CurvePoint>& c, double target) {
+  double peak = 0;
+  for (const CurvePoint& p : c) {
+    if (peak > 0.2 * target && p.stress < 0.85 * peak) break;
+    peak = std::max(peak, p.stress);
+  }
+  return peak;
+}
+
 // Quasi-static check: halving the platen rate on the same deposited bed changes the strain at
-// 50/75/100 % of the target stress by less than 0.01 absolute (or 10 % relative). The seating
+// 40-100 % of the target stress by less than 0.01 absolute (or 10 % relative). The seating
 // phase below ~25 % of the target is rate-sensitive in so small a sample (measured: 0.053 vs
-// 0.066 at 0.25 MPa) and is not checked; see docs/compress.md.
+// 0.066 at 0.25 MPa) and is not checked; see docs/compress.md. A skeleton collapse (stress
+// drop) in a bed of this size comes at a chaotic moment: with the SIMD pair kernel, the same
+// bed and the half rate dropped from 0.97 to 0.55 MPa at strain 0.040 while the full rate
+// went on to 1 MPa at 0.034 with no drop; the two had agreed within 0.003 up to 0.9 MPa. So
+// each level is compared where neither curve has collapsed yet below it, and at least three
+// levels must be.
 TEST(Compression, HalvingTheRateBarelyChangesTheCurveSlow) {
   CompressSpec spec =
       spec_of("ci.toml",
@@ -281,12 +297,19 @@ TEST(Compression, HalvingTheRateBarelyChangesTheCurveSlow) {
   spec.loading.rate *= 0.5;
   const CompressionRun slow = load_bed(bed, spec);
   ASSERT_TRUE(fast.target_reached && slow.target_reached);
-  for (double f : {0.5, 0.75, 1.0}) {
-    const double s = f * spec.loading.target_stress;
+  const double target = spec.loading.target_stress;
+  const double intact = std::min(stress_before_first_drop(fast.curve, target),
+                                 stress_before_first_drop(slow.curve, target));
+  int compared = 0;
+  for (double f : {0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}) {
+    const double s = f * target;
+    if (s > intact) break;
     const double ef = strain_at_stress(fast.curve, s), es = strain_at_stress(slow.curve, s);
     EXPECT_LT(std::abs(ef - es), std::max(0.01, 0.1 * es))
         << "at " << s * 1e-6 << " MPa: " << ef << " vs " << es;
+    ++compared;
   }
+  EXPECT_GE(compared, 3) << "a curve collapsed below " << intact * 1e-6 << " MPa";
 }
 
 // Stress control on a reduced CI sample (0.02 kg in a 30 mm drum): the servo platen jumps to
