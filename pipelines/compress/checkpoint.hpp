@@ -32,6 +32,8 @@ struct RunCursor {
   bool seated = false;   ///< the platen has carried the seating stress (the curve started)
   double seating_z = 0;  ///< platen height then [m]
   int seat_rows = 0;     ///< rows since, while the seating is being confirmed
+  double servo_trim =
+      0;  ///< stress control: the servo target's integral trim (next_servo_trim) [-]
 };
 
 struct CompressCheckpoint {

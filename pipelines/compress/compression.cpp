@@ -347,7 +347,8 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       if (stress_control && cursor.seated) {
         // The servo is switched on at the first seated step (or restored on with a
         // checkpoint); after that only its target follows the program.
-        const double target = stress_target(L.program, L.seating_stress, program_time()).stress;
+        const double target = stress_target(L.program, L.seating_stress, program_time()).stress *
+                              (1.0 + cursor.servo_trim);
         if (sys.walls()[run.platen_wall].servo.enabled)
           sys.set_wall_servo_target(run.platen_wall, target * run.platen_area);
         else
@@ -406,6 +407,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       if (p.stress < L.seating_stress) {
         cursor.seated = false;
         cursor.seat_rows = 0;
+        cursor.servo_trim = 0;
         run.curve.clear();
         run.snapshots.clear();
         run.tracked.clear();
@@ -422,6 +424,9 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       ++cursor.seat_rows;
     }
     run.curve.push_back(p);
+    if (stress_control && stress_target(L.program, L.seating_stress, program_time()).holding)
+      cursor.servo_trim =
+          next_servo_trim(cursor.servo_trim, p.stress, p.target_stress, record_every * sys.dt());
     if (p.strain >= next_snapshot) {
       run.snapshots.push_back(take_snapshot(sys, fmt("strain %.3f", p.strain), p.step, p.time,
                                             p.strain, p.stress, p.platen_z));

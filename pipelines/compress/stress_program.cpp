@@ -111,4 +111,11 @@ std::vector<HoldStats> hold_statistics(const std::vector<StressStep>& program,
   return out;
 }
 
+double next_servo_trim(double trim, double row_stress, double target, double row_time) {
+  const double error = (target - row_stress) / target;
+  if (std::abs(error) > kTrimWindow) return trim;  // still rising to the target, or a collapse
+  const double gain = std::min(1.0, row_time / kTrimTime);
+  return std::clamp(trim + gain * error, -kTrimLimit, kTrimLimit);
+}
+
 }  // namespace pipelines

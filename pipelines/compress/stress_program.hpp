@@ -44,6 +44,23 @@ constexpr double kSettleBand = 0.01;
 /// The part of a hold (its last fraction) over which the stress at rest is averaged.
 constexpr double kRestFraction = 0.25;
 
+/// Integral trim of the servo platen's target during a hold. The servo (dem::ServoControl) is
+/// proportional, and the bed creeps: to follow it the platen needs a speed, which a
+/// proportional servo only gets from a standing error (docs/compress.md: -0.78 % at rest on
+/// the test's small bed, and a +-0.3 % row-to-row ripple then left rows outside the 1 %
+/// band). The servo is given target (1 + trim); each row of a hold whose relative error e is
+/// within +-kTrimWindow moves trim by (row time / kTrimTime) e, trim staying within
+/// +-kTrimLimit. Rows further off (the platen still closing in after a jump, or a collapse)
+/// and ramps leave it alone: that error is not the standing offset, and learning it winds
+/// the trim up into an overshoot. The rate is per time, not per row: rows of the small bed
+/// come every 45 us, and a gain of 0.1 per row overshot it by 1.7 %.
+constexpr double kTrimTime = 5e-3;  ///< [s]
+constexpr double kTrimLimit = 0.05;
+constexpr double kTrimWindow = 2 * kSettleBand;
+/// The trim after a hold row of duration row_time [s] > 0 with mean stress row_stress [Pa]
+/// against target [Pa] > 0.
+double next_servo_trim(double trim, double row_stress, double target, double row_time);
+
 /// What one hold step did, from the curve rows (their stress is averaged over the row).
 struct HoldStats {
   int step = 0;

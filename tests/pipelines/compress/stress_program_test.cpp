@@ -111,5 +111,31 @@ TEST(StressProgram, ARunEndingDuringAHoldReportsItIncomplete) {
   EXPECT_FALSE(h[0].complete);
 }
 
+// The trim removes a proportional servo's steady offset: a plant whose row mean is
+// (1 + trim) target (1 - 0.8 %) converges to trim = 0.008 / 0.992 geometrically, at the rate
+// 1 - g (1 - 0.008) per row with g = row time / kTrimTime; rows far off leave it alone, and
+// it stays within its limit.
+TEST(StressProgram, ServoTrimRemovesASteadyOffsetAndIsBounded) {
+  const double target = 0.3e6, bias = 0.008, row = 0.05 * kTrimTime;
+  double trim = 0;
+  for (int k = 0; k < 600; ++k)
+    trim = next_servo_trim(trim, (1 + trim) * target * (1 - bias), target, row);
+  EXPECT_NEAR(trim, bias / (1 - bias), 1e-9);
+  EXPECT_NEAR((1 + trim) * (1 - bias), 1.0, 1e-9);  // the row mean is the target
+  EXPECT_DOUBLE_EQ(next_servo_trim(0, target * (1 - bias), target, row), 0.05 * bias);
+  // Per time, not per row: two rows of half the time move it about as far as one.
+  const double half = next_servo_trim(next_servo_trim(0, 0.99 * target, target, row / 2),
+                                      0.99 * target, target, row / 2);
+  EXPECT_NEAR(half, next_servo_trim(0, 0.99 * target, target, row), 1e-12);
+  EXPECT_DOUBLE_EQ(next_servo_trim(0, 0.99 * target, target, 10 * kTrimTime), 0.01);  // gain <= 1
+  // Far from the target (rising after a jump, a collapse) the trim does not move: no wind-up.
+  EXPECT_DOUBLE_EQ(next_servo_trim(0.01, 0.0, target, row), 0.01);
+  EXPECT_DOUBLE_EQ(next_servo_trim(0.01, 10 * target, target, row), 0.01);
+  EXPECT_DOUBLE_EQ(next_servo_trim(0.0, (1 + 1.5 * kTrimWindow) * target, target, row), 0.0);
+  // Within reach it stays within its limit.
+  EXPECT_DOUBLE_EQ(next_servo_trim(kTrimLimit, 0.99 * target, target, row), kTrimLimit);
+  EXPECT_DOUBLE_EQ(next_servo_trim(-kTrimLimit, 1.01 * target, target, row), -kTrimLimit);
+}
+
 }  // namespace
 }  // namespace pipelines
