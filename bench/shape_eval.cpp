@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -72,39 +73,120 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-void packed_section(const PackedBedSettings& base, const std::string& overlay_dir) {
+// Why detected grains (>= min_deq_px) found no match at IoU >= 0.5, by where their pixels
+// lie in the hand mask: "matrix" (most of it on unlabelled sand or shadow), "part" (most of it
+// inside one hand grain it covers less than half of: a grain split in pieces), "merged" (it
+// covers half or more of two or more hand grains), "loose" (the rest: an outline too far off).
+struct Misses {
+  int matrix = 0, part = 0, merged = 0, loose = 0;
+};
+Misses unmatched_detections(const LabelImage& truth, const LabelImage& det, double min_deq_px) {
+  std::map<int, long> nt, nd, on_bg;
+  std::map<std::pair<int, int>, long> both;
+  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
+    const int t = truth.labels[i], d = det.labels[i];
+    if (t > 0) ++nt[t];
+    if (d > 0) ++nd[d];
+    if (d > 0 && t <= 0) ++on_bg[d];
+    if (t > 0 && d > 0) ++both[{t, d}];
+  }
+  std::map<int, std::vector<std::pair<int, long>>> by_det;
+  for (const auto& [key, n] : both) by_det[key.second].push_back({key.first, n});
+  Misses m;
+  for (const auto& [d, n] : nd) {
+    if (std::sqrt(4.0 * n / std::numbers::pi) < min_deq_px) continue;
+    bool matched = false;
+    long best = 0;
+    int best_t = 0, n_covered = 0;
+    for (const auto& [t, k] : by_det[d]) {
+      matched |= double(k) / (nt[t] + n - k) >= 0.5;
+      if (k > best) best = k, best_t = t;
+      n_covered += 2 * k >= nt[t];
+    }
+    if (matched) continue;
+    if (2 * on_bg[d] >= n)
+      ++m.matrix;
+    else if (n_covered >= 2)
+      ++m.merged;
+    else if (2 * best >= n && 2 * best < nt[best_t])
+      ++m.part;
+    else
+      ++m.loose;
+  }
+  return m;
+}
+
+// The packed-bed tiles go through process_photo(), the code path of
+// `gangue shape --bed packed --ruler 1`: the folding rules of tiles 6 and 7 are found and every
+// particle touching the ruler's strip is dropped, as the CLI does; the label image scored is the
+// one `gangue shape` writes (labels/NAME.png).
+void packed_section(const PhotoSettings& base, const std::string& overlay_dir, bool use_ruler) {
   const fs::path dir = fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed";
   std::printf(
       "\n== packed beds: samples/shape/packed_bed (imagegrains FH tiles), IoU >= 0.5, "
-      "grains >= 20 px d_eq\n");
+      "grains >= 20 px d_eq; process_photo() as gangue shape --bed packed --ruler 1\n");
   std::printf("   training split 1, 2, 3, 5; held out 6, 7 (scripts/train_packed_model.sh)\n");
   // Grains of >= 20 px equivalent diameter, matched one to one at IoU >= 0.5.
   SegmentationScore held, train;
   for (const fs::path& p : images_in(dir)) {
     const LabelImage truth = read_label_image(dir / (p.stem().string() + "_mask.png"));
-    PackedBedSettings st = base;
-    st.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
-    const Image img = read_image(p);
-    const Segmentation seg = segment_packed(img, st);
-    if (!overlay_dir.empty()) {
-      std::vector<OverlayItem> items;
-      for (const auto& d : seg.particles) items.push_back({d.outline_px, d.id, "", 0});
-      const std::vector<std::uint8_t> png =
-          encode_png(draw_overlay(img, items, p.filename().string()));
-      std::ofstream(fs::path(overlay_dir) / (p.stem().string() + ".png"), std::ios::binary)
-          .write(reinterpret_cast<const char*>(png.data()),
-                 static_cast<std::streamsize>(png.size()));
+    PhotoSettings st = base;
+    st.bed = BedKind::kPacked;
+    st.packed.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
+    // 1 mm graduation; not found = nothing removed (--no-ruler: the ruler stays in the scene)
+    if (use_ruler && !st.ruler) st.ruler = RulerSettings{};
+    const PhotoResult r = process_photo(PhotoInput{p, std::nullopt, {}}, st);
+    // Hand-masked grains reaching into the ruler's strip: the CLI drops any grain it cuts.
+    int truth_in_ruler = 0;
+    if (r.ruler) {
+      std::vector<bool> seen;
+      for (int y = 0; y < truth.height; ++y)
+        for (int x = 0; x < truth.width; ++x) {
+          const std::int32_t l = truth.labels[static_cast<std::size_t>(y) * truth.width + x];
+          if (l <= 0) continue;
+          if (seen.size() <= static_cast<std::size_t>(l)) seen.resize(l + 1, false);
+          if (!seen[l] && inside_convex_polygon(r.ruler->strip_px, Eigen::Vector2d(x, y))) {
+            seen[l] = true;
+            ++truth_in_ruler;
+          }
+        }
     }
-    const SegmentationScore t = score_segmentation(truth, seg.labels);
+    if (!overlay_dir.empty()) {
+      // NAME.png: the CLI's overlay; NAME_vs_hand.png: found (green) and hand (magenta).
+      std::vector<OverlayItem> items;
+      for (const auto& d : particles_from_labels(truth, OutlineMethod::kSubpixel, 3))
+        items.push_back({d.outline_px, 0, "", 2});
+      for (const auto& q : r.particles) items.push_back({q.outline_px, q.id, "", 0});
+      if (r.ruler) items.push_back({r.ruler->strip_px, 0, "", 5});
+      for (const auto& [name, img] :
+           {std::pair{p.stem().string() + ".png", r.overlay},
+            std::pair{p.stem().string() + "_vs_hand.png",
+                      draw_overlay(read_image(p), items, p.filename().string())}}) {
+        const std::vector<std::uint8_t> png = encode_png(img);
+        std::ofstream(fs::path(overlay_dir) / name, std::ios::binary)
+            .write(reinterpret_cast<const char*>(png.data()),
+                   static_cast<std::streamsize>(png.size()));
+      }
+    }
+    const SegmentationScore t = score_segmentation(truth, r.labels);
     const bool is_held = p.filename().string()[0] == '6' || p.filename().string()[0] == '7';
     (is_held ? held : train) += t;
     const double pr = t.precision(), rc = t.recall();
     std::printf(
         "%-8s %-18s hand %3d found %3d matched %3d precision %.3f recall %.3f F1 %.3f "
-        "d_eq err median %+.3f count err %+.3f\n",
+        "d_eq err median %+.3f count err %+.3f",
         is_held ? "held-out" : "train", p.filename().string().c_str(), t.truth, t.detected,
         t.matched, pr, rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0, median(t.deq_error),
         t.truth ? double(t.detected) / t.truth - 1 : 0);
+    const Misses mi = unmatched_detections(truth, r.labels, 20.0);
+    std::printf("; unmatched: %d matrix, %d part, %d merged, %d loose", mi.matrix, mi.part,
+                mi.merged, mi.loose);
+    if (r.ruler)
+      std::printf("; ruler %.4f mm/px, %d found and %d hand grains in its strip, dropped",
+                  r.ruler->mm_per_px, r.n_removed_ruler, truth_in_ruler);
+    else
+      std::printf("; no ruler");
+    std::printf("\n");
   }
   for (const auto& [name, t] :
        {std::pair<const char*, const SegmentationScore&>{"held-out", held}, {"train", train}}) {
@@ -269,10 +351,11 @@ int main(int argc, char** argv) {
                               ? fs::path(argv[1])
                               : fs::path(GANGUE_SOURCE_DIR) / ".." / "shared" / "data" / "photos";
   // Options after the photos folder: --set segment.packed.KEY=VALUE (as gangue shape),
-  // --overlays DIR (packed-bed overlays written there), --packed-only, --ruler-only.
+  // --overlays DIR (packed-bed overlays written there), --packed-only, --ruler-only,
+  // --no-ruler (packed tiles scored without looking for their ruler).
   PhotoSettings st;
   std::string overlay_dir;
-  bool only_packed = false;
+  bool only_packed = false, use_ruler = true;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--set" && i + 1 < argc) {
@@ -280,6 +363,8 @@ int main(int argc, char** argv) {
       set_photo_setting(st, kv.substr(0, kv.find('=')), kv.substr(kv.find('=') + 1));
     } else if (a == "--overlays" && i + 1 < argc) {
       overlay_dir = argv[++i];
+    } else if (a == "--no-ruler") {
+      use_ruler = false;
     } else if (a == "--packed-only") {
       only_packed = true;
     } else if (a == "--ruler-only") {
@@ -288,7 +373,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!only_packed) bed_section(photos);
-  packed_section(st.packed, overlay_dir);
+  packed_section(st, overlay_dir, use_ruler);
   if (!only_packed) {
     separate_section();
     rotation_section(photos);
