@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shape/bed.hpp"
+#include "shape/grain_classifier.hpp"
 #include "shape/image.hpp"
 #include "shape/indices.hpp"
 #include "shape/overlay.hpp"
@@ -80,6 +81,42 @@ double median(std::vector<double> v) {
 struct Misses {
   int matrix = 0, part = 0, merged = 0, loose = 0;
 };
+// Why hand grains (>= min_deq_px) found no match: "missed" (less than half of it inside
+// detections), "split" (half or more of it in detections, none with half of it), "merged" (one
+// detection holds half or more of it but also more than as much again outside it), "loose".
+Misses unmatched_truth(const LabelImage& truth, const LabelImage& det, double min_deq_px) {
+  std::map<int, long> nt, nd, covered;
+  std::map<std::pair<int, int>, long> both;
+  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
+    const int t = truth.labels[i], d = det.labels[i];
+    if (t > 0) ++nt[t];
+    if (d > 0) ++nd[d];
+    if (t > 0 && d > 0) ++both[{t, d}], ++covered[t];
+  }
+  std::map<int, std::vector<std::pair<int, long>>> by_t;
+  for (const auto& [key, n] : both) by_t[key.first].push_back({key.second, n});
+  Misses m;
+  for (const auto& [t, n] : nt) {
+    if (std::sqrt(4.0 * n / std::numbers::pi) < min_deq_px) continue;
+    bool matched = false;
+    long best = 0;
+    int best_d = 0;
+    for (const auto& [d, k] : by_t[t]) {
+      matched |= double(k) / (nd[d] + n - k) >= 0.5;
+      if (k > best) best = k, best_d = d;
+    }
+    if (matched) continue;
+    if (2 * covered[t] < n)
+      ++m.matrix;
+    else if (2 * best < n)
+      ++m.part;
+    else if (nd[best_d] - best > best)
+      ++m.merged;
+    else
+      ++m.loose;
+  }
+  return m;
+}
 Misses unmatched_detections(const LabelImage& truth, const LabelImage& det, double min_deq_px) {
   std::map<int, long> nt, nd, on_bg;
   std::map<std::pair<int, int>, long> both;
@@ -120,17 +157,37 @@ Misses unmatched_detections(const LabelImage& truth, const LabelImage& det, doub
 // `gangue shape --bed packed --ruler 1`: the folding rules of tiles 6 and 7 are found and every
 // particle touching the ruler's strip is dropped, as the CLI does; the label image scored is the
 // one `gangue shape` writes (labels/NAME.png).
-void packed_section(const PhotoSettings& base, const std::string& overlay_dir, bool use_ruler) {
+void packed_section(const PhotoSettings& base, const std::string& overlay_dir, bool use_ruler,
+                    bool cv) {
   const fs::path dir = fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed";
+  auto held_out = [](const fs::path& p) {
+    return p.filename().string()[0] == '6' || p.filename().string()[0] == '7';
+  };
   std::printf(
       "\n== packed beds: samples/shape/packed_bed (imagegrains FH tiles), IoU >= 0.5, "
       "grains >= 20 px d_eq; process_photo() as gangue shape --bed packed --ruler 1\n");
-  std::printf("   training split 1, 2, 3, 5; held out 6, 7 (scripts/train_packed_model.sh)\n");
+  std::printf("   training split 1, 2, 3, 5; held out 6, 7 (scripts/train_packed_model.sh)%s\n",
+              cv ? "; --cv: each training tile scored with a forest trained on the other three "
+                   "(held-out tiles skipped)"
+                 : "");
   // Grains of >= 20 px equivalent diameter, matched one to one at IoU >= 0.5.
   SegmentationScore held, train;
+  // Unmatched detections and hand grains of >= 20 px, per group (held-out, train).
+  int miss_det[2] = {0, 0}, miss_truth[2] = {0, 0};
   for (const fs::path& p : images_in(dir)) {
+    if (cv && held_out(p)) continue;
     const LabelImage truth = read_label_image(dir / (p.stem().string() + "_mask.png"));
     PhotoSettings st = base;
+    if (cv) {  // leave this tile out of the forest's training, as the script trains it
+      std::vector<Image> photos;
+      std::vector<LabelImage> masks;
+      for (const fs::path& q : images_in(dir))
+        if (!held_out(q) && q != p) {
+          photos.push_back(read_image(q));
+          masks.push_back(read_label_image(dir / (q.stem().string() + "_mask.png")));
+        }
+      st.packed.model = train_grain_classifier(photos, masks);
+    }
     st.bed = BedKind::kPacked;
     st.packed.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
     // 1 mm graduation; not found = nothing removed (--no-ruler: the ruler stays in the scene)
@@ -169,18 +226,23 @@ void packed_section(const PhotoSettings& base, const std::string& overlay_dir, b
       }
     }
     const SegmentationScore t = score_segmentation(truth, r.labels);
-    const bool is_held = p.filename().string()[0] == '6' || p.filename().string()[0] == '7';
+    const bool is_held = held_out(p);
     (is_held ? held : train) += t;
     const double pr = t.precision(), rc = t.recall();
     std::printf(
         "%-8s %-18s hand %3d found %3d matched %3d precision %.3f recall %.3f F1 %.3f "
         "d_eq err median %+.3f count err %+.3f",
-        is_held ? "held-out" : "train", p.filename().string().c_str(), t.truth, t.detected,
-        t.matched, pr, rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0, median(t.deq_error),
-        t.truth ? double(t.detected) / t.truth - 1 : 0);
+        is_held ? "held-out" : (cv ? "cv" : "train"), p.filename().string().c_str(), t.truth,
+        t.detected, t.matched, pr, rc, pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0,
+        median(t.deq_error), t.truth ? double(t.detected) / t.truth - 1 : 0);
     const Misses mi = unmatched_detections(truth, r.labels, 20.0);
-    std::printf("; unmatched: %d matrix, %d part, %d merged, %d loose", mi.matrix, mi.part,
-                mi.merged, mi.loose);
+    const Misses mt = unmatched_truth(truth, r.labels, 20.0);
+    std::printf(
+        "; unmatched: %d matrix, %d part, %d merged, %d loose; hand grains unmatched: %d "
+        "missed, %d split, %d merged, %d loose",
+        mi.matrix, mi.part, mi.merged, mi.loose, mt.matrix, mt.part, mt.merged, mt.loose);
+    miss_det[is_held ? 0 : 1] += mi.matrix + mi.part + mi.merged + mi.loose;
+    miss_truth[is_held ? 0 : 1] += mt.matrix + mt.part + mt.merged + mt.loose;
     if (r.ruler)
       std::printf("; ruler %.4f mm/px, %d found and %d hand grains in its strip, dropped",
                   r.ruler->mm_per_px, r.n_removed_ruler, truth_in_ruler);
@@ -188,14 +250,21 @@ void packed_section(const PhotoSettings& base, const std::string& overlay_dir, b
       std::printf("; no ruler");
     std::printf("\n");
   }
-  for (const auto& [name, t] :
-       {std::pair<const char*, const SegmentationScore&>{"held-out", held}, {"train", train}}) {
+  // score_segmentation() counts a match when either grain reaches 20 px, so a hand grain of
+  // >= 20 px matched by a detection just under 20 px adds to `matched` but not to `detected`;
+  // "strict" counts only the detections (precision) or hand grains (recall) of >= 20 px.
+  int g = 0;
+  for (const auto& [name, t] : {std::pair<const char*, const SegmentationScore&>{"held-out", held},
+                                {cv ? "cv (leave one tile out)" : "train", train}}) {
+    const int k = g++;
+    if (t.truth == 0) continue;
     const double pr = t.precision(), rc = t.recall();
     std::printf(
         "%s total: precision %.3f recall %.3f, d_eq err median %+.3f, count %d vs hand %d "
-        "(%+.3f)\n",
+        "(%+.3f); strict precision %.3f recall %.3f\n",
         name, pr, rc, median(t.deq_error), t.detected, t.truth,
-        t.truth ? double(t.detected) / t.truth - 1 : 0);
+        t.truth ? double(t.detected) / t.truth - 1 : 0,
+        t.detected ? 1 - double(miss_det[k]) / t.detected : 0, 1 - double(miss_truth[k]) / t.truth);
   }
 }
 
@@ -352,10 +421,11 @@ int main(int argc, char** argv) {
                               : fs::path(GANGUE_SOURCE_DIR) / ".." / "shared" / "data" / "photos";
   // Options after the photos folder: --set segment.packed.KEY=VALUE (as gangue shape),
   // --overlays DIR (packed-bed overlays written there), --packed-only, --ruler-only,
-  // --no-ruler (packed tiles scored without looking for their ruler).
+  // --no-ruler (packed tiles scored without looking for their ruler), --cv (the training tiles
+  // only, leave-one-tile-out: each scored with a forest trained on the other three).
   PhotoSettings st;
   std::string overlay_dir;
-  bool only_packed = false, use_ruler = true;
+  bool only_packed = false, use_ruler = true, cv = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--set" && i + 1 < argc) {
@@ -363,6 +433,8 @@ int main(int argc, char** argv) {
       set_photo_setting(st, kv.substr(0, kv.find('=')), kv.substr(kv.find('=') + 1));
     } else if (a == "--overlays" && i + 1 < argc) {
       overlay_dir = argv[++i];
+    } else if (a == "--cv") {
+      cv = only_packed = true;
     } else if (a == "--no-ruler") {
       use_ruler = false;
     } else if (a == "--packed-only") {
@@ -373,7 +445,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!only_packed) bed_section(photos);
-  packed_section(st, overlay_dir, use_ruler);
+  packed_section(st, overlay_dir, use_ruler, cv);
   if (!only_packed) {
     separate_section();
     rotation_section(photos);

@@ -97,6 +97,7 @@ struct Segmentation {
   int n_removed_border = 0;                       ///< pieces dropped for touching the border or rim
   int n_removed_small = 0;                        ///< pieces dropped below min_area_px
   int n_split = 0;                                ///< extra particles created by splitting
+  int n_merged = 0;  ///< segment_packed(): merges of grains across a weak border
   /// segment() only: share of the support above the threshold (after opening) [-]
   double foreground_fraction = 0;
   /// segment() only: share of the support that is open background, farther than
@@ -121,14 +122,25 @@ struct PackedBedSettings {
   /// Pixel classifier: text of train_grain_classifier() (shape/grain_classifier.hpp);
   /// empty = the built-in model.
   std::string model;
-  double marker_probability = 0.5;  ///< seeds: P(interior) above this [-], in (0, 1)
+  double marker_probability = 0.4;  ///< seeds: P(interior) above this [-], in (0, 1)
   double marker_erosion_px = 0;     ///< seeds are eroded by this radius [px], >= 0
   double split_h_px = 6.0;  ///< a seed splits at necks: distance maxima standing this high [px]
   /// a pixel joins a grain when P(interior) + edge_weight P(edge) - P(matrix) >= grain_margin
   double grain_margin = 0.0;
   double edge_weight = 0.0;  ///< [-], in [0, 1]
   int grow_px = 1;           ///< rings of unclaimed pixels each grain takes after the flooding [px]
-  double min_mean_interior = 0.45;  ///< a grain's mean P(interior) is at least this [-]
+  /// adjacent grains merge while the mean P(edge) along their shared border is below this
+  /// [-], in [0, 1]; 0 = never
+  double merge_edge_below = 0.5;
+  /// ... and only when the union's solidity (area over convex-hull area) is at least this [-]
+  double merge_min_solidity = 0.8;
+  /// ... and their shared border is at least this times the smaller one's equivalent diameter
+  /// long [-] (a grain cut in two shares a border across it; touching grains a short contact)
+  double merge_min_contact = 1.0;
+  double min_mean_interior = 0.38;  ///< a grain's mean P(interior) is at least this [-]
+  /// ... and its mean P(edge) along its rim (each rim pixel's largest of itself and its
+  /// outward neighbours) at least this [-]: a grain is outlined, a sand patch is not; 0 = off
+  double min_rim_edge = 0.25;
   double min_area_px = 30.0;        ///< smaller grains are removed [px^2]
   bool remove_border = true;        ///< remove grains touching the photo border
   double smoothing_sigma_px = 0.7;  ///< Gaussian smoothing of the outline along its arc [px]

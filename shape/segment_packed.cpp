@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <queue>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -31,6 +33,13 @@ void validate(const PackedBedSettings& s) {
   if (!(s.min_mean_interior >= 0 && s.min_mean_interior <= 1))
     bad("min_mean_interior", s.min_mean_interior, "must be in [0, 1]");
   if (s.grow_px < 0 || s.grow_px > 10) bad("grow_px", s.grow_px, "must be in [0, 10]");
+  if (!(s.merge_edge_below >= 0 && s.merge_edge_below <= 1))
+    bad("merge_edge_below", s.merge_edge_below, "must be in [0, 1]");
+  if (!(s.merge_min_solidity >= 0 && s.merge_min_solidity <= 1))
+    bad("merge_min_solidity", s.merge_min_solidity, "must be in [0, 1]");
+  if (!(s.merge_min_contact >= 0)) bad("merge_min_contact", s.merge_min_contact, "must be >= 0");
+  if (!(s.min_rim_edge >= 0 && s.min_rim_edge <= 1))
+    bad("min_rim_edge", s.min_rim_edge, "must be in [0, 1]");
   if (!(s.min_area_px >= 0)) bad("min_area_px", s.min_area_px, "must be >= 0");
   if (!(s.smoothing_sigma_px >= 0)) bad("smoothing_sigma_px", s.smoothing_sigma_px, "must be >= 0");
 }
@@ -95,6 +104,98 @@ void flood(cv::Mat& labels, const cv::Mat& cost, const cv::Mat& open) {
   }
 }
 
+// Solidity of a set of pixels: its pixel count over the area of the convex hull of the pixel
+// squares (the hull of the pixel centres grown by half a pixel: + perimeter / 2 + 1).
+double pixel_solidity(const std::vector<cv::Point>& px) {
+  if (px.size() < 3) return 1.0;
+  std::vector<cv::Point> hull;
+  cv::convexHull(px, hull);
+  const double a = cv::contourArea(hull) + cv::arcLength(hull, true) / 2 + 1;
+  return std::min(1.0, px.size() / a);
+}
+
+// Merges adjacent grains whose shared boundary is weak: of all pairs of 4-adjacent grains, the
+// one with the lowest mean P(edge) over the pixel pairs along their common border merges
+// first (the border's mean over both sides), as long as that mean is below `edge_below` and
+// the union's solidity is at least `min_solidity` and the border at least `min_contact` times
+// the smaller grain's equivalent diameter long (in 4-adjacent pixel pairs); the borders of the
+// merged grain with its neighbours are the sums of its parts'. A grain split at a neck or at a dark
+// streak inside it has a border of interior pixels (low P(edge)) running across it; two grains that
+// touch meet along the edge class's ridge over a short contact, and their union is not convex.
+// Relabels in place; returns the merges made.
+int merge_weak_borders(cv::Mat& labels, int n, const cv::Mat& p_edge, double edge_below,
+                       double min_solidity, double min_contact) {
+  if (edge_below <= 0 || n < 2) return 0;
+  const int w = labels.cols, h = labels.rows;
+  struct Border {
+    double sum = 0;
+    long n = 0;
+  };
+  std::map<std::pair<int, int>, Border> borders;
+  std::vector<std::vector<cv::Point>> px(n + 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int a = labels.at<int>(y, x);
+      if (!a) continue;
+      px[a].push_back({x, y});
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {0, 1}}) {
+        const int xx = x + dx, yy = y + dy;
+        if (xx >= w || yy >= h) continue;
+        const int b = labels.at<int>(yy, xx);
+        if (!b || b == a) continue;
+        Border& e = borders[{std::min(a, b), std::max(a, b)}];
+        e.sum += 0.5 * (p_edge.at<float>(y, x) + p_edge.at<float>(yy, xx));
+        ++e.n;
+      }
+    }
+  std::vector<int> parent(n + 1);
+  for (int i = 0; i <= n; ++i) parent[i] = i;
+  int merges = 0;
+  std::set<std::pair<int, int>> refused;
+  for (;;) {
+    auto best = borders.end();
+    for (auto it = borders.begin(); it != borders.end(); ++it)
+      if (!refused.count(it->first) && it->second.sum / it->second.n < edge_below &&
+          (best == borders.end() ||
+           it->second.sum / it->second.n < best->second.sum / best->second.n))
+        best = it;
+    if (best == borders.end()) break;
+    const auto [a, b] = best->first;
+    std::vector<cv::Point> both = px[a];
+    both.insert(both.end(), px[b].begin(), px[b].end());
+    const double d_small = std::sqrt(4.0 * std::min(px[a].size(), px[b].size()) / CV_PI);
+    if (best->second.n < min_contact * d_small || pixel_solidity(both) < min_solidity) {
+      refused.insert(best->first);
+      continue;
+    }
+    // b joins a: its pixels, and its borders with every other grain.
+    px[a] = std::move(both);
+    px[b].clear();
+    parent[b] = a;
+    ++merges;
+    std::map<std::pair<int, int>, Border> next;
+    for (const auto& [key, e] : borders) {
+      int u = key.first == b ? a : key.first, v = key.second == b ? a : key.second;
+      if (u == v) continue;
+      const std::pair<int, int> k{std::min(u, v), std::max(u, v)};
+      next[k].sum += e.sum;
+      next[k].n += e.n;
+      if (key != k && refused.count(key)) refused.erase(key);  // a new union: try it again
+    }
+    borders = std::move(next);
+    // A border of the grown grain may now pass the solidity test.
+    std::erase_if(refused, [&](const auto& k) { return k.first == a || k.second == a; });
+  }
+  auto root = [&](int l) {
+    while (parent[l] != l) l = parent[l];
+    return l;
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (int& l = labels.at<int>(y, x); l) l = root(l);
+  return merges;
+}
+
 }  // namespace
 
 Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
@@ -137,8 +238,11 @@ Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
       }
   }
 
+  const int n_merged = merge_weak_borders(labels, n, p_edge, s.merge_edge_below,
+                                          s.merge_min_solidity, s.merge_min_contact);
+
   // Per grain: area, mean P(interior), border contact; fill the holes each one encloses.
-  std::vector<double> n_px(n + 1, 0), sum_int(n + 1, 0);
+  std::vector<double> n_px(n + 1, 0), sum_int(n + 1, 0), rim_px(n + 1, 0), rim_edge(n + 1, 0);
   std::vector<bool> at_border(n + 1, false);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -146,9 +250,27 @@ Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
       if (!l) continue;
       n_px[l] += 1;
       sum_int[l] += p_int.at<float>(y, x);
+      // The rim: the grain's pixels next to a pixel that is not the grain's (photo edge aside).
+      bool rim = false;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int xx = x + dx, yy = y + dy;
+        if (xx >= 0 && yy >= 0 && xx < w && yy < h && labels.at<int>(yy, xx) != l) rim = true;
+      }
+      if (rim) {
+        rim_px[l] += 1;
+        // P(edge) on the rim and one pixel outward (the edge class straddles the outline).
+        float e = p_edge.at<float>(y, x);
+        for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < w && yy < h && labels.at<int>(yy, xx) != l)
+            e = std::max(e, p_edge.at<float>(yy, xx));
+        }
+        rim_edge[l] += e;
+      }
       if (x == 0 || y == 0 || x == w - 1 || y == h - 1) at_border[l] = true;
     }
   Segmentation out;
+  out.n_merged = n_merged;
   std::vector<int> new_id(n + 1, 0);
   int kept = 0;
   for (int l = 1; l <= n; ++l) {
@@ -157,7 +279,8 @@ Segmentation segment_packed(const Image& image, const PackedBedSettings& s) {
       ++out.n_removed_border;
       continue;
     }
-    if (n_px[l] < s.min_area_px || sum_int[l] / n_px[l] < s.min_mean_interior) {
+    if (n_px[l] < s.min_area_px || sum_int[l] / n_px[l] < s.min_mean_interior ||
+        (rim_px[l] > 0 && rim_edge[l] / rim_px[l] < s.min_rim_edge)) {
       ++out.n_removed_small;
       continue;
     }

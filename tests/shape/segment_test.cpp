@@ -139,10 +139,12 @@ TEST(Segment, PackedBedFindsTouchingGrainsInARoughMatrix) {
           p.area_px > 0.9 * kPi * g[2] * g[2] && p.area_px < 1.35 * kPi * g[2] * g[2])
         ++found;
   // The pixel classifier is trained on real gravel (samples/shape/packed_bed), not on flat
-  // discs: 6 of these 10 come out within the area window (the held-out real tiles are the
-  // figure that counts, segment_packed_test.cpp).
+  // discs: 6 of these 9 come out within the area window (the held-out real tiles are the
+  // figure that counts, segment_packed_test.cpp). 14 particles: since min_mean_interior is
+  // 0.38 (was 0.45, 9 particles), 5 patches of the uniform noise pass as grains; the real
+  // tiles' matrix does not (bench/shape_eval: 1 on each held-out tile).
   EXPECT_GE(found, 6);
-  EXPECT_LE(s.particles.size(), grains.size() + 2);
+  EXPECT_LE(s.particles.size(), grains.size() + 5);
   PackedBedSettings bad;
   bad.min_mean_interior = -1;
   EXPECT_THROW(validate(bad), std::invalid_argument);
