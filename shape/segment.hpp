@@ -156,10 +156,15 @@ void validate(const PackedBedSettings& s);
 /// at its necks by the h-maxima (height split_h_px) of its distance transform; (3) seeds
 /// grow by marker-controlled flooding (Beucher & Meyer 1993) in order of rising P(edge),
 /// through pixels where P(interior) - P(matrix) >= grain_margin, so grains stop at the
-/// matrix and meet each other along the edge class's ridge; (4) grains with mean P(interior)
-/// < min_mean_interior (shadows, sand patches) or below min_area_px are dropped. Outlines by
-/// marching squares on each grain's mask. On the held-out imagegrains tiles 6 and 7, grains
-/// >= 20 px, IoU >= 0.5: precision 0.77, recall 0.66, d_eq median -2.9 % (bench/shape_eval).
+/// matrix and meet each other along the edge class's ridge; (4) adjacent grains merge, weakest
+/// border first, while the mean P(edge) along their shared border is below merge_edge_below,
+/// the union's solidity at least merge_min_solidity and the border at least merge_min_contact
+/// x the smaller one's d_eq long (a grain cut at a neck or a dark streak); (5) grains with mean
+/// P(interior) < min_mean_interior, mean P(edge) along their rim < min_rim_edge (shadows, sand
+/// patches: not outlined) or below min_area_px are dropped. Outlines by marching squares on
+/// each grain's mask. On the held-out imagegrains tiles 6 and 7, grains >= 20 px, IoU >= 0.5,
+/// rulers removed as `gangue shape --ruler 1` does: precision 0.96, recall 0.72, d_eq median
+/// -1.5 %, count -24.8 % (bench/shape_eval; grains are missed, the count target is not met).
 /// \throws std::invalid_argument for an empty image, bad settings or an unreadable model.
 Segmentation segment_packed(const Image& image, const PackedBedSettings& settings = {});
 
