@@ -448,9 +448,11 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
         for (std::size_t k = 0; k < measured->stress.size(); ++k)
           marker(pls, measured->strain_measured[k], measured->stress[k] * 1e-6, "■");
       }
-      // Where the previous label went: its span along the strain axis, its point's stress.
-      double last_lo = 1e300, last_hi = -1e300, last_y = -1e300;
-      bool last_raised = false;
+      // The labels placed so far: their boxes in world units (strain span, stress span).
+      struct Box {
+        double lo, hi, bottom, top;
+      };
+      std::vector<Box> placed;
       for (const TypicalPoint& t : macro.typical) {
         pls.col0(kRed);
         marker(pls, t.strain, t.stress * 1e-6);
@@ -459,25 +461,31 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
                       t.stress * 1e-6);
         // Right of the point in the left third of the axis, left of it elsewhere: a label
         // ending at a point near zero strain ran off the frame ("A (0.016, ..." lost its A).
-        const double x_range = std::max(e1 * 1.05, 1e-3), y_range = std::max(s1 * 1.08, 1e-3);
+        const double x_range = std::max(e1 * 1.05, 1e-3);
         const bool left_part = t.strain < 0.35 * x_range;
-        // The label's span: about 1/70 of the axis per character at this size and width, and
-        // a margin.
+        // The label's box: about 1/70 of the axis per character at this size and width, a
+        // text height of 5 % of the stress axis, and margins.
         const double w = 0.016 * x_range * static_cast<double>(std::strlen(b));
         const double lo = left_part ? t.strain : t.strain - w,
-                     hi = left_part ? t.strain + w : t.strain;
-        // A line higher when it would run into the previous label (C and D, or A and B, at
-        // similar stresses wrote one label through the other); not below: points sit near
-        // the zero-stress axis.
-        const bool crowded =
-            lo < last_hi && hi > last_lo && std::abs(t.stress * 1e-6 - last_y) < 0.1 * y_range;
-        const bool raised = crowded && !last_raised;
-        const double y = t.stress * 1e-6 + (raised ? 0.095 : 0.035) * s1;
+                     hi = left_part ? t.strain + w : t.strain, h = 0.05 * s1;
+        // Just above the point, else the first of a line higher, just below (clear of the
+        // zero-stress axis), two lines higher, ... that runs into no label placed before: C
+        // and D at similar stresses (or D below C after a drop) wrote through each other.
+        const double p = t.stress * 1e-6;
+        double y = p + 0.035 * s1;
+        for (double offset : {0.035, 0.095, -0.085, 0.155, -0.145, 0.215, 0.275}) {
+          const double c = p + offset * s1;
+          if (c < 0.02 * s1) continue;
+          bool clear = true;
+          for (const Box& q : placed)
+            clear = clear && (hi < q.lo || lo > q.hi || c + h < q.bottom || c > q.top);
+          if (clear) {
+            y = c;
+            break;
+          }
+        }
         pls.ptex(t.strain, y, 1, 0, left_part ? 0.0 : 1.0, b);
-        last_lo = lo;
-        last_hi = hi;
-        last_y = t.stress * 1e-6;
-        last_raised = raised;
+        placed.push_back({lo, hi, y, y + h});
       }
       // Legend and moduli at the right.
       pls.vpor(0, 1, 0, 1);
