@@ -14,6 +14,7 @@
 
 #include "pipelines/common/dem_state.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
+#include "tests/pipelines/test_util.hpp"
 
 namespace {
 
@@ -124,20 +125,17 @@ struct RemoveTestDir : ::testing::Environment {
 
 DemRun run_dem(const std::string& name, const std::string& toml,
                const std::vector<std::string>& extra = {}) {
-  DemRun r;
   const fs::path dir = test_dir() / name;
-  fs::create_directories(dir);
-  std::ofstream(dir / "s.toml") << toml;
-  std::ofstream(dir / "pair.json") << kPairTemplate;
+  test_util::write_file(dir, "s.toml", toml);
+  test_util::write_file(dir, "pair.json", kPairTemplate);
+  DemRun r;
   r.out = dir / "out";
-  const fs::path log = dir / "log.txt";
-  fs::remove(log);
-  std::vector<std::string> args = {GANGUE_BIN, "dem",          (dir / "s.toml").string(),
-                                   "--out",    r.out.string(), "--force",
-                                   "-q",       "--threads",    "1"};
+  std::vector<std::string> args = {
+      "dem", (dir / "s.toml").string(), "--out", r.out.string(), "--force", "-q", "--threads", "1"};
   args.insert(args.end(), extra.begin(), extra.end());
-  r.code = test_subprocess::wait_for(test_subprocess::spawn(args, log));
-  r.log = slurp(log);
+  const test_util::GangueRun g = test_util::run_gangue(args, dir / "log.txt");
+  r.code = g.code;
+  r.log = g.output;
   return r;
 }
 
