@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "clump/clump_template.hpp"
 #include "clump/mass_properties.hpp"
 #include "clump/mesh_io.hpp"
 #include "clump/metrics.hpp"
@@ -146,6 +147,17 @@ int main(int argc, char** argv) {
              "[--max-spill F] [--protrusion V] [--weight W] [--sweeps S]\n";
       return 2;
     }
+  }
+  // The particle factory's cost per template (a 30 x 20 x 12 mm particle, 20 spheres): it
+  // makes one per shape class and size cell, so this should stay well under a second.
+  for (clump::ShapeClass c :
+       {clump::ShapeClass::kCone, clump::ShapeClass::kPrism, clump::ShapeClass::kEllipsoid,
+        clump::ShapeClass::kSheet, clump::ShapeClass::kCylinder}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const clump::ClumpTemplate t = clump::make_parametric_template(c, 0.03, 0.02, 0.012, 20);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "parametric_" << core::to_string(c) << "_s=" << f3(s) << " (" << t.spheres.size()
+              << " spheres, grid IoU " << f3(t.fill.grid_iou) << ")\n";
   }
   const fs::path dir = shared / "data" / "meshes";
   if (!fs::exists(dir)) {
