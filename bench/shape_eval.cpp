@@ -85,32 +85,25 @@ struct Misses {
 // detections), "split" (half or more of it in detections, none with half of it), "merged" (one
 // detection holds half or more of it but also more than as much again outside it), "loose".
 Misses unmatched_truth(const LabelImage& truth, const LabelImage& det, double min_deq_px) {
-  std::map<int, long> nt, nd, covered;
-  std::map<std::pair<int, int>, long> both;
-  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
-    const int t = truth.labels[i], d = det.labels[i];
-    if (t > 0) ++nt[t];
-    if (d > 0) ++nd[d];
-    if (t > 0 && d > 0) ++both[{t, d}], ++covered[t];
-  }
+  LabelOverlap o = label_overlap(truth, det);
   std::map<int, std::vector<std::pair<int, long>>> by_t;
-  for (const auto& [key, n] : both) by_t[key.first].push_back({key.second, n});
+  for (const auto& [key, n] : o.shared_px) by_t[key.first].push_back({key.second, n});
   Misses m;
-  for (const auto& [t, n] : nt) {
+  for (const auto& [t, n] : o.truth_px) {
     if (std::sqrt(4.0 * n / std::numbers::pi) < min_deq_px) continue;
     bool matched = false;
     long best = 0;
     int best_d = 0;
     for (const auto& [d, k] : by_t[t]) {
-      matched |= double(k) / (nd[d] + n - k) >= 0.5;
+      matched |= double(k) / (o.detected_px[d] + n - k) >= 0.5;
       if (k > best) best = k, best_d = d;
     }
     if (matched) continue;
-    if (2 * covered[t] < n)
+    if (2 * o.truth_covered_px[t] < n)
       ++m.matrix;
     else if (2 * best < n)
       ++m.part;
-    else if (nd[best_d] - best > best)
+    else if (o.detected_px[best_d] - best > best)
       ++m.merged;
     else
       ++m.loose;
@@ -118,34 +111,26 @@ Misses unmatched_truth(const LabelImage& truth, const LabelImage& det, double mi
   return m;
 }
 Misses unmatched_detections(const LabelImage& truth, const LabelImage& det, double min_deq_px) {
-  std::map<int, long> nt, nd, on_bg;
-  std::map<std::pair<int, int>, long> both;
-  for (std::size_t i = 0; i < truth.labels.size(); ++i) {
-    const int t = truth.labels[i], d = det.labels[i];
-    if (t > 0) ++nt[t];
-    if (d > 0) ++nd[d];
-    if (d > 0 && t <= 0) ++on_bg[d];
-    if (t > 0 && d > 0) ++both[{t, d}];
-  }
+  LabelOverlap o = label_overlap(truth, det);
   std::map<int, std::vector<std::pair<int, long>>> by_det;
-  for (const auto& [key, n] : both) by_det[key.second].push_back({key.first, n});
+  for (const auto& [key, n] : o.shared_px) by_det[key.second].push_back({key.first, n});
   Misses m;
-  for (const auto& [d, n] : nd) {
+  for (const auto& [d, n] : o.detected_px) {
     if (std::sqrt(4.0 * n / std::numbers::pi) < min_deq_px) continue;
     bool matched = false;
     long best = 0;
     int best_t = 0, n_covered = 0;
     for (const auto& [t, k] : by_det[d]) {
-      matched |= double(k) / (nt[t] + n - k) >= 0.5;
+      matched |= double(k) / (o.truth_px[t] + n - k) >= 0.5;
       if (k > best) best = k, best_t = t;
-      n_covered += 2 * k >= nt[t];
+      n_covered += 2 * k >= o.truth_px[t];
     }
     if (matched) continue;
-    if (2 * on_bg[d] >= n)
+    if (2 * o.detected_on_background_px[d] >= n)
       ++m.matrix;
     else if (n_covered >= 2)
       ++m.merged;
-    else if (2 * best >= n && 2 * best < nt[best_t])
+    else if (2 * best >= n && 2 * best < o.truth_px[best_t])
       ++m.part;
     else
       ++m.loose;
@@ -395,7 +380,7 @@ void ruler_section(const fs::path& photos) {
   const Image img = read_image(barton);
   // The card's CM bar alternates 1 cm black and white blocks: a 20 mm period over ~5 periods,
   // so it is tried as such with min_periods 4 too.
-  for (const auto [grad, min_periods] : {std::pair{1.0, 12}, std::pair{20.0, 4}}) {
+  for (const auto& [grad, min_periods] : {std::pair{1.0, 12}, std::pair{20.0, 4}}) {
     RulerSettings st;
     st.graduation_mm = grad;
     st.min_periods = min_periods;

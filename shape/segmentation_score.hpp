@@ -4,6 +4,8 @@
 /// report it: grains counted above an equivalent-diameter floor, matched one to one at an
 /// IoU threshold, and the equivalent-diameter error of the matches.
 
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "shape/image.hpp"
@@ -21,6 +23,20 @@ struct SegmentationScore {
   double precision() const { return detected ? double(matched) / detected : 0.0; }
   double recall() const { return truth ? double(matched) / truth : 0.0; }
 };
+
+/// Two label images laid over each other (label 0 = background): the pixel counts every score
+/// of one against the other is made of.
+struct LabelOverlap {
+  std::map<int, long> truth_px;                     ///< pixels of each reference label
+  std::map<int, long> detected_px;                  ///< pixels of each detected label
+  std::map<int, long> truth_covered_px;             ///< of a reference label, pixels in any detection
+  std::map<int, long> detected_on_background_px;    ///< of a detected label, pixels on reference 0
+  std::map<std::pair<int, int>, long> shared_px;    ///< (reference, detected) -> common pixels
+};
+
+/// Counts the pixels of `truth` and `detected` and of every pair that shares pixels.
+/// \throws std::invalid_argument when the sizes differ.
+LabelOverlap label_overlap(const LabelImage& truth, const LabelImage& detected);
 
 /// Scores `detected` against `truth` (same size; label 0 = background). d_eq = sqrt(4 A / pi)
 /// of a label's pixel count A [px]. With min_iou >= 0.5 a grain can match at most one other,

@@ -1,4 +1,4 @@
-// score_segmentation: counts, one-to-one matches at IoU >= 0.5 and d_eq errors on label
+// label_overlap and score_segmentation: pixel counts, counts, one-to-one matches at IoU >= 0.5 and d_eq errors on label
 // images whose overlaps are known exactly.
 #include "shape/segmentation_score.hpp"
 
@@ -41,8 +41,30 @@ TEST(SegmentationScore, MatchesAtHalfIouAndMeasuresTheDiameterError) {
   EXPECT_EQ(sum.deq_error.size(), 2u);
 }
 
+TEST(SegmentationScore, LabelOverlapCountsEveryLabelAndSharedPixels) {
+  LabelImage truth = blank(100, 50), det = blank(100, 50);
+  fill(truth, 0, 0, 10, 10, 1);    // 100 px
+  fill(truth, 50, 0, 20, 10, 2);   // 200 px
+  fill(det, 5, 0, 10, 10, 4);      // 50 px on grain 1, 50 on background
+  fill(det, 50, 0, 10, 10, 5);     // 100 px inside grain 2
+  fill(det, 60, 0, 10, 10, 6);     // the other 100 px of grain 2
+  const LabelOverlap o = label_overlap(truth, det);
+  EXPECT_EQ(o.truth_px.at(1), 100);
+  EXPECT_EQ(o.truth_px.at(2), 200);
+  EXPECT_EQ(o.detected_px.at(4), 100);
+  EXPECT_EQ(o.truth_covered_px.at(1), 50);
+  EXPECT_EQ(o.truth_covered_px.at(2), 200);
+  EXPECT_EQ(o.detected_on_background_px.at(4), 50);
+  EXPECT_EQ(o.detected_on_background_px.count(5), 0u);
+  EXPECT_EQ(o.shared_px.size(), 3u);
+  EXPECT_EQ(o.shared_px.at({1, 4}), 50);
+  EXPECT_EQ(o.shared_px.at({2, 5}), 100);
+  EXPECT_EQ(o.shared_px.at({2, 6}), 100);
+}
+
 TEST(SegmentationScore, RefusesImagesOfDifferentSizes) {
   EXPECT_THROW(score_segmentation(blank(10, 10), blank(10, 11)), std::invalid_argument);
+  EXPECT_THROW(label_overlap(blank(10, 10), blank(11, 10)), std::invalid_argument);
 }
 
 }  // namespace
