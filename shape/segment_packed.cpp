@@ -131,7 +131,8 @@ int merge_weak_borders(cv::Mat& labels, int n, const cv::Mat& p_edge, double edg
     double sum = 0;
     long n = 0;
   };
-  std::map<std::pair<int, int>, Border> borders;
+  // adj[a][b] = the border of grains a and b, kept on both sides.
+  std::vector<std::map<int, Border>> adj(n + 1);
   std::vector<std::vector<cv::Point>> px(n + 1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -143,29 +144,37 @@ int merge_weak_borders(cv::Mat& labels, int n, const cv::Mat& p_edge, double edg
         if (xx >= w || yy >= h) continue;
         const int b = labels.at<int>(yy, xx);
         if (!b || b == a) continue;
-        Border& e = borders[{std::min(a, b), std::max(a, b)}];
-        e.sum += 0.5 * (p_edge.at<float>(y, x) + p_edge.at<float>(yy, xx));
-        ++e.n;
+        const double p = 0.5 * (p_edge.at<float>(y, x) + p_edge.at<float>(yy, xx));
+        for (auto [u, v] : {std::pair{a, b}, {b, a}}) {
+          Border& e = adj[u][v];
+          e.sum += p;
+          ++e.n;
+        }
       }
     }
+  // Candidates by rising mean P(edge), ties by label pair; an entry is stale when its mean is
+  // no longer the border's (the border grew: a newer entry holds it) or a grain is gone.
+  using Candidate = std::tuple<double, int, int>;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+  auto mean = [](const Border& e) { return e.sum / e.n; };
+  for (int a = 1; a <= n; ++a)
+    for (const auto& [b, e] : adj[a])
+      if (a < b && mean(e) < edge_below) queue.emplace(mean(e), a, b);
   std::vector<int> parent(n + 1);
   for (int i = 0; i <= n; ++i) parent[i] = i;
   int merges = 0;
   std::set<std::pair<int, int>> refused;
-  for (;;) {
-    auto best = borders.end();
-    for (auto it = borders.begin(); it != borders.end(); ++it)
-      if (!refused.count(it->first) && it->second.sum / it->second.n < edge_below &&
-          (best == borders.end() ||
-           it->second.sum / it->second.n < best->second.sum / best->second.n))
-        best = it;
-    if (best == borders.end()) break;
-    const auto [a, b] = best->first;
+  while (!queue.empty()) {
+    const auto [m, a, b] = queue.top();
+    queue.pop();
+    if (parent[a] != a || parent[b] != b || refused.count({a, b})) continue;
+    const auto it = adj[a].find(b);
+    if (it == adj[a].end() || mean(it->second) != m) continue;
     std::vector<cv::Point> both = px[a];
     both.insert(both.end(), px[b].begin(), px[b].end());
     const double d_small = std::sqrt(4.0 * std::min(px[a].size(), px[b].size()) / CV_PI);
-    if (best->second.n < min_contact * d_small || pixel_solidity(both) < min_solidity) {
-      refused.insert(best->first);
+    if (it->second.n < min_contact * d_small || pixel_solidity(both) < min_solidity) {
+      refused.insert({a, b});
       continue;
     }
     // b joins a: its pixels, and its borders with every other grain.
@@ -173,18 +182,22 @@ int merge_weak_borders(cv::Mat& labels, int n, const cv::Mat& p_edge, double edg
     px[b].clear();
     parent[b] = a;
     ++merges;
-    std::map<std::pair<int, int>, Border> next;
-    for (const auto& [key, e] : borders) {
-      int u = key.first == b ? a : key.first, v = key.second == b ? a : key.second;
-      if (u == v) continue;
-      const std::pair<int, int> k{std::min(u, v), std::max(u, v)};
-      next[k].sum += e.sum;
-      next[k].n += e.n;
-      if (key != k && refused.count(key)) refused.erase(key);  // a new union: try it again
+    adj[a].erase(b);
+    for (const auto& [c, e] : adj[b]) {
+      if (c == a) continue;
+      Border& ac = adj[a][c];
+      ac.sum += e.sum;
+      ac.n += e.n;
+      adj[c].erase(b);
+      adj[c][a] = ac;
     }
-    borders = std::move(next);
-    // A border of the grown grain may now pass the solidity test.
-    std::erase_if(refused, [&](const auto& k) { return k.first == a || k.second == a; });
+    adj[b].clear();
+    // Every border of the grown grain is tried again: the union may now pass the solidity test.
+    for (const auto& [c, e] : adj[a]) {
+      const std::pair<int, int> k{std::min(a, c), std::max(a, c)};
+      refused.erase(k);
+      if (mean(e) < edge_below) queue.emplace(mean(e), k.first, k.second);
+    }
   }
   auto root = [&](int l) {
     while (parent[l] != l) l = parent[l];
