@@ -299,6 +299,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     return c;
   };
   double z_row_start = sys.walls()[run.platen_wall].point.z;
+  StressTarget row_target;  // stress control: the program's target at the last row point_now made
   auto point_now = [&](double f_platen, double f_floor) {
     CurvePoint p;
     p.step = sys.step_count() - step0;
@@ -318,8 +319,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     p.inertial_number =
         p.stress > 0 ? (v / p.height) * run.mean_size * std::sqrt(rho / p.stress) : 0.0;
     p.contacts = sys.n_pair_contacts();
-    if (stress_control)
-      p.target_stress = stress_target(L.program, L.seating_stress, program_time()).stress;
+    if (stress_control) {
+      row_target = stress_target(L.program, L.seating_stress, program_time());
+      p.target_stress = row_target.stress;
+    }
     return p;
   };
   double& next_snapshot = cursor.next_snapshot;
@@ -424,7 +427,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
       ++cursor.seat_rows;
     }
     run.curve.push_back(p);
-    if (stress_control && stress_target(L.program, L.seating_stress, program_time()).holding)
+    if (stress_control && row_target.holding)
       cursor.servo_trim =
           next_servo_trim(cursor.servo_trim, p.stress, p.target_stress, record_every * sys.dt());
     if (p.strain >= next_snapshot) {
@@ -467,8 +470,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
               "grain: strain 0 there, bed height H0 = %.1f mm",
               (run.bed.top_max - cursor.seating_z) * 1e3, h0 * 1e3));
     }
-    if (stress_control &&
-        stress_target(L.program, L.seating_stress, p.time - run.curve.front().time).done) {
+    if (stress_control && row_target.done) {
       run.target_reached = true;
       run.stop_reason =
           fmt("stress program completed: %.0f steps, the last (%.3g MPa) held %.4g s",
