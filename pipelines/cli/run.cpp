@@ -138,6 +138,19 @@ std::string compression_tables(const CompressSummary& s) {
   r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
+  if (!load.stress_drops.empty()) {
+    r << "Stress drops (more than 10 % of their peak; *skeleton*: the floor stress fell by at least "
+         "half the platen stress's fraction, the load path through the bed gave way; *platen*: "
+         "it fell less, the platen lost its grains while the bed stayed loaded):"
+         "\n\n| strain | platen stress MPa | floor stress MPa | elastic energy J | largest "
+         "kinetic energy J | reading |\n|---|---|---|---|---|---|\n";
+    for (const SummaryStressDrop& d : load.stress_drops)
+      r << "| " << fmt(d.strain[0]) << "–" << fmt(d.strain[1]) << " | " << fmt(d.stress_MPa[0])
+        << " → " << fmt(d.stress_MPa[1]) << " | " << fmt(d.floor_stress_MPa[0]) << " → "
+        << fmt(d.floor_stress_MPa[1]) << " | " << fmt(d.elastic_J[0]) << " → "
+        << fmt(d.elastic_J[1]) << " | " << fmt(d.kinetic_J_max) << " | " << d.reading << " |\n";
+    r << "\n";
+  }
   if (!s.moduli.empty()) {
     r << "| compression modulus E_s | stress MPa | strain | E_s MPa |\n|---|---|---|---|\n";
     for (const SummaryModulus& m : s.moduli)

@@ -171,6 +171,41 @@ ExperimentComparison compare_with_experiment(const std::vector<CurvePoint>& curv
   return c;
 }
 
+std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve,
+                                          double min_fraction, double min_stress) {
+  std::vector<StressDrop> drops;
+  if (curve.empty()) return drops;
+  std::size_t peak = 0, low = 0;
+  auto close = [&] {
+    const CurvePoint &a = curve[peak], &b = curve[low];
+    if (a.stress < min_stress || b.stress > (1.0 - min_fraction) * a.stress) return;
+    StressDrop d;
+    d.row_peak = peak;
+    d.row_low = low;
+    d.strain_peak = a.strain;
+    d.strain_low = b.strain;
+    d.stress_peak = a.stress;
+    d.stress_low = b.stress;
+    d.floor_stress_peak = a.stress_bottom;
+    d.floor_stress_low = b.stress_bottom;
+    d.elastic_peak = a.elastic;
+    d.elastic_low = b.elastic;
+    d.kinetic_peak = a.kinetic;
+    for (std::size_t k = peak; k <= low; ++k) d.kinetic_max = std::max(d.kinetic_max, curve[k].kinetic);
+    drops.push_back(d);
+  };
+  for (std::size_t i = 1; i < curve.size(); ++i) {
+    if (curve[i].stress > curve[peak].stress) {
+      close();
+      peak = low = i;
+    } else if (curve[i].stress < curve[low].stress) {
+      low = i;
+    }
+  }
+  close();
+  return drops;
+}
+
 MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vector<double>& breaks,
                             int typical_points) {
   MacroAnalysis m;
@@ -196,6 +231,7 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vec
     m.moduli.push_back(iv);
   }
   m.tangent = tangent_modulus(curve, 0.005);
+  m.drops = find_stress_drops(curve, 0.1, 10 * curve.front().stress);
   std::vector<double> x, y;
   for (const CurvePoint& p : curve) {
     x.push_back(p.strain);

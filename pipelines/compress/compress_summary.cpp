@@ -184,6 +184,20 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
   l.wall_s = run.loading_wall_seconds;
   l.quasi_static = {"rows with stress > 5 % of the final stress", i_max, n_q ? i_mean / n_q : 0.0,
                     ratio_max};
+  for (const StressDrop& d : macro.drops) {
+    SummaryStressDrop x;
+    x.strain = {d.strain_peak, d.strain_low};
+    x.stress_MPa = {d.stress_peak * 1e-6, d.stress_low * 1e-6};
+    x.floor_stress_MPa = {d.floor_stress_peak * 1e-6, d.floor_stress_low * 1e-6};
+    x.elastic_J = {d.elastic_peak, d.elastic_low};
+    x.kinetic_J_peak = d.kinetic_peak;
+    x.kinetic_J_max = d.kinetic_max;
+    const double platen_fall = 1.0 - d.stress_low / d.stress_peak;
+    const double floor_fall =
+        d.floor_stress_peak > 0 ? 1.0 - d.floor_stress_low / d.floor_stress_peak : 0.0;
+    x.reading = floor_fall >= 0.5 * platen_fall ? "skeleton" : "platen";
+    l.stress_drops.push_back(x);
+  }
 
   for (const ModulusInterval& m : macro.moduli)
     s.moduli.push_back(
@@ -378,6 +392,15 @@ void head_to_json(const CompressSummary& s, json& j) {
                     {"inertial_number_max", l.quasi_static.inertial_number_max},
                     {"inertial_number_mean", l.quasi_static.inertial_number_mean},
                     {"kinetic_elastic_ratio_max", l.quasi_static.kinetic_elastic_ratio_max}}}};
+  j["loading"]["stress_drops"] = json::array();
+  for (const SummaryStressDrop& d : l.stress_drops)
+    j["loading"]["stress_drops"].push_back({{"strain", d.strain},
+                                            {"stress_MPa", d.stress_MPa},
+                                            {"floor_stress_MPa", d.floor_stress_MPa},
+                                            {"elastic_J", d.elastic_J},
+                                            {"kinetic_J_peak", d.kinetic_J_peak},
+                                            {"kinetic_J_max", d.kinetic_J_max},
+                                            {"reading", d.reading}});
 }
 
 /// moduli, strain_at, typical points, experiment, states, Table 4, motion.
@@ -593,6 +616,18 @@ void head_from_json(const json& j, CompressSummary& s) {
   const json& q = l.at("quasi_static");
   sl.quasi_static = {q.at("rule").get<std::string>(), get_num(q, "inertial_number_max"),
                      get_num(q, "inertial_number_mean"), get_num(q, "kinetic_elastic_ratio_max")};
+  if (l.contains("stress_drops"))  // absent in summaries written before it existed
+    for (const json& d : l.at("stress_drops")) {
+      SummaryStressDrop x;
+      x.strain = d.at("strain").get<std::array<double, 2>>();
+      x.stress_MPa = d.at("stress_MPa").get<std::array<double, 2>>();
+      x.floor_stress_MPa = d.at("floor_stress_MPa").get<std::array<double, 2>>();
+      x.elastic_J = d.at("elastic_J").get<std::array<double, 2>>();
+      x.kinetic_J_peak = get_num(d, "kinetic_J_peak");
+      x.kinetic_J_max = get_num(d, "kinetic_J_max");
+      x.reading = d.at("reading").get<std::string>();
+      sl.stress_drops.push_back(x);
+    }
 }
 
 void tables_from_json(const json& j, CompressSummary& s) {
@@ -789,6 +824,15 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
                 s.loading.stop_reason.c_str(), s.loading.quasi_static.inertial_number_max,
                 s.loading.quasi_static.kinetic_elastic_ratio_max);
   t << buf;
+  for (const SummaryStressDrop& d : s.loading.stress_drops) {
+    std::snprintf(buf, sizeof buf,
+                  "  stress drop at strain %.4f-%.4f: %.3f -> %.3f MPa, floor %.3f -> %.3f MPa, "
+                  "elastic %.3g -> %.3g J, kinetic up to %.3g J (%s)\n",
+                  d.strain[0], d.strain[1], d.stress_MPa[0], d.stress_MPa[1],
+                  d.floor_stress_MPa[0], d.floor_stress_MPa[1], d.elastic_J[0], d.elastic_J[1],
+                  d.kinetic_J_max, d.reading.c_str());
+    t << buf;
+  }
   for (const SummaryModulus& m : s.moduli) {
     std::snprintf(buf, sizeof buf, "  E_s over %.2f-%.2f MPa: %.1f MPa\n", m.stress_MPa[0],
                   m.stress_MPa[1], m.modulus_MPa);

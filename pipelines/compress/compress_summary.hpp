@@ -74,6 +74,16 @@ struct SummaryQuasiStatic {
   double inertial_number_max = 0, inertial_number_mean = 0, kinetic_elastic_ratio_max = 0;
 };
 
+/// A stress drop of the curve (find_stress_drops): [at its peak, at its lowest].
+struct SummaryStressDrop {
+  std::array<double, 2> strain{}, stress_MPa{}, floor_stress_MPa{}, elastic_J{};
+  double kinetic_J_peak = 0, kinetic_J_max = 0;
+  /// "skeleton": the floor stress fell by at least half the platen stress's fraction (the load
+  /// path through the bed gave way); "platen": it fell less (the platen lost its grains while
+  /// the bed stayed loaded).
+  std::string reading;
+};
+
 struct SummaryLoading {
   double rate_m_s = 0, initial_height_mm = 0, target_stress_MPa = 0;
   bool target_reached = false;
@@ -88,6 +98,7 @@ struct SummaryLoading {
   long steps = 0;
   double wall_s = 0;
   SummaryQuasiStatic quasi_static;
+  std::vector<SummaryStressDrop> stress_drops;  ///< drops of more than 10 % of their peak
 };
 
 struct SummaryModulus {

@@ -25,6 +25,38 @@ TEST(Analysis, StrainAtStressInterpolatesTheFirstCrossing) {
   EXPECT_TRUE(std::isnan(strain_at_stress(c, 4e6)));
 }
 
+TEST(Analysis, StressDropsRunFromAPeakToTheLowestStressBeforeThePeakIsPassed) {
+  // Rises to 0.36 MPa, collapses to 0.01 (with the floor), rises to 2 MPa, dips 20 % to 1.6
+  // (the floor keeps its stress), then climbs past 2 MPa; the 5 % wobble 0.95 -> 0.9 MPa is
+  // not a drop at a 10 % floor.
+  auto c = curve_from({0, .01, .02, .03, .04, .05, .06, .07, .08, .09, .10, .11, .12},
+                      {5e3, 0.2e6, 0.36e6, 0.1e6, 0.01e6, 0.5e6, 0.95e6, 0.9e6, 2e6, 1.7e6,
+                       1.6e6, 1.9e6, 2.5e6});
+  for (auto& p : c) p.stress_bottom = 0.25 * p.stress, p.elastic = p.stress * 1e-6;
+  c[10].stress_bottom = 0.24 * 2e6;  // the floor keeps its load in the second drop
+  c[3].kinetic = 0.02;
+  const auto d = find_stress_drops(c, 0.1, 50e3);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].row_peak, 2u);
+  EXPECT_EQ(d[0].row_low, 4u);
+  EXPECT_DOUBLE_EQ(d[0].stress_peak, 0.36e6);
+  EXPECT_DOUBLE_EQ(d[0].stress_low, 0.01e6);
+  EXPECT_DOUBLE_EQ(d[0].strain_low, 0.04);
+  EXPECT_DOUBLE_EQ(d[0].floor_stress_low, 0.25 * 0.01e6);
+  EXPECT_DOUBLE_EQ(d[0].kinetic_max, 0.02);
+  EXPECT_EQ(d[1].row_peak, 8u);
+  EXPECT_EQ(d[1].row_low, 10u);
+  EXPECT_DOUBLE_EQ(d[1].floor_stress_low, 0.24 * 2e6);
+  // At a 4 % floor the wobble at strain 0.06 counts too.
+  EXPECT_EQ(find_stress_drops(c, 0.04, 50e3).size(), 3u);
+  // A peak below min_stress is no drop; a curve that only rises has none.
+  EXPECT_EQ(find_stress_drops(c, 0.1, 0.4e6).size(), 1u);
+  EXPECT_TRUE(find_stress_drops(curve_from({0, 0.1}, {1, 2}), 0.1, 0).empty());
+  EXPECT_TRUE(find_stress_drops({}, 0.1, 0).empty());
+  // A drop still open at the end of the curve counts.
+  EXPECT_EQ(find_stress_drops(curve_from({0, 0.1, 0.2}, {1e6, 2e6, 1e6}), 0.1, 0).size(), 1u);
+}
+
 TEST(Analysis, PiecewiseFitFindsKnownBreakpoints) {
   // Slopes 0.1, 10, 40, 80, 200 MPa with breaks at strain 0.05, 0.08, 0.12, 0.16.
   std::vector<double> x, y;
