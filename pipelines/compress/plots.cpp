@@ -485,6 +485,13 @@ std::vector<std::string> write_compression_plots(const CompressionRun& run,
           }
         }
         pls.ptex(t.strain, y, 1, 0, left_part ? 0.0 : 1.0, b);
+        // A label moved off its place just above the point is tied to it by a leader: D
+        // below and left of its point read as the label of the study's point next to it.
+        // (ptex centres the text on y; the label ends at the point's strain.)
+        if (y > p + 0.05 * s1)
+          segment(pls, t.strain, y - 0.02 * s1, t.strain, p + 0.02 * s1);
+        else if (y < p)
+          segment(pls, t.strain, y + 0.02 * s1, t.strain, p - 0.02 * s1);
         placed.push_back({lo, hi, y, y + h});
       }
       // Legend and moduli at the right.
