@@ -16,3 +16,7 @@ target_link_libraries(shape_train_packed PRIVATE gangue::shape gangue_warnings)
 # Regenerates the shipped renders samples/photos/render_* (samples/photos/SOURCES.md).
 add_executable(render_sample_photos render_sample_photos.cpp)
 target_link_libraries(render_sample_photos PRIVATE gangue::clump gangue::shape gangue_warnings)
+
+# The rate study of issue 13 on the 2 kg sample (one bed loaded at two rates).
+add_executable(bench_compress_rate compress_rate.cpp)
+target_link_libraries(bench_compress_rate PRIVATE gangue::compress gangue_warnings)
