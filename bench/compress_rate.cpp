@@ -79,9 +79,9 @@ int main(int argc, char** argv) {
     spec.output.vtk = false;
     spec.output.plots = false;
     std::vector<double> stresses = spec.analysis.stresses;
-    if (stresses.empty()) stresses = {0.25 * spec.loading.target_stress,
-                                      0.5 * spec.loading.target_stress,
-                                      0.75 * spec.loading.target_stress};
+    if (stresses.empty())
+      stresses = {0.25 * spec.loading.target_stress, 0.5 * spec.loading.target_stress,
+                  0.75 * spec.loading.target_stress};
     const auto t0 = std::chrono::steady_clock::now();
     const DepositedBed bed = deposit_bed(spec, seed);
     const double t_dep = seconds_since(t0);
@@ -96,8 +96,9 @@ int main(int argc, char** argv) {
     const auto t2 = std::chrono::steady_clock::now();
     const CompressionRun slow = load_bed(bed, spec);
     const double t_slow = seconds_since(t2);
-    std::printf("rate_fast_m_s=%g\nrate_slow_m_s=%g\nload_wall_fast_s=%.1f\nload_wall_slow_s=%.1f\n",
-                rate, factor * rate, t_fast, t_slow);
+    std::printf(
+        "rate_fast_m_s=%g\nrate_slow_m_s=%g\nload_wall_fast_s=%.1f\nload_wall_slow_s=%.1f\n", rate,
+        factor * rate, t_fast, t_slow);
     std::printf("final_strain_fast=%.4f\nfinal_strain_slow=%.4f\n", fast.curve.back().strain,
                 slow.curve.back().strain);
     double worst = 0;

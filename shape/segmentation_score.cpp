@@ -19,8 +19,8 @@ SegmentationScore& SegmentationScore::operator+=(const SegmentationScore& o) {
 
 LabelOverlap label_overlap(const LabelImage& truth, const LabelImage& detected) {
   if (truth.width != detected.width || truth.height != detected.height)
-    throw std::invalid_argument("label_overlap: reference " + std::to_string(truth.width) +
-                                " x " + std::to_string(truth.height) + " px, detection " +
+    throw std::invalid_argument("label_overlap: reference " + std::to_string(truth.width) + " x " +
+                                std::to_string(truth.height) + " px, detection " +
                                 std::to_string(detected.width) + " x " +
                                 std::to_string(detected.height) + " px; sizes must agree");
   LabelOverlap o;

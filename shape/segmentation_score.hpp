@@ -27,11 +27,11 @@ struct SegmentationScore {
 /// Two label images laid over each other (label 0 = background): the pixel counts every score
 /// of one against the other is made of.
 struct LabelOverlap {
-  std::map<int, long> truth_px;                     ///< pixels of each reference label
-  std::map<int, long> detected_px;                  ///< pixels of each detected label
-  std::map<int, long> truth_covered_px;             ///< of a reference label, pixels in any detection
-  std::map<int, long> detected_on_background_px;    ///< of a detected label, pixels on reference 0
-  std::map<std::pair<int, int>, long> shared_px;    ///< (reference, detected) -> common pixels
+  std::map<int, long> truth_px;                   ///< pixels of each reference label
+  std::map<int, long> detected_px;                ///< pixels of each detected label
+  std::map<int, long> truth_covered_px;           ///< of a reference label, pixels in any detection
+  std::map<int, long> detected_on_background_px;  ///< of a detected label, pixels on reference 0
+  std::map<std::pair<int, int>, long> shared_px;  ///< (reference, detected) -> common pixels
 };
 
 /// Counts the pixels of `truth` and `detected` and of every pair that shares pixels.

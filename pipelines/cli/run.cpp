@@ -139,7 +139,8 @@ std::string compression_tables(const CompressSummary& s) {
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
   if (!load.stress_drops.empty()) {
-    r << "Stress drops (more than 10 % of their peak; *skeleton*: the floor stress fell by at least "
+    r << "Stress drops (more than 10 % of their peak; *skeleton*: the floor stress fell by at "
+         "least "
          "half the platen stress's fraction, the load path through the bed gave way; *platen*: "
          "it fell less, the platen lost its grains while the bed stayed loaded):"
          "\n\n| strain | platen stress MPa | floor stress MPa | elastic energy J | largest "

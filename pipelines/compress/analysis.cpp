@@ -171,8 +171,8 @@ ExperimentComparison compare_with_experiment(const std::vector<CurvePoint>& curv
   return c;
 }
 
-std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve,
-                                          double min_fraction, double min_stress) {
+std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, double min_fraction,
+                                          double min_stress) {
   std::vector<StressDrop> drops;
   if (curve.empty()) return drops;
   std::size_t peak = 0, low = 0;
@@ -191,7 +191,8 @@ std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve,
     d.elastic_peak = a.elastic;
     d.elastic_low = b.elastic;
     d.kinetic_peak = a.kinetic;
-    for (std::size_t k = peak; k <= low; ++k) d.kinetic_max = std::max(d.kinetic_max, curve[k].kinetic);
+    for (std::size_t k = peak; k <= low; ++k)
+      d.kinetic_max = std::max(d.kinetic_max, curve[k].kinetic);
     drops.push_back(d);
   };
   for (std::size_t i = 1; i < curve.size(); ++i) {

@@ -60,19 +60,19 @@ ExperimentComparison compare_with_experiment(const std::vector<CurvePoint>& curv
 /// the two ends tells a collapse of the bed's skeleton (the floor stress falls with it, elastic
 /// energy turns into kinetic) from a lost platen contact alone (the floor stays loaded).
 struct StressDrop {
-  std::size_t row_peak = 0, row_low = 0;  ///< curve rows
-  double strain_peak = 0, strain_low = 0;  ///< [-]
-  double stress_peak = 0, stress_low = 0;  ///< platen stress [Pa]
+  std::size_t row_peak = 0, row_low = 0;               ///< curve rows
+  double strain_peak = 0, strain_low = 0;              ///< [-]
+  double stress_peak = 0, stress_low = 0;              ///< platen stress [Pa]
   double floor_stress_peak = 0, floor_stress_low = 0;  ///< floor stress at the same rows [Pa]
   double elastic_peak = 0, elastic_low = 0;            ///< contact elastic energy [J]
-  double kinetic_peak = 0;  ///< kinetic energy at the peak row [J]
-  double kinetic_max = 0;   ///< largest kinetic energy from the peak to the low row [J]
+  double kinetic_peak = 0;                             ///< kinetic energy at the peak row [J]
+  double kinetic_max = 0;  ///< largest kinetic energy from the peak to the low row [J]
 };
 
 /// The drops of the curve deeper than `min_fraction` of their peak stress, for peaks of at
 /// least `min_stress` [Pa], in order of strain.
-std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve,
-                                          double min_fraction, double min_stress);
+std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, double min_fraction,
+                                          double min_stress);
 
 struct MacroAnalysis {
   std::vector<ModulusInterval> moduli;

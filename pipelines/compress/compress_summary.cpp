@@ -828,9 +828,9 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
     std::snprintf(buf, sizeof buf,
                   "  stress drop at strain %.4f-%.4f: %.3f -> %.3f MPa, floor %.3f -> %.3f MPa, "
                   "elastic %.3g -> %.3g J, kinetic up to %.3g J (%s)\n",
-                  d.strain[0], d.strain[1], d.stress_MPa[0], d.stress_MPa[1],
-                  d.floor_stress_MPa[0], d.floor_stress_MPa[1], d.elastic_J[0], d.elastic_J[1],
-                  d.kinetic_J_max, d.reading.c_str());
+                  d.strain[0], d.strain[1], d.stress_MPa[0], d.stress_MPa[1], d.floor_stress_MPa[0],
+                  d.floor_stress_MPa[1], d.elastic_J[0], d.elastic_J[1], d.kinetic_J_max,
+                  d.reading.c_str());
     t << buf;
   }
   for (const SummaryModulus& m : s.moduli) {

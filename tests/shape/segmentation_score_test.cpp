@@ -1,5 +1,5 @@
-// label_overlap and score_segmentation: pixel counts, counts, one-to-one matches at IoU >= 0.5 and d_eq errors on label
-// images whose overlaps are known exactly.
+// label_overlap and score_segmentation: pixel counts, counts, one-to-one matches at IoU >= 0.5 and
+// d_eq errors on label images whose overlaps are known exactly.
 #include "shape/segmentation_score.hpp"
 
 #include <gtest/gtest.h>
@@ -43,11 +43,11 @@ TEST(SegmentationScore, MatchesAtHalfIouAndMeasuresTheDiameterError) {
 
 TEST(SegmentationScore, LabelOverlapCountsEveryLabelAndSharedPixels) {
   LabelImage truth = blank(100, 50), det = blank(100, 50);
-  fill(truth, 0, 0, 10, 10, 1);    // 100 px
-  fill(truth, 50, 0, 20, 10, 2);   // 200 px
-  fill(det, 5, 0, 10, 10, 4);      // 50 px on grain 1, 50 on background
-  fill(det, 50, 0, 10, 10, 5);     // 100 px inside grain 2
-  fill(det, 60, 0, 10, 10, 6);     // the other 100 px of grain 2
+  fill(truth, 0, 0, 10, 10, 1);   // 100 px
+  fill(truth, 50, 0, 20, 10, 2);  // 200 px
+  fill(det, 5, 0, 10, 10, 4);     // 50 px on grain 1, 50 on background
+  fill(det, 50, 0, 10, 10, 5);    // 100 px inside grain 2
+  fill(det, 60, 0, 10, 10, 6);    // the other 100 px of grain 2
   const LabelOverlap o = label_overlap(truth, det);
   EXPECT_EQ(o.truth_px.at(1), 100);
   EXPECT_EQ(o.truth_px.at(2), 200);

@@ -29,9 +29,9 @@ TEST(Analysis, StressDropsRunFromAPeakToTheLowestStressBeforeThePeakIsPassed) {
   // Rises to 0.36 MPa, collapses to 0.01 (with the floor), rises to 2 MPa, dips 20 % to 1.6
   // (the floor keeps its stress), then climbs past 2 MPa; the 5 % wobble 0.95 -> 0.9 MPa is
   // not a drop at a 10 % floor.
-  auto c = curve_from({0, .01, .02, .03, .04, .05, .06, .07, .08, .09, .10, .11, .12},
-                      {5e3, 0.2e6, 0.36e6, 0.1e6, 0.01e6, 0.5e6, 0.95e6, 0.9e6, 2e6, 1.7e6,
-                       1.6e6, 1.9e6, 2.5e6});
+  auto c = curve_from(
+      {0, .01, .02, .03, .04, .05, .06, .07, .08, .09, .10, .11, .12},
+      {5e3, 0.2e6, 0.36e6, 0.1e6, 0.01e6, 0.5e6, 0.95e6, 0.9e6, 2e6, 1.7e6, 1.6e6, 1.9e6, 2.5e6});
   for (auto& p : c) p.stress_bottom = 0.25 * p.stress, p.elastic = p.stress * 1e-6;
   c[10].stress_bottom = 0.24 * 2e6;  // the floor keeps its load in the second drop
   c[3].kinetic = 0.02;
