@@ -30,8 +30,11 @@ void run_calibrate(const CalibrateArgs& a) {
   if (a.batch > 0) spec.batch = a.batch;
   if (a.check) {
     std::cout << a.file << ": " << spec.parameters.size() << " parameter(s), "
-              << spec.targets.size() << " target(s), budget " << spec.budget << " x "
-              << spec.seeds.size() << " run(s) of " << spec.config.string() << ": valid\n";
+              << spec.targets.size() << " curve target(s)";
+    if (!spec.repose_targets.empty())
+      std::cout << " and " << spec.repose_targets.size() << " angle-of-repose target(s)";
+    std::cout << ", budget " << spec.budget << " x " << spec.seeds.size() << " run(s) of "
+              << spec.config.string() << ": valid\n";
     return;
   }
   const CalibrationResult r = calibrate(spec, a.out, self_executable(), a.force, a.quiet);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -198,6 +199,33 @@ int run_calibrate(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> argv{GANGUE_BIN, "calibrate"};
   argv.insert(argv.end(), args.begin(), args.end());
   return test_subprocess::wait_for(test_subprocess::spawn(argv, log));
+}
+
+// Every shipped calibration (samples/calibrate/*.toml with a [calibration] table) passes
+// --check: its test and repose configurations load and every bound is accepted by both; the
+// summary counts the angle-of-repose targets beside the curves.
+TEST(CalibrateCli, EveryShippedCalibrationPassesCheck) {
+  const fs::path log =
+      fs::temp_directory_path() / ("gangue_calib_check_" + std::to_string(getpid()));
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(GANGUE_SOURCE_DIR) / "samples/calibrate")) {
+    if (e.path().extension() != ".toml") continue;
+    std::ifstream f(e.path());
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (text.find("[calibration]") == std::string::npos) continue;  // a test config (tiny.toml)
+    EXPECT_EQ(run_calibrate({e.path().string(), "--check"}, log), 0)
+        << e.path() << ": " << test_subprocess::slurp(log);
+    const std::string out = test_subprocess::slurp(log);
+    EXPECT_NE(out.find(": valid"), std::string::npos) << out;
+    if (e.path().filename() == "identify_angle.toml") {
+      EXPECT_NE(out.find("3 parameter(s), 1 curve target(s) and 1 angle-of-repose target(s)"),
+                std::string::npos)
+          << out;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+  fs::remove(log);
 }
 
 TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
