@@ -207,6 +207,13 @@ std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, 
   return drops;
 }
 
+std::string stress_drop_reading(const StressDrop& d) {
+  const double platen_fall = d.stress_peak > 0 ? 1.0 - d.stress_low / d.stress_peak : 0.0;
+  const double floor_fall =
+      d.floor_stress_peak > 0 ? 1.0 - d.floor_stress_low / d.floor_stress_peak : 0.0;
+  return floor_fall >= 0.5 * platen_fall ? "skeleton" : "platen";
+}
+
 MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vector<double>& breaks,
                             int typical_points) {
   MacroAnalysis m;

@@ -69,6 +69,11 @@ struct StressDrop {
   double kinetic_max = 0;  ///< largest kinetic energy from the peak to the low row [J]
 };
 
+/// What a drop says: "skeleton" when the floor stress fell by at least half the platen
+/// stress's fraction (the load path through the bed gave way), else "platen" (the platen lost
+/// its grains while the bed stayed loaded).
+std::string stress_drop_reading(const StressDrop& d);
+
 /// The drops of the curve deeper than `min_fraction` of their peak stress, for peaks of at
 /// least `min_stress` [Pa], in order of strain.
 std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, double min_fraction,

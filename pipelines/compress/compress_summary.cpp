@@ -192,10 +192,7 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
     x.elastic_J = {d.elastic_peak, d.elastic_low};
     x.kinetic_J_peak = d.kinetic_peak;
     x.kinetic_J_max = d.kinetic_max;
-    const double platen_fall = 1.0 - d.stress_low / d.stress_peak;
-    const double floor_fall =
-        d.floor_stress_peak > 0 ? 1.0 - d.floor_stress_low / d.floor_stress_peak : 0.0;
-    x.reading = floor_fall >= 0.5 * platen_fall ? "skeleton" : "platen";
+    x.reading = stress_drop_reading(d);
     l.stress_drops.push_back(x);
   }
 

@@ -47,6 +47,10 @@ TEST(Analysis, StressDropsRunFromAPeakToTheLowestStressBeforeThePeakIsPassed) {
   EXPECT_EQ(d[1].row_peak, 8u);
   EXPECT_EQ(d[1].row_low, 10u);
   EXPECT_DOUBLE_EQ(d[1].floor_stress_low, 0.24 * 2e6);
+  // The first took the floor down with it (97 % for 97 %); in the second the floor fell 4 %
+  // for the platen's 20 %.
+  EXPECT_EQ(stress_drop_reading(d[0]), "skeleton");
+  EXPECT_EQ(stress_drop_reading(d[1]), "platen");
   // At a 4 % floor the wobble at strain 0.06 counts too.
   EXPECT_EQ(find_stress_drops(c, 0.04, 50e3).size(), 3u);
   // A peak below min_stress is no drop; a curve that only rises has none.
