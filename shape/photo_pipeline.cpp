@@ -272,7 +272,10 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       // The ruler is not a particle, and a grain it covers in part has a cut outline: like
       // the photo's border, every particle with pixels in its strip is dropped.
       auto in_ruler = [&](const Eigen::Vector2d& q) {
-        return inside_convex_polygon(m.strip_px, q);
+        if (inside_convex_polygon(m.strip_px, q)) return true;
+        for (const Outline& o : m.more_strips_px)
+          if (inside_convex_polygon(o, q)) return true;
+        return false;
       };
       std::set<std::int32_t> touching;
       for (int y = 0; y < s.labels.height; ++y)
@@ -289,6 +292,8 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       lab << std::setprecision(4) << "ruler " << m.mm_per_px << " +- " << std::setprecision(2)
           << m.mm_per_px_uncertainty << " mm/px";
       items.push_back({m.strip_px, 0, lab.str(), 5});
+      for (const Outline& o : m.more_strips_px)
+        items.push_back({o, 0, "ruler (same graduation)", 5});
       r.ruler = std::move(m);
     } catch (const std::invalid_argument& e) {
       problem(std::string("ruler (graduation ") + fmt_mm(st.ruler->graduation_mm) +

@@ -48,6 +48,11 @@ struct RulerMatch {
   /// The strip the ruler covers along the graduated stretch (the tick band and the plain
   /// ruler surface beside it), 4 corners, image coordinates [px].
   Outline strip_px;
+  /// Strips of further stretches with the same graduation (period within 2 %) that lie past
+  /// an end of the graduated stretch along its axis, outside strip_px and each other: the
+  /// next leg of a folding rule past its joint, or a second ruler beyond the first. They do
+  /// not enter the scale; particles in them are dropped too.
+  std::vector<Outline> more_strips_px;
   int n_edges_tried = 0;  ///< straight edges examined
 };
 
@@ -72,7 +77,8 @@ struct RulerMatch {
 /// 5. the strip is the tick band widened across the rows beside it whose grey levels stay
 ///    with the ruler surface's (>= 50 % of the row within 30 % of the tick contrast of the
 ///    surface level), crossing gaps (printed numbers) as wide as the tick band.
-/// Among all edges and sides the one with the highest peak ratio wins.
+/// Among all edges and sides the one with the highest peak ratio wins; other stretches of the
+/// same graduation elsewhere in the photo are returned as more_strips_px.
 /// The uncertainty is 2 x the standard error of the fitted period, and never less than 1/(20 n)
 /// of it for n ticks (a twentieth of a period over the whole stretch: below what rendered
 /// rulers show for interpolation and tick shape). It is statistical only: lens distortion,

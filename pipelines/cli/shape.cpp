@@ -260,9 +260,14 @@ void report_photo(nlohmann::json& pr, const shape::PhotoInput& in, const shape::
                     {"next_best_likeness", res.marker->runner_up},
                     {"mm_per_px", res.marker->mm_per_px}};
   if (res.ruler) {
-    nlohmann::json strip = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < res.ruler->strip_px.rows(); ++i)
-      strip.push_back({res.ruler->strip_px(i, 0), res.ruler->strip_px(i, 1)});
+    auto corners = [](const shape::Outline& o) {
+      nlohmann::json c = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < o.rows(); ++i) c.push_back({o(i, 0), o(i, 1)});
+      return c;
+    };
+    const nlohmann::json strip = corners(res.ruler->strip_px);
+    nlohmann::json more = nlohmann::json::array();
+    for (const shape::Outline& o : res.ruler->more_strips_px) more.push_back(corners(o));
     pr["ruler"] = {{"mm_per_px", res.ruler->mm_per_px},
                    {"mm_per_px_uncertainty", res.ruler->mm_per_px_uncertainty},
                    {"period_px", res.ruler->period_px},
@@ -271,6 +276,7 @@ void report_photo(nlohmann::json& pr, const shape::PhotoInput& in, const shape::
                    {"peak_ratio", res.ruler->peak_ratio},
                    {"phase_rms_rad", res.ruler->phase_rms},
                    {"strip_px", strip},
+                   {"more_strips_px", more},
                    {"particles_removed", res.n_removed_ruler}};
     pr["mm_per_px_uncertainty"] = res.ruler->mm_per_px_uncertainty;
   }

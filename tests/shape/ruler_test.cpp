@@ -165,6 +165,9 @@ TEST(Ruler, FindsTheFoldingRuleInPackedTile6) {
     EXPECT_GT(m.strip_px(i, 0), 335);
     EXPECT_LT(m.strip_px(i, 0), 445);
   }
+  // The stretch seen along the rule's other edge lies beside this one, not past its end: it is
+  // the same leg, and its strip (reaching over the grains right of the rule) is not taken.
+  EXPECT_TRUE(m.more_strips_px.empty());
 }
 
 // Tile 7 has a folding rule on its right, mm ticks; its cm numbers 21 to 14 span ~270 px by
@@ -176,6 +179,12 @@ TEST(Ruler, FindsTheFoldingRuleInPackedTile7) {
   EXPECT_NEAR(m.mm_per_px, 0.259, 0.259 * 0.03);
   const Eigen::Vector2d centre = m.strip_px.colwise().mean().transpose();
   EXPECT_GT(centre.x(), 430);  // on the rule, at the tile's right side
+  // Past the joint (y ~330 px) the lower leg shows the same graduation: a further strip, on
+  // the rule and below the main stretch.
+  ASSERT_EQ(m.more_strips_px.size(), 1u);
+  const Eigen::Vector2d leg = m.more_strips_px[0].colwise().mean().transpose();
+  EXPECT_GT(leg.x(), 430);
+  EXPECT_GT(leg.y(), std::max(m.start_px.y(), m.end_px.y()));
 }
 
 }  // namespace
