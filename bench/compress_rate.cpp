@@ -38,7 +38,7 @@ void write_curve(const fs::path& file, const std::vector<CurvePoint>& curve) {
 }
 
 void print_drops(const char* name, const std::vector<CurvePoint>& curve) {
-  const auto drops = find_stress_drops(curve, 0.1, 10 * curve.front().stress);
+  const auto drops = reported_stress_drops(curve);
   std::printf("%s_stress_drops=%zu\n", name, drops.size());
   for (const StressDrop& d : drops)
     std::printf("  %s drop: strain %.4f-%.4f, %.3f -> %.3f MPa (floor %.3f -> %.3f MPa)\n", name,

@@ -571,15 +571,14 @@ RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
   m.end_px = pick->end + offset;
   m.strip_px = pick->strip;
   m.strip_px.rowwise() += offset.transpose();
+  // Further stretches past an end of the picked one along its axis (the next leg past a
+  // joint, or another ruler beyond it): a stretch beside it is the same leg seen from its other
+  // edge, whose strip would reach over the grains beside the ruler.
+  const Eigen::Vector2d axis = (pick->end - pick->start).normalized();
   for (const Candidate& c : found) {
     if (&c == pick || std::abs(c.period / pick->period - 1) >= 0.02) continue;
-    // Past an end of the picked stretch along its axis (the next leg past a joint, or another
-    // ruler beyond it): a stretch beside it is the same leg seen from its other edge, whose
-    // strip would reach over the grains beside the ruler.
-    const Eigen::Vector2d axis = (pick->end - pick->start).normalized();
     const double a0 = axis.dot(c.start - pick->start), a1 = axis.dot(c.end - pick->start);
-    const double length = (pick->end - pick->start).norm();
-    if (std::max(a0, a1) > 0 && std::min(a0, a1) < length) continue;
+    if (std::max(a0, a1) > 0 && std::min(a0, a1) < stretch) continue;
     const Eigen::Vector2d mid = 0.5 * (c.start + c.end);
     bool elsewhere = !inside_convex_polygon(pick->strip, mid);
     for (const Outline& o : m.more_strips_px)

@@ -207,6 +207,11 @@ std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, 
   return drops;
 }
 
+std::vector<StressDrop> reported_stress_drops(const std::vector<CurvePoint>& curve) {
+  return curve.empty() ? std::vector<StressDrop>{}
+                       : find_stress_drops(curve, 0.1, 10 * curve.front().stress);
+}
+
 std::string stress_drop_reading(const StressDrop& d) {
   const double platen_fall = d.stress_peak > 0 ? 1.0 - d.stress_low / d.stress_peak : 0.0;
   const double floor_fall =
@@ -239,7 +244,7 @@ MacroAnalysis analyse_macro(const std::vector<CurvePoint>& curve, const std::vec
     m.moduli.push_back(iv);
   }
   m.tangent = tangent_modulus(curve, 0.005);
-  m.drops = find_stress_drops(curve, 0.1, 10 * curve.front().stress);
+  m.drops = reported_stress_drops(curve);
   std::vector<double> x, y;
   for (const CurvePoint& p : curve) {
     x.push_back(p.strain);

@@ -79,12 +79,16 @@ std::string stress_drop_reading(const StressDrop& d);
 std::vector<StressDrop> find_stress_drops(const std::vector<CurvePoint>& curve, double min_fraction,
                                           double min_stress);
 
+/// The drops the report lists: deeper than 10 % of their peak, for peaks of at least 10 x the
+/// first row's stress (the seating stress), so that seating's wobbles are left out.
+std::vector<StressDrop> reported_stress_drops(const std::vector<CurvePoint>& curve);
+
 struct MacroAnalysis {
   std::vector<ModulusInterval> moduli;
   std::vector<double> tangent;  ///< per curve row [Pa]
   std::vector<TypicalPoint> typical;
   std::optional<ExperimentComparison> experiment;
-  std::vector<StressDrop> drops;  ///< find_stress_drops(curve, 0.1, 10 x the first row's stress)
+  std::vector<StressDrop> drops;  ///< reported_stress_drops(curve)
 };
 
 /// Moduli over [0, b1], [b1, b2], ..., [b_last, final stress] and the typical points.
