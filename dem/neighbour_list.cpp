@@ -68,13 +68,12 @@ void NeighbourList::build_wall_candidates(const SphereArrays& spheres,
                                           const std::vector<Wall>& walls) {
   const int n = spheres.size();
   const int nw = static_cast<int>(walls.size());
-  // Walls widened by the skin, so that a sphere that may reach a wall before the next build
-  // is a candidate (disk edges and cylinder ends included).
+  // Cylinders lengthened by the skin, so that a sphere that may reach a wall before the next
+  // build is a candidate near their ends. (A disc's gap is a distance to its nearest point,
+  // rim included, so the sphere radius plus the skin already covers it.)
   std::vector<Wall> wide = walls;
   for (Wall& w : wide) {
-    if (w.kind == WallKind::kPlane) {
-      if (w.radius > 0.0) w.radius += skin_;
-    } else if (w.length > 0.0) {
+    if (w.kind == WallKind::kCylinder && w.length > 0.0) {
       w.point -= skin_ * w.normal;
       w.length += 2.0 * skin_;
     }

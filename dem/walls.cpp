@@ -19,9 +19,13 @@ void validate(const Wall& w) {
   if (w.kind == WallKind::kCylinder) {
     if (!(w.radius > 0.0)) fail("radius", w.radius, "> 0 m");
     if (!(w.length >= 0.0)) fail("length", w.length, ">= 0 m (0 = infinite)");
-  } else if (!(w.radius >= 0.0)) {
+  } else if (!(w.radius >= 0.0) || !std::isfinite(w.radius)) {
     fail("radius", w.radius, ">= 0 m (0 = infinite plane)");
   }
+  if (!(w.thickness >= 0.0) || !std::isfinite(w.thickness))
+    fail("thickness", w.thickness, ">= 0 m");
+  if (w.thickness > 0.0 && !(w.kind == WallKind::kPlane && w.radius > 0.0))
+    fail("thickness", w.thickness, "0 except on a finite disc (a plane with radius > 0)");
   if (!(w.mass >= 0.0) || !std::isfinite(w.mass)) fail("mass", w.mass, ">= 0 kg (0 = infinite)");
   for (std::size_t k = 0; k < w.program.size(); ++k) {
     if (!std::isfinite(w.program[k].until) ||

@@ -3,6 +3,8 @@
 /// platens under force control) and finite cylinders acting on their inner side (a drum) or
 /// their outer side (a post). Pure geometry: overlap and normal of a sphere.
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,9 +40,11 @@ struct VelocitySegment {
   Vec3 velocity;       ///< [m/s]
 };
 
-/// One wall. Spheres contact it from the side its normal points to (plane) or from the
-/// chosen side (cylinder). A plane with disk_radius > 0 is a finite disk (a platen) centred
-/// on `point`. A wall moves by translation only, with its `velocity`.
+/// One wall. An infinite plane (radius 0) acts on spheres on the side its normal points to; a
+/// cylinder on its chosen side. A plane with radius > 0 is a finite solid disc (a platen, an
+/// indenter) centred on `point`: a plate of `thickness` behind its face, which acts on a sphere
+/// with its face, its back and its rim (a thin disc, thickness 0, with both faces and its
+/// edge). A wall moves by translation only, with its `velocity`.
 struct Wall {
   std::string name;
   WallKind kind = WallKind::kPlane;
@@ -49,6 +53,9 @@ struct Wall {
   Vec3 normal{0, 0, 1};  ///< plane: unit normal into the domain; cylinder: unit axis [-]
   double radius = 0.0;   ///< cylinder radius [m]; plane: disk radius (0 = infinite) [m]
   double length = 0.0;   ///< cylinder length along the axis from `point` (0 = infinite) [m]
+  /// finite disc (plane with radius > 0): extent of the solid behind the face, along
+  /// -normal [m]; an indenter rod reaching above the bed has thickness > the bed's height
+  double thickness = 0.0;
   CylinderSide side = CylinderSide::kInner;  ///< cylinder: the face that acts
   Vec3 velocity;  ///< prescribed translation velocity [m/s] (platens, lifted cylinders)
   /// Mass of the wall [kg]; 0 = infinite. Contact damping uses the effective mass
@@ -70,15 +77,41 @@ struct WallGap {
   Vec3 normal;     ///< from the wall to the sphere centre [-]
 };
 
+/// Gap of a sphere (centre c [m], radius r [m]) to a finite solid disc: radius w.radius, face
+/// through w.point with outward normal w.normal, solid from the face back to w.thickness
+/// behind it. Outside the solid the overlap is r minus the distance to its nearest point
+/// (on a face, the rim edge or the side) and the normal points from that point to the centre;
+/// a centre inside the solid is pushed out through the nearest surface.
+inline WallGap disc_gap(const Wall& w, const Vec3& c, double r) {
+  const Vec3 d = c - w.point;
+  const double h = dot(d, w.normal);  // height over the face, > 0 in front of it
+  const Vec3 lateral = d - h * w.normal;
+  const double rho = norm(lateral);
+  const double R = w.radius, T = w.thickness;
+  const Vec3 out = rho > 0.0 ? (1.0 / rho) * lateral : Vec3{};  // radial, away from the axis
+  const bool inside = rho < R && h < 0.0 && h > -T;
+  if (!inside) {
+    const double hc = std::min(0.0, std::max(-T, h));  // nearest point: height ...
+    const double excess = std::max(0.0, rho - R);      // ... and how far outside the rim
+    if (excess == 0.0) {                               // over a face: the plane's gap, exactly
+      if (h >= 0.0) return {r - h, w.normal};
+      if (h <= -T) return {r - (-T - h), -1.0 * w.normal};
+      return {r, out};  // the centre on the side surface (rho = R)
+    }
+    const double dist = std::sqrt((h - hc) * (h - hc) + excess * excess);
+    return {r - dist, (1.0 / dist) * ((h - hc) * w.normal + excess * out)};
+  }
+  const double to_face = -h, to_back = h + T, to_rim = R - rho;
+  if (to_rim < to_face && to_rim < to_back && rho > 0.0) return {r + to_rim, out};
+  if (to_back < to_face) return {r + to_back, -1.0 * w.normal};
+  return {r + to_face, w.normal};
+}
+
 /// Gap of a sphere (centre c [m], radius r [m]) to wall w; overlap <= 0 means no contact.
 inline WallGap wall_gap(const Wall& w, const Vec3& c, double r) {
   if (w.kind == WallKind::kPlane) {
-    const Vec3 d = c - w.point;
-    const double h = dot(d, w.normal);
-    if (w.radius > 0.0) {
-      const Vec3 lateral = d - h * w.normal;
-      if (norm2(lateral) > w.radius * w.radius) return {-1.0, w.normal};
-    }
+    if (w.radius > 0.0) return disc_gap(w, c, r);
+    const double h = dot(c - w.point, w.normal);
     // Only the front side counts: a sphere whose centre went behind the plane is not pulled back.
     if (h < 0.0) return {-1.0, w.normal};
     return {r - h, w.normal};

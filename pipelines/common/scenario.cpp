@@ -105,6 +105,7 @@ std::vector<dem::Wall> read_walls(const Config& cfg, const dem::MaterialTable& m
       w.point = to_vec(cfg.vec3(k + ".point", Unit::kLength));
       w.normal = to_vec(cfg.vec3(k + ".normal", Unit::kNone));
       w.radius = cfg.number_or(k + ".radius", Unit::kLength, 0.0);
+      w.thickness = cfg.number_or(k + ".thickness", Unit::kLength, 0.0);
       w.velocity = to_vec(cfg.vec3_or(k + ".velocity", Unit::kVelocity, {0, 0, 0}));
       if (cfg.has(k + ".servo_force")) {
         w.servo.enabled = true;

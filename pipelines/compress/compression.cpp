@@ -194,7 +194,10 @@ DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const Progr
   platen.material = spec.wall_material;
   platen.point = {0, 0, drum.length};
   platen.normal = {0, 0, -1};
-  platen.radius = run.platen_radius;  // a finite disc: the full platen or an indenter
+  platen.radius = run.platen_radius;  // a finite disc: the full platen or an indenter ...
+  // ... on a solid rod reaching above the drum, as the press's indenter: particles pushed
+  // aside by its rim meet its side, never a free back face to ride or fall through.
+  platen.thickness = drum.length;
   run.platen_wall = sys.add_wall(platen);
   for (std::size_t i = 0; i < ps.particles.size(); ++i) {
     const int t = sys.add_template(ps.templates[ps.particles[i].tmpl]);

@@ -54,17 +54,25 @@ void write_walls_vtp(std::ostream& o, const CompressionRun& run, const StateSnap
   };
   disk(0.0, run.floor_wall);
   disk(s.platen_z, run.platen_wall);
-  const int base = static_cast<int>(pts.size());
-  for (int k = 0; k < kSeg; ++k) {
-    const double a = 2 * std::numbers::pi * k / kSeg;
-    pts.push_back({R * std::cos(a), R * std::sin(a), 0.0});
-    pts.push_back({R * std::cos(a), R * std::sin(a), top});
-  }
-  for (int k = 0; k < kSeg; ++k) {
-    const int k1 = (k + 1) % kSeg;
-    polys.push_back({base + 2 * k, base + 2 * k1, base + 2 * k1 + 1, base + 2 * k + 1});
-    wall_id.push_back(run.drum_wall);
-  }
+  // The side of a cylinder of radius r from z0 to z1, as kSeg quads.
+  auto tube = [&](double r, double z0, double z1, int id) {
+    const int base = static_cast<int>(pts.size());
+    for (int k = 0; k < kSeg; ++k) {
+      const double a = 2 * std::numbers::pi * k / kSeg;
+      pts.push_back({r * std::cos(a), r * std::sin(a), z0});
+      pts.push_back({r * std::cos(a), r * std::sin(a), z1});
+    }
+    for (int k = 0; k < kSeg; ++k) {
+      const int k1 = (k + 1) % kSeg;
+      polys.push_back({base + 2 * k, base + 2 * k1, base + 2 * k1 + 1, base + 2 * k + 1});
+      wall_id.push_back(id);
+    }
+  };
+  tube(R, 0.0, top, run.drum_wall);
+  // An indenter's rod, up to the top of the drum (a full platen's side is the drum's).
+  const dem::Wall& platen = run.walls[run.platen_wall];
+  if (platen.radius > 0 && platen.radius < R && platen.thickness > 0 && s.platen_z < top)
+    tube(platen.radius, s.platen_z, std::min(top, s.platen_z + platen.thickness), run.platen_wall);
   header(o, static_cast<long>(pts.size()), 0, 0, static_cast<long>(polys.size()));
   o << "<CellData Scalars=\"wall\">\n";
   array(o, "Int32", "wall", 1, wall_id.size(), [&](std::size_t k) { o << wall_id[k] << ' '; });
