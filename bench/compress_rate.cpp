@@ -4,8 +4,12 @@
 // curve at the analysis stresses (analysis.stresses; the study's 0.1 / 1.1 / 1.78 / 3.7 MPa
 // for the n04 samples), their difference, the stress drops of each curve, and the wall times,
 // as key=value lines. Not a test: a 2 kg run takes tens of minutes.
+// The strains are printed twice: from the curve's own zero (seating, compression.seating_stress)
+// and re-zeroed where each curve first reaches --rezero (default 0.02 MPa), which separates the
+// platen's first settling of the bed's rough top (a few grains) from the bed's response.
 //
 // Usage: bench_compress_rate [CONFIG] [--factor F] [--seed N] [--set KEY=VALUE ...] [--csv DIR]
+//                            [--rezero MPA]
 //   CONFIG defaults to samples/compress/n04.toml; --csv writes fast.csv and slow.csv (strain,
 //   stress_MPa, floor_stress_MPa) into DIR. Threads: OMP_NUM_THREADS.
 #include <chrono>
@@ -55,6 +59,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 20240611;
     std::vector<std::string> set;
     fs::path csv;
+    double rezero = 0.02e6;  // [Pa]
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto value = [&]() -> std::string {
@@ -69,12 +74,15 @@ int main(int argc, char** argv) {
         set.push_back(value());
       else if (a == "--csv")
         csv = value();
+      else if (a == "--rezero")
+        rezero = std::stod(value()) * 1e6;
       else if (!a.empty() && a[0] == '-')
         throw std::runtime_error("unknown option " + a);
       else
         config = a;
     }
     if (!(factor > 0 && factor < 1)) throw std::runtime_error("--factor must be in (0, 1)");
+    if (!(rezero > 0)) throw std::runtime_error("--rezero must be > 0 MPa");
     CompressSpec spec = read_compress_spec(Config::load(config, set));
     spec.output.vtk = false;
     spec.output.plots = false;
@@ -109,6 +117,19 @@ int main(int argc, char** argv) {
       worst = std::max(worst, std::abs(es - ef));
     }
     std::printf("max_abs_strain_difference=%.4f\n", worst);
+    const double zf = strain_at_stress(fast.curve, rezero),
+                 zs = strain_at_stress(slow.curve, rezero);
+    std::printf("rezero_MPa=%g\nrezero_strain_fast=%.4f\nrezero_strain_slow=%.4f\n", rezero * 1e-6,
+                zf, zs);
+    double worst_rezeroed = 0;
+    for (double s : stresses) {
+      const double ef = strain_at_stress(fast.curve, s) - zf;
+      const double es = strain_at_stress(slow.curve, s) - zs;
+      std::printf("rezeroed_at_%gMPa: strain_fast=%.4f strain_slow=%.4f difference=%+.4f\n",
+                  s * 1e-6, ef, es, es - ef);
+      worst_rezeroed = std::max(worst_rezeroed, std::abs(es - ef));
+    }
+    std::printf("max_abs_rezeroed_difference=%.4f\n", worst_rezeroed);
     print_drops("fast", fast.curve);
     print_drops("slow", slow.curve);
     if (!csv.empty()) {
