@@ -116,6 +116,16 @@ std::string refusal(const std::string& text, const std::vector<std::string>& ove
   return "(accepted)";
 }
 
+TEST(Scenario, ADiscsThicknessIsReadInLengthUnitsAndANegativeOneIsRefused) {
+  const Config cfg = Config::parse(kScenario, "s.toml", {"walls.platen.thickness='10 mm'"});
+  EXPECT_DOUBLE_EQ(read_dem_scenario(cfg, 1).walls[1].thickness, 0.01);
+  EXPECT_DOUBLE_EQ(read_dem_scenario(Config::parse(kScenario, "s.toml", {}), 1).walls[1].thickness,
+                   0.0);  // absent: a thin disc
+  const std::string m = refusal(kScenario, {"walls.platen.thickness='-1 mm'"});
+  EXPECT_NE(m.find("thickness"), std::string::npos) << m;
+  EXPECT_NE(m.find("-0.001"), std::string::npos) << m;
+}
+
 TEST(Scenario, AWholeTableErrorCausedByAnOverrideNamesTheOverride) {
   // Issue 17: a rule across a table's keys broken by --set is the command line's fault.
   std::string m = refusal(kScenario, {"materials.gangue.poisson_ratio=0.7"});
