@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "clump/mesh.hpp"
 #include "core/shape_library.hpp"
 
 namespace clump {
@@ -28,5 +29,21 @@ double unmeasured_flatness(core::ShapeClass c);
 /// dimensions are not > 0.
 std::optional<Eigen::Vector3d> cell_dimensions_mm(const core::LibraryEntry& e,
                                                   const std::string& where);
+
+/// Superellipse exponent of a class's cross-section in representative_surface: 2 (an ellipse)
+/// for ellipsoid, cone and cylinder, 1 (a rhombus: an angular section) for a prism, 8 (a
+/// rectangle with rounded corners) for a sheet.
+double section_exponent(core::ShapeClass c);
+
+/// The closed surface of a measured representative r of cell e [mm], long axis along x: the
+/// intersection of the extrusions of its Fourier-rebuilt plan outline (x, y) and its side
+/// silhouette (x, z) where it had a side view (the side's x range stretched onto the plan's),
+/// else of the plan and the plan's own width profile scaled to the thickness S (r's S, else
+/// the cell's mean S, else unmeasured_flatness x I): a section at x is as thick as it is wide,
+/// times S / I. Cross-sections have the class's section_exponent (loft_silhouettes, 48 x 48).
+/// \throws std::invalid_argument naming `where`, the cell and the particle for an unusable
+/// outline (fewer than 3 points, no area, no thickness).
+TriMesh representative_surface(const core::Representative& r, const core::LibraryEntry& e,
+                               const std::string& where);
 
 }  // namespace clump

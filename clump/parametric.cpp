@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace clump {
 namespace {
@@ -297,7 +298,11 @@ bool crossing_interval(const Eigen::MatrixX2d& P, double x, double& lo, double& 
 }  // namespace
 
 TriMesh loft_silhouettes(const Eigen::MatrixX2d& plan, const Eigen::MatrixX2d& side, int n_sections,
-                         int n_around) {
+                         int n_around, double section_exponent) {
+  if (!(section_exponent >= 1))
+    throw std::invalid_argument("silhouettes: section exponent " +
+                                std::to_string(section_exponent) + " must be >= 1");
+  const double q = 2 / section_exponent;
   if (plan.rows() < 3 || side.rows() < 3)
     throw std::invalid_argument("silhouettes: need >= 3 points each");
   if (n_sections < 3 || n_around < 8)
@@ -318,8 +323,8 @@ TriMesh loft_silhouettes(const Eigen::MatrixX2d& plan, const Eigen::MatrixX2d& s
     Eigen::MatrixX2d r(n_around, 2);
     for (int i = 0; i < n_around; ++i) {
       const double th = 2 * kPi * i / n_around, c = std::cos(th), sn = std::sin(th);
-      r.row(i) << yc + hy * std::copysign(std::pow(std::abs(c), 0.25), c),
-          zc + hz * std::copysign(std::pow(std::abs(sn), 0.25), sn);
+      r.row(i) << yc + hy * std::copysign(std::pow(std::abs(c), q), c),
+          zc + hz * std::copysign(std::pow(std::abs(sn), q), sn);
     }
     if (rings.empty()) c_first = {yc, zc};
     c_last = {yc, zc};

@@ -55,10 +55,11 @@ TriMesh loft_outlines(const std::vector<Eigen::MatrixX2d>& outlines,
 /// a side silhouette (x, z) along y, as a loft of n_sections cross-sections along x. Exact
 /// where every line x = const crosses each silhouette in one interval (x-monotone outlines,
 /// e.g. convex ones); otherwise the interval's hull is used. Sections are superellipses
-/// (exponent 8) inscribed in the rectangles of the two intervals: slightly rounded edges.
-/// \throws std::invalid_argument if the silhouettes' x ranges do not overlap.
+/// |y/a|^p + |z/b|^p = 1 inscribed in the rectangles of the two intervals: p = 8 (the
+/// default) slightly rounded edges, 2 an ellipse, 1 a rhombus.
+/// \throws std::invalid_argument if the silhouettes' x ranges do not overlap or p < 1.
 TriMesh loft_silhouettes(const Eigen::MatrixX2d& plan_xy, const Eigen::MatrixX2d& side_xz,
-                         int n_sections = 48, int n_around = 48);
+                         int n_sections = 48, int n_around = 48, double section_exponent = 8);
 
 /// Resamples a closed outline to n points equally spaced by arc length, counter-clockwise,
 /// starting where the ray from the centroid along +x leaves it. #n by 2.

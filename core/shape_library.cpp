@@ -85,6 +85,23 @@ std::string library_to_json(const ShapeLibrary& lib) {
       for (const auto& p : o) poly.push_back({p[0], p[1]});
       c["outlines_mm"].push_back(poly);
     }
+    c["representatives"] = json::array();
+    for (const Representative& r : e.representatives) {
+      auto outline = [](const OutlineMm& o) {
+        json poly = json::array();
+        for (const auto& p : o) poly.push_back({p[0], p[1]});
+        return poly;
+      };
+      c["representatives"].push_back({{"photo", r.photo},
+                                      {"particle_id", r.particle_id},
+                                      {"harmonics", r.harmonics},
+                                      {"weight", r.weight},
+                                      {"L_mm", num(r.L_mm)},
+                                      {"I_mm", num(r.I_mm)},
+                                      {"S_mm", num(r.S_mm)},
+                                      {"plan_mm", outline(r.plan_mm)},
+                                      {"side_mm", outline(r.side_mm)}});
+    }
     j["classes"].push_back(c);
   }
   j["notes"] = lib.notes;
@@ -141,6 +158,34 @@ ShapeLibrary from_json(const nlohmann::json& j, const std::string& w) {
         OutlineMm o;
         for (const auto& p : poly) o.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
         e.outlines_mm.push_back(std::move(o));
+      }
+      if (c.contains("representatives")) {
+        std::size_t k = 0;
+        for (const auto& rj : c.at("representatives")) {
+          field =
+              "classes[" + std::to_string(n - 1) + "].representatives[" + std::to_string(k++) + "]";
+          auto outline = [](const json& poly) {
+            OutlineMm o;
+            for (const auto& p : poly) o.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+            return o;
+          };
+          Representative r;
+          r.photo = rj.at("photo").get<std::string>();
+          r.particle_id = rj.at("particle_id").get<int>();
+          r.harmonics = rj.at("harmonics").get<int>();
+          r.weight = rj.at("weight").get<double>();
+          r.L_mm = get_num(rj.at("L_mm"));
+          r.I_mm = get_num(rj.at("I_mm"));
+          r.S_mm = get_num(rj.at("S_mm"));
+          r.plan_mm = outline(rj.at("plan_mm"));
+          r.side_mm = outline(rj.at("side_mm"));
+          if (r.plan_mm.size() < 3 || !(r.weight > 0) ||
+              (!r.side_mm.empty() && r.side_mm.size() < 3))
+            throw std::invalid_argument(w + ": " + field +
+                                        ": needs a plan outline of >= 3 points, a weight > 0 "
+                                        "and a side outline of >= 3 points or none");
+          e.representatives.push_back(std::move(r));
+        }
       }
       lib.entries.push_back(std::move(e));
     }

@@ -22,6 +22,21 @@ using OutlineMm = std::vector<std::array<double, 2>>;
 /// "over 40 mm" for k = -1 or past the last edge, "unscaled" for k = -2.
 std::string sieve_class_name(const std::vector<double>& edges_m, int k);
 
+/// A measured particle chosen to stand for its cell, with what clump/ needs to build its
+/// surface (the study's "closed curves stacked into a surface").
+struct Representative {
+  std::string photo;     ///< source photograph, file name
+  int particle_id = -1;  ///< its id in that photograph (particles.csv, labels/)
+  int harmonics = 0;     ///< complex Fourier harmonics of plan_mm (shape::fit_fourier_outline)
+  double weight = 0;     ///< share of the cell's members nearest to it [-]; the weights sum to 1
+  double L_mm = 0, I_mm = 0, S_mm = 0;  ///< its L >= I [mm]; S [mm], NaN if unknown
+  /// Plan outline rebuilt from its Fourier series [mm]: centred, long axis along x, ccw.
+  OutlineMm plan_mm;
+  /// Side-view silhouette [mm]: centred, long axis along x, S along y (up), ccw; empty if the
+  /// particle had no side view.
+  OutlineMm side_mm;
+};
+
 /// One (sieve class, shape class) cell. Lengths are kept in mm, as the file holds them, so
 /// that reading and writing a library changes no byte (a metre conversion and back would
 /// change the last digit of about one length in nine).
@@ -34,8 +49,12 @@ struct LibraryEntry {
   double mean_L_mm = 0, mean_I_mm = 0, mean_S_mm = 0;  ///< mean L >= I >= S [mm]; NaN unknown
   double mean_elongation = 0, mean_flatness = 0, mean_circularity = 0, mean_solidity = 0,
          mean_roundness = 0, mean_angularity = 0, mean_rectangularity = 0;  ///< [-], NaN unknown
-  /// Representative plan outlines [mm], each centred, long axis along x, counter-clockwise.
+  /// Representative plan outlines [mm], each centred, long axis along x, counter-clockwise
+  /// (the representatives' plan_mm, in the same order).
   std::vector<OutlineMm> outlines_mm;
+  /// Up to n measured particles chosen to span the cell's spread of elongation, flatness and
+  /// roundness (shape::build_library). Absent in libraries written before they were kept.
+  std::vector<Representative> representatives;
 };
 
 /// The whole library.

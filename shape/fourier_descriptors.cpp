@@ -183,4 +183,74 @@ EllipticDescriptors elliptic_descriptors(const Outline& outline, int n_harmonics
   return e;
 }
 
+namespace {
+
+// The outline's arc-length samples and their DFT / n, in the input frame.
+struct Spectrum {
+  Outline samples;
+  std::vector<std::complex<double>> c;
+};
+
+Spectrum spectrum(const Outline& outline, int n_points, const char* what) {
+  if (!is_power_of_two(n_points) || n_points < 8)
+    throw std::invalid_argument(std::string(what) + ": n_points = " + std::to_string(n_points) +
+                                " must be a power of two >= 8");
+  if (outline.rows() < 3 || !(area(outline) > 0))
+    throw std::invalid_argument(std::string(what) + ": degenerate outline (" +
+                                std::to_string(outline.rows()) + " points, zero area)");
+  Spectrum s;
+  s.samples = resample_arc_length(outline, n_points);
+  std::vector<std::complex<double>> z(n_points);
+  for (int j = 0; j < n_points; ++j) z[j] = {s.samples(j, 0), s.samples(j, 1)};
+  s.c = dft_over_n(z);
+  return s;
+}
+
+// sum_{|k| <= h} c_k exp(2 pi i j k / n) at j = 0..n-1 (direct sum: h and n are small).
+Outline truncated_series(const std::vector<std::complex<double>>& c, int h) {
+  const int n = static_cast<int>(c.size());
+  Outline out(n, 2);
+  for (int j = 0; j < n; ++j) {
+    std::complex<double> z = c[0];
+    for (int k = 1; k <= h; ++k) {
+      const double a = 2 * std::numbers::pi * j * k / n;
+      z += c[k] * std::polar(1.0, a) + c[n - k] * std::polar(1.0, -a);
+    }
+    out.row(j) << z.real(), z.imag();
+  }
+  return out;
+}
+
+}  // namespace
+
+Outline fourier_reconstruct(const Outline& outline, int harmonics, int n_points) {
+  const Spectrum s = spectrum(outline, n_points, "fourier_reconstruct");
+  if (harmonics < 1 || harmonics >= n_points / 2)
+    throw std::invalid_argument("fourier_reconstruct: harmonics = " + std::to_string(harmonics) +
+                                " must be in [1, " + std::to_string(n_points / 2 - 1) + "]");
+  return truncated_series(s.c, harmonics);
+}
+
+FourierFit fit_fourier_outline(const Outline& outline, double max_deviation, double max_area_error,
+                               int n_points) {
+  if (!(max_deviation > 0) || !(max_area_error > 0))
+    throw std::invalid_argument("fit_fourier_outline: bounds must be > 0 (max_deviation " +
+                                std::to_string(max_deviation) + ", max_area_error " +
+                                std::to_string(max_area_error) + ")");
+  const Spectrum s = spectrum(outline, n_points, "fit_fourier_outline");
+  const double a0 = area(s.samples);
+  const double d_eq = std::sqrt(4 * a0 / std::numbers::pi);
+  FourierFit f;
+  for (int h = 2; h < n_points / 2; ++h) {
+    Outline r = truncated_series(s.c, h);
+    f.harmonics = h;
+    f.area_error = std::abs(area(r) - a0) / a0;
+    f.max_deviation = (r - s.samples).rowwise().norm().maxCoeff() / d_eq;
+    f.outline = std::move(r);
+    f.within_bounds = f.area_error <= max_area_error && f.max_deviation <= max_deviation;
+    if (f.within_bounds) break;
+  }
+  return f;
+}
+
 }  // namespace shape

@@ -62,4 +62,30 @@ struct EllipticDescriptors {
 /// \throws std::invalid_argument for a degenerate outline or n_harmonics < 2.
 EllipticDescriptors elliptic_descriptors(const Outline& outline, int n_harmonics = 10);
 
+/// The outline rebuilt from its complex Fourier series truncated at `harmonics` (Bowman, Soga
+/// & Drummond 2001, eq. 1 with |k| <= harmonics): the outline resampled at n_points points
+/// equally spaced in arc length, z_j = x_j + i y_j, Z_k = (1/n) sum_j z_j exp(-2 pi i j k / n),
+/// and z(t_j) = sum_{|k| <= harmonics} Z_k exp(2 pi i j k / n). In the input's frame, unit,
+/// direction and starting point (no normalisation), n_points points.
+/// \pre n_points a power of two >= 8, 1 <= harmonics < n_points / 2.
+/// \throws std::invalid_argument otherwise or for a degenerate outline.
+Outline fourier_reconstruct(const Outline& outline, int harmonics, int n_points = 128);
+
+/// A truncated Fourier series fitted to an outline by the reconstruction-error rule below.
+struct FourierFit {
+  int harmonics = 0;           ///< the fewest harmonics meeting both bounds
+  Outline outline;             ///< fourier_reconstruct(outline, harmonics, n_points)
+  double area_error = 0;       ///< |A_fit - A| / A [-]
+  double max_deviation = 0;    ///< max_j |z_fit(t_j) - z(t_j)| / d_eq [-] (same t: no sliding)
+  bool within_bounds = false;  ///< false: even n_points/2 - 1 harmonics missed a bound
+};
+
+/// The reconstruction-error rule of the shape library: the fewest harmonics N (from 2) whose
+/// reconstruction deviates from the resampled outline by at most max_deviation x d_eq at every
+/// point and whose area is within max_area_error of the outline's. If none does, the most
+/// (n_points / 2 - 1) with within_bounds = false.
+/// \throws std::invalid_argument as fourier_reconstruct, or for a bound <= 0.
+FourierFit fit_fourier_outline(const Outline& outline, double max_deviation = 0.015,
+                               double max_area_error = 0.005, int n_points = 128);
+
 }  // namespace shape

@@ -40,6 +40,9 @@ struct LibraryParticle {
   double elongation = 0, flatness = 0, circularity = 0, solidity = 0, roundness = 0, angularity = 0,
          rectangularity = 0;  ///< [-]
   Outline outline_m;          ///< plan outline [m] (any position and orientation)
+  Outline side_outline_m;     ///< side-view silhouette [m] (image frame, y down); empty if none
+  std::string photo;          ///< source photograph, for the representatives' record
+  int id = -1;                ///< its id in that photograph
 };
 
 /// The library record and its one reader and writer (library.json) are core's:
@@ -47,7 +50,19 @@ struct LibraryParticle {
 using core::LibraryEntry;
 using Library = core::ShapeLibrary;
 
-/// Builds the library. \throws std::invalid_argument for invalid sieve classes.
+/// Up to n members chosen to span a cell: the one nearest the cell's mean (elongation I/L,
+/// flatness S/I, roundness; a NaN flatness counts as 0), then repeatedly the one farthest (in
+/// that Euclidean space) from those chosen (farthest-point sampling; ties to the earlier).
+/// Returns indices into `members` in the order chosen, and in `weight` (same order) the share
+/// of the members nearer to each chosen one than to any other (ties to the earlier).
+std::vector<int> choose_representatives(const std::vector<const LibraryParticle*>& members, int n,
+                                        std::vector<double>* weight = nullptr);
+
+/// Builds the library: per cell, counts, means and up to n_outlines representatives
+/// (choose_representatives), each with its plan outline rebuilt from its Fourier series by
+/// fit_fourier_outline's rule (deviation <= 1.5 % of d_eq, area within 0.5 %) and its side
+/// silhouette where it had one (mirrored along x if that matches the plan's width profile
+/// better). \throws std::invalid_argument for invalid sieve classes.
 Library build_library(const std::vector<LibraryParticle>& particles, const SieveClasses& sieve,
                       int n_outlines = 3);
 

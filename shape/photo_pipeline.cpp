@@ -313,6 +313,7 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
 
   // Side view, if any: particles in a row, paired by left-to-right order.
   std::vector<SideView> side;
+  std::vector<Outline> ss_outlines;  // the side silhouettes, image frame (y down) [px]
   std::vector<int> pairing;
   if (in.side_view) {
     try {
@@ -321,6 +322,7 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       for (const auto& p : s.particles) px.push_back(p.centroid_px.x());
       for (const auto& p : ss.particles) {
         side.push_back(measure_side_view(p.outline_px));
+        ss_outlines.push_back(p.outline_px);
         sx.push_back(side.back().centroid_x_px);
       }
       pairing = pair_by_x_order(px, sx);
@@ -328,6 +330,7 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
     } catch (const std::exception& e) {
       r.problems.push_back(in.side_view->string() + ": side view not used: " + e.what());
       side.clear();
+      ss_outlines.clear();
       pairing.clear();
     }
   }
@@ -345,6 +348,7 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
     if (!pairing.empty()) {
       t_px = side[static_cast<std::size_t>(pairing[k])].height_px;
       q.side_rectangularity = side[static_cast<std::size_t>(pairing[k])].rectangularity;
+      q.side_outline_px = ss_outlines[static_cast<std::size_t>(pairing[k])];
       q.thickness_source = "side view";
     } else if (auto t = in.thickness_mm.find(p.id); t != in.thickness_mm.end()) {
       if (r.mm_per_px > 0) {

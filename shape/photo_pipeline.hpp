@@ -70,6 +70,7 @@ struct PhotoParticle {
   bool was_split = false;
   Eigen::Vector2d centroid_px{0, 0};
   Outline outline_px;
+  Outline side_outline_px;  ///< its side-view silhouette (image frame, y down) [px]; empty if none
 };
 
 /// Where the photo's scale came from.

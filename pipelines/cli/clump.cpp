@@ -52,6 +52,7 @@ struct Job {
   clump::TriMesh mesh;                     // in source units
   clump::TemplateSource source;
   double number_share = 1;  // particles of this shape and size class by number (library count)
+  double weight = 1;        // drawing weight within its cell (templates.json)
 };
 
 std::string fmt_dims(double L, double I, double S) {
@@ -96,20 +97,15 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
     jobs.push_back(std::move(j));
   }
   if (!a.library.empty()) {
-    // Each cell becomes its class's parametric surface with the cell's dimensions.
-    // TODO(#12): surfaces from the cell's measured outlines.
+    // Each cell's measured representatives become surfaces lofted through their plan outline
+    // and side silhouette (the study's closed curves stacked into a surface); a cell without
+    // measured outlines (unscaled photographs) becomes its class's parametric surface with the
+    // cell's dimensions.
     const core::ShapeLibrary lib = core::read_library(a.library);
     const std::size_t before = jobs.size();
     for (const core::LibraryEntry& e : lib.entries) {
       const std::optional<Eigen::Vector3d> d = clump::cell_dimensions_mm(e, a.library);
       if (!d) continue;
-      Job j;
-      j.mesh = clump::make_parametric_mesh(e.shape, d->x(), d->y(), d->z(), po);
-      j.mesh = clump::validate_mesh(
-          j.mesh, a.library + " [" + e.size_class + ", " + clump::to_string(e.shape) + "]");
-      j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape));
-      j.source.kind = "parametric";
-      j.source.file = a.library;
       core::TemplateCell cell;
       cell.size_class = e.size_class;
       const int k = lib.size_index(e);
@@ -121,12 +117,40 @@ std::vector<Job> collect_jobs(const ClumpArgs& a) {
       cell.fraction_of_size_class = e.fraction_of_size_class;
       cell.elongation = d->x() / d->y();
       cell.flatness = d->z() / d->y();
-      j.cell = cell;
-      j.source.shape_class = clump::to_string(e.shape);
-      j.source.mesh_unit = "mm";
-      j.source.unit_to_m = 1e-3;
-      j.number_share = e.count > 0 ? e.count : e.fraction_of_all > 0 ? e.fraction_of_all : 1.0;
-      jobs.push_back(std::move(j));
+      const std::string where =
+          a.library + " [" + e.size_class + ", " + clump::to_string(e.shape) + "]";
+      const double share = e.count > 0 ? e.count : e.fraction_of_all > 0 ? e.fraction_of_all : 1.0;
+      auto add = [&](Job j) {
+        j.cell = cell;
+        j.source.file = a.library;
+        j.source.shape_class = clump::to_string(e.shape);
+        j.source.mesh_unit = "mm";
+        j.source.unit_to_m = 1e-3;
+        j.number_share = share * j.weight;
+        jobs.push_back(std::move(j));
+      };
+      for (std::size_t r = 0; r < e.representatives.size(); ++r) {
+        const core::Representative& rep = e.representatives[r];
+        Job j;
+        j.mesh = clump::validate_mesh(clump::representative_surface(rep, e, a.library),
+                                      where + " particle " + std::to_string(rep.particle_id));
+        j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape) + "_" +
+                                 std::to_string(r + 1));
+        j.source.kind = "outline";
+        j.source.photo = rep.photo;
+        j.source.particle_id = rep.particle_id;
+        j.source.harmonics = rep.harmonics;
+        j.weight = rep.weight;
+        add(std::move(j));
+      }
+      if (e.representatives.empty()) {
+        Job j;
+        j.mesh = clump::validate_mesh(
+            clump::make_parametric_mesh(e.shape, d->x(), d->y(), d->z(), po), where);
+        j.name = core::file_stem(e.size_class + "_" + clump::to_string(e.shape));
+        j.source.kind = "parametric";
+        add(std::move(j));
+      }
     }
     if (jobs.size() == before)
       throw std::invalid_argument(a.library +
@@ -228,14 +252,20 @@ void run_clump(const ClumpArgs& a) {
                        {"build_seconds", t.build_seconds},
                        {"metrics_seconds", t.metrics_seconds}});
     if (j.cell) {
-      core::TemplateCell cell = *j.cell;
       core::TemplateEntry e;
       e.file = j.name + ".json";
+      e.weight = j.weight;
       e.kind = t.source.kind;
+      e.photo = t.source.photo;
+      e.particle_id = t.source.particle_id;
+      e.harmonics = t.source.harmonics;
       e.n_spheres = static_cast<int>(t.spheres.size());
       e.iou = t.has_metrics ? m.iou : t.fill.grid_iou;
-      cell.templates.push_back(e);
-      tlib.cells.push_back(cell);
+      // A cell's representatives follow one another: they share its record.
+      if (tlib.cells.empty() || tlib.cells.back().size_class != j.cell->size_class ||
+          tlib.cells.back().shape != j.cell->shape)
+        tlib.cells.push_back(*j.cell);
+      tlib.cells.back().templates.push_back(e);
     }
     if (!a.quiet)
       std::cerr << "gangue clump: " << j.name << ": " << t.spheres.size() << " spheres, IoU "

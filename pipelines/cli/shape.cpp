@@ -321,7 +321,12 @@ std::vector<shape::LibraryParticle> library_particles(const std::vector<Row>& ro
     lp.roundness = px.roundness;
     lp.angularity = px.angularity;
     lp.rectangularity = px.rectangularity;
-    if (row.mm_per_px > 0) lp.outline_m = r.outline_px * k;
+    if (row.mm_per_px > 0) {
+      lp.outline_m = r.outline_px * k;
+      if (r.side_outline_px.rows() >= 3) lp.side_outline_m = r.side_outline_px * k;
+    }
+    lp.photo = row.photo;
+    lp.id = r.id;
     lps.push_back(std::move(lp));
   }
   return lps;

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <string>
+
+#include "clump/mass_properties.hpp"
+#include "clump/mesh.hpp"
 
 namespace clump {
 namespace {
@@ -59,6 +64,72 @@ TEST(Library, EmptyOrUnmeasurableCellsHaveNoSurfaceAndBadOnesNameTheFile) {
     EXPECT_NE(std::string(ex.what()).find("my_library.json"), std::string::npos);
     EXPECT_NE(std::string(ex.what()).find("prism"), std::string::npos);
   }
+}
+
+core::OutlineMm ellipse_mm(double a, double b, int n = 64) {
+  core::OutlineMm o;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * std::numbers::pi * i / n;
+    o.push_back({a * std::cos(t), b * std::sin(t)});
+  }
+  return o;
+}
+
+// A plan ellipse with no side view lofts into the ellipsoid of its S: the plan's own width
+// profile scaled to S, elliptic sections.
+TEST(Library, RepresentativeWithoutASideViewTakesItsPlanProfileScaledToS) {
+  const core::LibraryEntry e = cell(core::ShapeClass::kEllipsoid, 20, 12, 6, 0.6, 0.5);
+  core::Representative r;
+  r.photo = "p.png";
+  r.particle_id = 3;
+  r.weight = 1;
+  r.plan_mm = ellipse_mm(10, 6, 256);
+  r.S_mm = 6;
+  const TriMesh m = representative_surface(r, e, "lib.json");
+  EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).describe();
+  const double exact = std::numbers::pi / 6 * 20 * 12 * 6;
+  EXPECT_NEAR(mesh_mass_properties(m).volume / exact, 1.0, 0.02);
+  // Without its own S the cell's mean S is used; a class with no S at all takes the typical
+  // flatness.
+  r.S_mm = kNaN;
+  EXPECT_NEAR(mesh_mass_properties(representative_surface(r, e, "lib.json")).volume / exact, 1.0,
+              0.02);
+  r.plan_mm.resize(2);
+  try {
+    representative_surface(r, e, "lib.json");
+    ADD_FAILURE() << "a 2-point outline was accepted";
+  } catch (const std::invalid_argument& ex) {
+    const std::string w = ex.what();
+    EXPECT_NE(w.find("lib.json"), std::string::npos) << w;
+    EXPECT_NE(w.find("particle 3 of p.png"), std::string::npos) << w;
+  }
+}
+
+// Issue 12's check: the loft of a box's plan and side within 2 % in volume (a sheet's
+// near-rectangular sections); a prism's section is angular (a rhombus), a cylinder's elliptic.
+TEST(Library, RepresentativeWithASideViewIsThePlanAndSideIntersection) {
+  core::Representative r;
+  r.weight = 1;
+  r.plan_mm = {{-15, -5}, {15, -5}, {15, 5}, {-15, 5}};
+  r.side_mm = {{-14, -2}, {14, -2}, {14, 2}, {-14, 2}};  // stretched onto the plan's 30 mm
+  const double box = 30 * 10 * 4;
+  const double sheet =
+      mesh_mass_properties(
+          representative_surface(r, cell(core::ShapeClass::kSheet, 30, 10, 4, 0.33, 0.4), "l"))
+          .volume;
+  const double super8 = std::pow(std::tgamma(1 + 1.0 / 8), 2) / std::tgamma(1 + 2.0 / 8);
+  EXPECT_NEAR(sheet / (box * super8), 1.0, 0.02);
+  EXPECT_GT(sheet / box, 0.95);
+  const double prism =
+      mesh_mass_properties(
+          representative_surface(r, cell(core::ShapeClass::kPrism, 30, 10, 4, 0.33, 0.4), "l"))
+          .volume;
+  EXPECT_NEAR(prism / (box / 2), 1.0, 0.02);
+  const double cyl =
+      mesh_mass_properties(
+          representative_surface(r, cell(core::ShapeClass::kCylinder, 30, 10, 4, 0.33, 0.4), "l"))
+          .volume;
+  EXPECT_NEAR(cyl / (box * std::numbers::pi / 4), 1.0, 0.02);
 }
 
 }  // namespace

@@ -87,6 +87,21 @@ TEST(Loft, SilhouettesOfTwoRectanglesMakeABox) {
   EXPECT_LT(v, 12.0);
 }
 
+// Issue 12's check: the loft of a box's plan and side within 2 % in volume, with sections that
+// fill their rectangle (a high exponent); an exponent of 2 gives an elliptic section, 1 a rhombus.
+TEST(Loft, SilhouetteSectionsFollowTheirExponent) {
+  Eigen::MatrixX2d plan(4, 2), side(4, 2);
+  plan << 0, 0, 6, 0, 6, 2, 0, 2;
+  side << 0, 0, 6, 0, 6, 1, 0, 1;
+  for (const auto& [p, fill] :
+       {std::pair{40.0, 1.0}, std::pair{2.0, kPi / 4}, std::pair{1.0, 0.5}}) {
+    const TriMesh m = loft_silhouettes(plan, side, 64, 128, p);
+    EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).describe();
+    EXPECT_NEAR(mesh_mass_properties(m).volume / (12 * fill), 1.0, 0.02) << "exponent " << p;
+  }
+  EXPECT_THROW(loft_silhouettes(plan, side, 64, 64, 0.5), std::invalid_argument);
+}
+
 TEST(Loft, ResampledOutlineIsCounterClockwiseAndEvenlySpaced) {
   Eigen::MatrixX2d sq(4, 2);
   sq << 0, 0, 0, 1, 1, 1, 1, 0;  // clockwise unit square

@@ -97,5 +97,43 @@ TEST(ShapeLibrary, ErrorsNameTheFileAndTheField) {
   EXPECT_THROW(read_library("/nonexistent/library.json"), std::runtime_error);
 }
 
+TEST(ShapeLibrary, RepresentativesRoundTripAndOlderFilesWithoutThemRead) {
+  ShapeLibrary lib = two_cells();
+  Representative r;
+  r.photo = "plan 1.png";
+  r.particle_id = 12;
+  r.harmonics = 9;
+  r.weight = 1;
+  r.L_mm = 14.5, r.I_mm = 10.25, r.S_mm = std::nan("");
+  r.plan_mm = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  lib.entries[0].representatives = {r};
+  const std::string text = library_to_json(lib);
+  const ShapeLibrary back = library_from_json(text, "lib.json");
+  ASSERT_EQ(back.entries[0].representatives.size(), 1u);
+  const Representative& b = back.entries[0].representatives[0];
+  EXPECT_EQ(b.photo, "plan 1.png");
+  EXPECT_EQ(b.particle_id, 12);
+  EXPECT_EQ(b.harmonics, 9);
+  EXPECT_TRUE(std::isnan(b.S_mm));
+  EXPECT_EQ(b.plan_mm, r.plan_mm);
+  EXPECT_TRUE(b.side_mm.empty());
+  EXPECT_EQ(library_to_json(back), text);
+  // A library written before representatives were kept has none, and reads.
+  auto j = nlohmann::json::parse(text);
+  for (auto& c : j.at("classes")) c.erase("representatives");
+  EXPECT_TRUE(library_from_json(j.dump(), "old.json").entries[0].representatives.empty());
+  // A bad one names the file and where it is.
+  j = nlohmann::json::parse(text);
+  j["classes"][0]["representatives"][0]["weight"] = 0;
+  try {
+    library_from_json(j.dump(), "my/library.json");
+    ADD_FAILURE() << "a zero weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("my/library.json"), std::string::npos) << w;
+    EXPECT_NE(w.find("classes[0].representatives[0]"), std::string::npos) << w;
+  }
+}
+
 }  // namespace
 }  // namespace core

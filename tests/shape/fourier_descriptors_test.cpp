@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -123,6 +126,106 @@ TEST(FourierDescriptors, RejectsBadInput) {
   EXPECT_THROW(radial_descriptors(c, 8), std::invalid_argument);
   EXPECT_THROW(complex_descriptors(Outline(2, 2)), std::invalid_argument);
   EXPECT_THROW(elliptic_descriptors(c, 1), std::invalid_argument);
+}
+
+// A convex polygon with its corners rounded by radius rho (the Minkowski sum of the polygon
+// shrunk by rho with a disc), sampled densely; its exact area for the check.
+Outline rounded_polygon(const std::vector<Eigen::Vector2d>& v, double rho, double* exact_area) {
+  Outline o(0, 2);
+  const int n = static_cast<int>(v.size());
+  double a = 0, per = 0;
+  for (int i = 0; i < n; ++i) {
+    a += v[i].x() * v[(i + 1) % n].y() - v[(i + 1) % n].x() * v[i].y();
+    per += (v[(i + 1) % n] - v[i]).norm();
+  }
+  a /= 2;
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d p0 = v[(i + n - 1) % n], p1 = v[i], p2 = v[(i + 1) % n];
+    const Eigen::Vector2d e0 = (p1 - p0).normalized(), e1 = (p2 - p1).normalized();
+    const Eigen::Vector2d n0(e0.y(), -e0.x()), n1(e1.y(), -e1.x());  // outward (ccw polygon)
+    // Corner centre: the vertex moved inward so both edges lie rho away.
+    const double half = std::acos(std::clamp(-e0.dot(e1), -1.0, 1.0)) / 2;
+    const Eigen::Vector2d bis = (-n0 - n1).normalized();
+    const Eigen::Vector2d c = p1 + bis * (rho / std::sin(half));
+    const double t0 = std::atan2(n0.y(), n0.x());
+    double t1 = std::atan2(n1.y(), n1.x());
+    if (t1 < t0) t1 += 2 * kPi;
+    for (int k = 0; k <= 40; ++k) {
+      const double t = t0 + (t1 - t0) * k / 40;
+      pts.emplace_back(c + rho * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    }
+  }
+  // The shrunk polygon's area and perimeter give the rounded one's: A_core + P_core rho + pi rho^2.
+  double inset = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d e0 = (v[i] - v[(i + n - 1) % n]).normalized(),
+                          e1 = (v[(i + 1) % n] - v[i]).normalized();
+    inset += 1 / std::tan(std::acos(std::clamp(-e0.dot(e1), -1.0, 1.0)) / 2);
+  }
+  const double per_core = per - 2 * rho * inset;
+  const double a_core = a - rho * per + rho * rho * inset;
+  *exact_area = a_core + per_core * rho + kPi * rho * rho;
+  o.resize(static_cast<Eigen::Index>(pts.size()), 2);
+  for (std::size_t i = 0; i < pts.size(); ++i) o.row(static_cast<Eigen::Index>(i)) = pts[i];
+  return o;
+}
+
+// Issue 12's check: the Fourier reconstruction of known outlines (an ellipse, a rounded
+// triangle, a rounded rectangle) within 1 % in area, by the library's harmonic-count rule.
+TEST(FourierFit, KnownOutlinesAreRebuiltWithin1PercentInArea) {
+  const Outline ellipse = test::ellipse_outline(30, 12, 2000, 5, -3);
+  double a_tri = 0, a_rect = 0;
+  const Outline tri = rounded_polygon({{0, 0}, {40, 0}, {15, 30}}, 3, &a_tri);
+  const Outline rect = rounded_polygon({{0, 0}, {50, 0}, {50, 20}, {0, 20}}, 4, &a_rect);
+  EXPECT_NEAR(area(rect), a_rect, 1e-3 * a_rect);  // the fixture itself
+  EXPECT_NEAR(area(tri), a_tri, 1e-3 * a_tri);
+  struct Case {
+    const char* name;
+    Outline o;
+    double exact;
+  };
+  int h_ellipse = 0, h_rect = 0;
+  for (const Case& c :
+       {Case{"ellipse", ellipse, kPi * 30 * 12}, Case{"rounded triangle", tri, a_tri},
+        Case{"rounded rectangle", rect, a_rect}}) {
+    const FourierFit f = fit_fourier_outline(c.o);
+    EXPECT_TRUE(f.within_bounds) << c.name;
+    EXPECT_LE(f.max_deviation, 0.015) << c.name;
+    EXPECT_LE(f.area_error, 0.005) << c.name;
+    EXPECT_NEAR(area(f.outline) / c.exact, 1.0, 0.01) << c.name << " with " << f.harmonics;
+    EXPECT_EQ(f.outline.rows(), 128);
+    // The fewest harmonics: one fewer misses a bound.
+    if (f.harmonics > 2) {
+      const Outline fewer = fourier_reconstruct(c.o, f.harmonics - 1);
+      const Outline samples = resample_arc_length(c.o, 128);
+      const double d_eq = std::sqrt(4 * area(samples) / kPi);
+      const bool ok = std::abs(area(fewer) - area(samples)) / area(samples) <= 0.005 &&
+                      (fewer - samples).rowwise().norm().maxCoeff() / d_eq <= 0.015;
+      EXPECT_FALSE(ok) << c.name;
+    }
+    if (std::string(c.name) == "ellipse") h_ellipse = f.harmonics;
+    if (std::string(c.name) == "rounded rectangle") h_rect = f.harmonics;
+  }
+  EXPECT_LE(h_ellipse, 7);       // a 2.5 : 1 ellipse in arc length: a few odd harmonics
+  EXPECT_GT(h_rect, h_ellipse);  // corners need more
+}
+
+TEST(FourierFit, ReconstructionKeepsFrameAndRejectsBadInput) {
+  // Every harmonic kept but the Nyquist one: the 64 arc-length samples of a smooth curve come
+  // back nearly point for point.
+  const Outline e = test::ellipse_outline(20, 10, 2000, 7, 4);
+  const Outline r = fourier_reconstruct(e, 31, 64);
+  EXPECT_NEAR(centroid(r).x(), 7, 1e-6);  // not normalised: the input's frame
+  EXPECT_NEAR(centroid(r).y(), 4, 1e-6);
+  const Outline samples = resample_arc_length(e, 64);
+  EXPECT_LT((r - samples).rowwise().norm().maxCoeff(), 1e-3 * 20);
+  EXPECT_NEAR(signed_area(r) / signed_area(samples), 1.0, 1e-4);  // same direction
+  EXPECT_THROW(fourier_reconstruct(e, 0), std::invalid_argument);
+  EXPECT_THROW(fourier_reconstruct(e, 64, 128), std::invalid_argument);
+  EXPECT_THROW(fourier_reconstruct(e, 3, 100), std::invalid_argument);
+  EXPECT_THROW(fit_fourier_outline(e, 0.0), std::invalid_argument);
+  EXPECT_THROW(fit_fourier_outline(Outline(2, 2)), std::invalid_argument);
 }
 
 }  // namespace

@@ -311,6 +311,53 @@ TEST(GangueShape, ShippedRendersGiveEveryClassInMillimetres) {
     EXPECT_GE(n, 6) << cls;
     EXPECT_GE(n_recognised[cls], n - 1) << cls << ": " << n_recognised[cls] << " of " << n;
   }
+
+  // Issue 12: the library keeps up to 3 representatives per cell, each with its Fourier-rebuilt
+  // plan outline and its side silhouette, and gangue clump lofts each into a template whose
+  // surface has the particle's measured dimensions; templates.json gives a cell all of them,
+  // weighted.
+  const auto lib = nlohmann::json::parse(slurp(dir / "library.json"));
+  const fs::path clump = dir / "clump";
+  ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "clump", "--library", (dir / "library.json").string(), "-n",
+                            "6", "--no-metrics", "--out", clump.string(), "--quiet"},
+                           log)),
+            0)
+      << slurp(log);
+  const auto tlib = nlohmann::json::parse(slurp(clump / "templates.json"));
+  ASSERT_EQ(tlib.at("cells").size(), lib.at("classes").size());
+  for (std::size_t c = 0; c < lib.at("classes").size(); ++c) {
+    const auto& cell = lib["classes"][c];
+    const auto& reps = cell.at("representatives");
+    const std::string name =
+        cell.at("size_class").get<std::string>() + " " + cell.at("shape").get<std::string>();
+    ASSERT_GE(reps.size(), 1u) << name;
+    EXPECT_LE(reps.size(), std::min<std::size_t>(3, cell.at("count").get<std::size_t>())) << name;
+    const auto& tcell = tlib["cells"][c];
+    ASSERT_EQ(tcell.at("templates").size(), reps.size()) << name;
+    double weights = 0;
+    for (std::size_t r = 0; r < reps.size(); ++r) {
+      EXPECT_EQ(reps[r].at("side_mm").size(), 64u) << name;
+      EXPECT_GE(reps[r].at("harmonics").get<int>(), 2) << name;
+      const auto& te = tcell["templates"][r];
+      weights += te.at("weight").get<double>();
+      EXPECT_EQ(te.at("source").at("kind"), "outline") << name;
+      EXPECT_EQ(te.at("source").at("photo"), reps[r].at("photo")) << name;
+      EXPECT_EQ(te.at("source").at("particle_id"), reps[r].at("particle_id")) << name;
+      EXPECT_EQ(te.at("source").at("harmonics"), reps[r].at("harmonics")) << name;
+      const auto t = nlohmann::json::parse(slurp(clump / te.at("file").get<std::string>()));
+      EXPECT_EQ(t.at("source").at("particle_id"), reps[r].at("particle_id")) << name;
+      // The lofted surface has the particle's L, I and S (its bounding box; a cone's I is its
+      // plan's base width, above the minimum Feret width measured).
+      const auto& d = t.at("source").at("dimensions_LIS_m");
+      const double tol = cell.at("shape") == "cone" ? 0.10 : 0.05;
+      for (const auto& [k, key] :
+           {std::pair{0, "L_mm"}, std::pair{1, "I_mm"}, std::pair{2, "S_mm"}})
+        EXPECT_NEAR(d.at(k).get<double>() * 1e3, reps[r].at(key).get<double>(),
+                    tol * reps[r].at(key).get<double>())
+            << name << " representative " << r << " " << key;
+    }
+    EXPECT_NEAR(weights, 1.0, 1e-9) << name;
+  }
   fs::remove_all(dir);
   fs::remove(log);
 }
