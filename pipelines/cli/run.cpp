@@ -305,6 +305,7 @@ struct Project {
   double mm_per_px = 0;
   std::string marker;
   long spheres = 12;
+  double accuracy = 0;  ///< clump.accuracy: target IoU in (0, 1); 0 = `spheres` each
   fs::path compress_config;
   std::string density;  ///< the sample material's density [kg/m^3], 17 digits, for the templates
 };
@@ -347,6 +348,10 @@ Project read_project(const RunArgs& a) {
   }
   p.spheres = cfg.integer_or("clump.spheres", p.spheres);
   if (p.spheres < 1 || p.spheres > 2000) cfg.fail("clump.spheres", "expected 1 to 2000 spheres");
+  p.accuracy = cfg.number_or("clump.accuracy", Unit::kNone, 0.0);
+  if (cfg.has("clump.accuracy") && !(p.accuracy > 0 && p.accuracy < 1))
+    cfg.fail("clump.accuracy",
+             "expected a target IoU in (0, 1), got " + std::to_string(p.accuracy));
   p.compress_config = rel(cfg.string("compress.config"));
   if (!fs::exists(p.compress_config))
     cfg.fail("compress.config", "'" + p.compress_config.string() + "' does not exist");
@@ -437,6 +442,12 @@ Stage clump_stage(const Project& p, const fs::path& out) {
               "",
               {"clump", "--library", library.string(), "--spheres", std::to_string(p.spheres),
                "--density", p.density, "--out", (out / "clump").string(), "--force", "--quiet"}};
+  if (p.accuracy > 0) {
+    std::ostringstream a;
+    a.precision(17);
+    a << p.accuracy;
+    clump.args.insert(clump.args.end(), {"--accuracy", a.str()});
+  }
   Hash h;
   h.add_file(library);
   for (const std::string& x : clump.args) h.add(x);

@@ -106,6 +106,7 @@ core::ClumpTemplateRecord parametric_record(core::ShapeClass c, double elongatio
   key << "gangue-factory-template/1 " << core::shape_name(c) << " " << elongation << " " << flatness
       << " " << fill.n_spheres << " " << fill.min_radius_ratio << " " << fill.prism_sides << " "
       << fill.rounding << " " << density;
+  if (fill.accuracy > 0) key << " accuracy " << fill.accuracy;  // absent: the keys made before
   Hash h;
   h.add(key.str());
   const std::filesystem::path cached =
@@ -122,6 +123,7 @@ core::ClumpTemplateRecord parametric_record(core::ShapeClass c, double elongatio
   clump::FillOptions fo;
   fo.n_spheres = fill.n_spheres;
   fo.min_radius_ratio = fill.min_radius_ratio;
+  fo.target_iou = fill.accuracy;
   fo.refine_sweeps = 6;
   clump::ParametricOptions po;
   po.prism_sides = fill.prism_sides;

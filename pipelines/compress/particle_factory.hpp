@@ -54,8 +54,13 @@ std::array<ShapeSpec, core::kNumShapeClasses> default_shapes();
 
 /// How clump/ fills the parametric surfaces of the factory.
 struct TemplateFillSpec {
-  /// Spheres per template [-], >= 1. Chosen from the sphere-budget study of docs/compress.md.
+  /// Spheres per template [-], >= 1: the CI-scale budget; the 2 kg samples take 25 (the
+  /// sphere-budget study of docs/compress.md).
+  /// With `accuracy`, the most a template may take.
   int n_spheres = 12;
+  /// Target IoU of each template with its surface, in (0, 1): the fewest spheres (up to
+  /// n_spheres) reaching it (clump::FillOptions::target_iou); 0 = n_spheres each.
+  double accuracy = 0;
   /// No sphere smaller than this times the largest [-], in (0, 1]: a small sphere sets the
   /// time step (the Rayleigh time scales with the radius).
   double min_radius_ratio = 0.4;

@@ -124,6 +124,8 @@ void validate(const SampleSpec& s) {
           "expected 1 to 1000 spheres per template");
   require(fill.min_radius_ratio > 0 && fill.min_radius_ratio <= 1, "shapes.min_radius_ratio",
           "expected a value in (0, 1]");
+  require(fill.accuracy == 0 || (fill.accuracy > 0 && fill.accuracy < 1), "shapes.accuracy",
+          "expected a target IoU in (0, 1), got " + std::to_string(fill.accuracy));
   require(fill.prism_sides >= 3, "shapes.prism_sides", "must be >= 3");
   require(fill.rounding > 0 && fill.rounding <= 1, "shapes.rounding", "expected a value in (0, 1]");
   for (int k = 0; k < core::kNumShapeClasses; ++k) {
@@ -218,6 +220,7 @@ SampleSpec read_sample_spec(const Config& cfg) {
   fill.n_spheres = static_cast<int>(cfg.integer_or("shapes.spheres", fill.n_spheres));
   fill.min_radius_ratio =
       cfg.number_or("shapes.min_radius_ratio", Unit::kNone, fill.min_radius_ratio);
+  fill.accuracy = cfg.number_or("shapes.accuracy", Unit::kNone, fill.accuracy);
   fill.prism_sides = static_cast<int>(cfg.integer_or("shapes.prism_sides", fill.prism_sides));
   fill.rounding = cfg.number_or("shapes.rounding", Unit::kNone, fill.rounding);
   fill.cache_dir = cfg.has("shapes.cache") ? std::filesystem::path(cfg.string("shapes.cache"))

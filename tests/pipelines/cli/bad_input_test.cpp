@@ -176,6 +176,18 @@ TEST_F(BadInput, ABadCompressionValueStopsGangueRunBeforeTheShapeStage) {
   EXPECT_EQ(r.output.find("[shape]"), std::string::npos) << "no stage ran:\n" << r.output;
 }
 
+TEST_F(BadInput, AClumpAccuracyOutsideZeroToOneIsRefusedBeforeAnyStage) {
+  write("photos/a.png", "x");
+  const fs::path cfg = write("tiny.toml", kTinyCompress);
+  const fs::path project = write("project.toml",
+                                 "[shape]\nphotos = [\"photos\"]\n[clump]\n"
+                                 "accuracy = 1.5\n[compress]\nconfig = \"" +
+                                     cfg.string() + "\"\n");
+  const Result r = gangue({"run", project.string(), "--out", out().string()});
+  expect_refused(r, {"project.toml", "clump.accuracy", "1.5", "(0, 1)"}, out());
+  EXPECT_EQ(r.output.find("[shape]"), std::string::npos) << "no stage ran:\n" << r.output;
+}
+
 TEST_F(BadInput, CorruptImageIsRefusedNamingTheFileAndNothingIsWritten) {
   const fs::path bad = write("pebble.png", "\x89PNG\r\n\x1a\n but then nothing an image holds");
   const Result r = gangue({"shape", bad.string(), "--out", out().string(), "-q"});

@@ -48,6 +48,8 @@ TEST(CompressSpec, BadInputIsRefusedNamingKeyAndValue) {
   expect_refused("analysis.trajectory_interval_steps=\"1 ms\"",
                  "analysis.trajectory_interval_steps", "1 ms");
   expect_refused("output.vtk_animation_strain=-0.01", "output.vtk_animation_strain", "-0.01");
+  expect_refused("shapes.accuracy=1.2", "shapes.accuracy", "1.2");
+  expect_refused("shapes.accuracy=-0.5", "shapes.accuracy", "-0.5");
 }
 
 TEST(CompressSpec, ShapesLibraryTakesTheLibrarysShapeRatio) {

@@ -173,6 +173,32 @@ TEST(ParticleFactory, ParametricTemplatesHaveTheirClassesShapes) {
   }
 }
 
+// shapes.accuracy: each template takes the fewest spheres (up to shapes.spheres) reaching the
+// target IoU, so a thin sheet takes many more than an ellipsoid; a different accuracy is a
+// different cached template.
+TEST(ParticleFactory, AnAccuracyTargetGivesThinSheetsTheSpheresTheyNeed) {
+  TemplateFillSpec fill;
+  fill.n_spheres = 80;
+  fill.accuracy = 0.75;
+  fill.cache_dir.clear();
+  const core::ClumpTemplateRecord ell =
+      parametric_record(core::ShapeClass::kEllipsoid, 1.4, 0.8, fill, 2700);
+  const core::ClumpTemplateRecord sheet =
+      parametric_record(core::ShapeClass::kSheet, 1.6, 0.2, fill, 2700);
+  ASSERT_TRUE(ell.fill && sheet.fill);
+  EXPECT_GE(ell.fill->grid_iou, 0.75);
+  EXPECT_GE(sheet.fill->grid_iou, 0.75);
+  EXPECT_LE(ell.spheres.size(), 12u);
+  EXPECT_GT(sheet.spheres.size(), 2 * ell.spheres.size());
+  EXPECT_LE(sheet.spheres.size(), 80u);
+  fill.accuracy = 0;
+  fill.n_spheres = 12;
+  const core::ClumpTemplateRecord fixed =
+      parametric_record(core::ShapeClass::kSheet, 1.6, 0.2, fill, 2700);
+  EXPECT_EQ(fixed.spheres.size(), 12u);
+  EXPECT_LT(fixed.fill->grid_iou, 0.6);  // what a fixed count leaves a thin sheet
+}
+
 TEST(ParticleFactory, CachedTemplatesAreBitIdenticalToFreshOnes) {
   TemplateFillSpec fill;
   fill.n_spheres = 7;
