@@ -25,6 +25,17 @@ nlohmann::json num(double v) {
 }
 double get_num(const nlohmann::json& j) { return j.is_null() ? kNaN : j.get<double>(); }
 
+nlohmann::json outline_to_json(const OutlineMm& o) {
+  nlohmann::json poly = nlohmann::json::array();
+  for (const auto& p : o) poly.push_back({p[0], p[1]});
+  return poly;
+}
+OutlineMm outline_from_json(const nlohmann::json& poly) {
+  OutlineMm o;
+  for (const auto& p : poly) o.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+  return o;
+}
+
 }  // namespace
 
 std::string sieve_class_name(const std::vector<double>& edges_m, int k) {
@@ -80,18 +91,9 @@ std::string library_to_json(const ShapeLibrary& lib) {
         {"roundness", num(e.mean_roundness)},          {"angularity", num(e.mean_angularity)},
         {"rectangularity", num(e.mean_rectangularity)}};
     c["outlines_mm"] = json::array();
-    for (const OutlineMm& o : e.outlines_mm) {
-      json poly = json::array();
-      for (const auto& p : o) poly.push_back({p[0], p[1]});
-      c["outlines_mm"].push_back(poly);
-    }
+    for (const OutlineMm& o : e.outlines_mm) c["outlines_mm"].push_back(outline_to_json(o));
     c["representatives"] = json::array();
     for (const Representative& r : e.representatives) {
-      auto outline = [](const OutlineMm& o) {
-        json poly = json::array();
-        for (const auto& p : o) poly.push_back({p[0], p[1]});
-        return poly;
-      };
       c["representatives"].push_back({{"photo", r.photo},
                                       {"particle_id", r.particle_id},
                                       {"harmonics", r.harmonics},
@@ -99,8 +101,8 @@ std::string library_to_json(const ShapeLibrary& lib) {
                                       {"L_mm", num(r.L_mm)},
                                       {"I_mm", num(r.I_mm)},
                                       {"S_mm", num(r.S_mm)},
-                                      {"plan_mm", outline(r.plan_mm)},
-                                      {"side_mm", outline(r.side_mm)}});
+                                      {"plan_mm", outline_to_json(r.plan_mm)},
+                                      {"side_mm", outline_to_json(r.side_mm)}});
     }
     j["classes"].push_back(c);
   }
@@ -154,21 +156,12 @@ ShapeLibrary from_json(const nlohmann::json& j, const std::string& w) {
       e.mean_roundness = get_num(mi.at("roundness"));
       e.mean_angularity = get_num(mi.at("angularity"));
       e.mean_rectangularity = get_num(mi.at("rectangularity"));
-      for (const auto& poly : c.at("outlines_mm")) {
-        OutlineMm o;
-        for (const auto& p : poly) o.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
-        e.outlines_mm.push_back(std::move(o));
-      }
+      for (const auto& poly : c.at("outlines_mm")) e.outlines_mm.push_back(outline_from_json(poly));
       if (c.contains("representatives")) {
         std::size_t k = 0;
         for (const auto& rj : c.at("representatives")) {
           field =
               "classes[" + std::to_string(n - 1) + "].representatives[" + std::to_string(k++) + "]";
-          auto outline = [](const json& poly) {
-            OutlineMm o;
-            for (const auto& p : poly) o.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
-            return o;
-          };
           Representative r;
           r.photo = rj.at("photo").get<std::string>();
           r.particle_id = rj.at("particle_id").get<int>();
@@ -177,8 +170,8 @@ ShapeLibrary from_json(const nlohmann::json& j, const std::string& w) {
           r.L_mm = get_num(rj.at("L_mm"));
           r.I_mm = get_num(rj.at("I_mm"));
           r.S_mm = get_num(rj.at("S_mm"));
-          r.plan_mm = outline(rj.at("plan_mm"));
-          r.side_mm = outline(rj.at("side_mm"));
+          r.plan_mm = outline_from_json(rj.at("plan_mm"));
+          r.side_mm = outline_from_json(rj.at("side_mm"));
           if (r.plan_mm.size() < 3 || !(r.weight > 0) ||
               (!r.side_mm.empty() && r.side_mm.size() < 3))
             throw std::invalid_argument(w + ": " + field +
