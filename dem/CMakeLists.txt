@@ -9,6 +9,7 @@ add_library(dem
   neighbour_list.cpp
   contact_forces.cpp
   contact_batch.cpp
+  clump_rotation.cpp
   integrate.cpp
   system.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "dem/clump_rotation.hpp"
 #include "dem/parallel.hpp"
 
 namespace dem {
@@ -19,9 +20,9 @@ double place_body_spheres(const BodyArrays& bodies, SphereArrays& spheres,
     if (tracked) max_d2 = norm2(spheres.position[first] - reference[first]);
     return max_d2;
   }
-  const Quat& q = bodies.orientation[b];
+  const RotationMatrix r(bodies.orientation[b]);
   for (int s = first; s < first + bodies.n_spheres[b]; ++s) {
-    spheres.position[s] = bodies.position[b] + rotate(q, spheres.offset[s]);
+    spheres.position[s] = bodies.position[b] + r * spheres.offset[s];
     if (tracked) max_d2 = std::max(max_d2, norm2(spheres.position[s] - reference[s]));
   }
   return max_d2;
@@ -33,36 +34,48 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
                   const std::vector<Vec3>& reference) {
   const double h = 0.5 * dt;
   const int nb = bodies.size();
+  // Blocks of bodies at fixed boundaries (never the thread's share), so a body's rotation
+  // batch, and with it its result, is the same whatever the thread count.
+  const int n_blocks = (nb + kRotationBatchCapacity - 1) / kRotationBatchCapacity;
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (nb >= kParallelMin)
-  for (int b = 0; b < nb; ++b) {
-    if (bodies.fixed[b]) continue;  // never moves: its spheres stay where they were built
-    bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
-    bodies.position[b] += dt * bodies.velocity[b];
-    if (bodies.template_index[b] < 0) {
-      bodies.angular_velocity[b] += (h * bodies.inv_inertia[b].x) * bodies.torque[b];
-    } else {
-      // Rigid rotation with the full inertia: the world angular momentum takes the torque
-      // half-kick; the orientation advances by the midpoint angular velocity (implicit
-      // midpoint, two fixed-point passes), which keeps |L| exactly and the kinetic energy to
-      // O(dt^2) without drift for a free body.
-      bodies.angular_momentum[b] += h * bodies.torque[b];
-      const Quat q0 = bodies.orientation[b];
-      const Vec3& inv_i = bodies.inv_inertia[b];
-      const Vec3 L = bodies.angular_momentum[b];
-      auto omega_at = [&](const Quat& q) {
-        return rotate(q, hadamard(inv_i, rotate_inverse(q, L)));
-      };
-      Vec3 w_mid = omega_at(q0);
-      for (int it = 0; it < 2; ++it) {
-        const Quat q_mid = normalized(quat_from_rotation_vector(h * w_mid) * q0);
-        w_mid = omega_at(q_mid);
+#pragma omp parallel reduction(max : max_d2) if (nb >= kParallelMin)
+  {
+    RotationBatch batch;  // per thread (~30 kB)
+#pragma omp for schedule(static)
+    for (int k = 0; k < n_blocks; ++k) {
+      const int b0 = k * kRotationBatchCapacity, b1 = std::min(nb, b0 + kRotationBatchCapacity);
+      batch.n = 0;
+      for (int b = b0; b < b1; ++b) {
+        if (bodies.fixed[b]) continue;  // never moves: its spheres stay where they were built
+        bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
+        bodies.position[b] += dt * bodies.velocity[b];
+        if (bodies.template_index[b] < 0) {
+          bodies.angular_velocity[b] += (h * bodies.inv_inertia[b].x) * bodies.torque[b];
+        } else {
+          // Rigid rotation with the full inertia: the world angular momentum takes the
+          // torque half-kick; the orientation advances by the implicit midpoint rule
+          // (clump_rotation.hpp), a batch of the block's clumps at a time.
+          bodies.angular_momentum[b] += h * bodies.torque[b];
+          batch.push(b, bodies.angular_momentum[b], bodies.inv_inertia[b], bodies.orientation[b]);
+        }
       }
-      const Quat q1 = normalized(quat_from_rotation_vector(dt * w_mid) * q0);
-      bodies.orientation[b] = q1;
-      bodies.angular_velocity[b] = omega_at(q1);
+      if (batch.n > 0) rotate_clump_batch(batch, dt);
+      for (int i = 0; i < batch.n; ++i) {
+        const int b = batch.body[i];
+        if (batch.large[i] != 0) {  // a turn past the series' range: the scalar reference
+          const ClumpRotation r = rotate_clump(bodies.angular_momentum[b], bodies.inv_inertia[b],
+                                               bodies.orientation[b], dt);
+          bodies.orientation[b] = r.q;
+          bodies.angular_velocity[b] = r.omega;
+        } else {
+          bodies.orientation[b] = {batch.qw[i], batch.qx[i], batch.qy[i], batch.qz[i]};
+          bodies.angular_velocity[b] = {batch.wx[i], batch.wy[i], batch.wz[i]};
+        }
+      }
+      for (int b = b0; b < b1; ++b)
+        if (!bodies.fixed[b])
+          max_d2 = std::max(max_d2, place_body_spheres(bodies, spheres, reference, b));
     }
-    max_d2 = std::max(max_d2, place_body_spheres(bodies, spheres, reference, b));
   }
   return max_d2;
 }

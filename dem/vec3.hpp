@@ -71,12 +71,38 @@ constexpr Vec3 rotate(const Quat& q, const Vec3& v) {
 }
 /// Rotates v from the world frame to the body frame: q* v q.
 constexpr Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conjugate(q), v); }
-/// Quaternion of a rotation by |theta| [rad] about theta / |theta|.
+/// Quaternion of a rotation by |theta| [rad] about theta / |theta|. Below
+/// kSmallRotationAngle2 (a DEM step turns a body by ~1e-5 rad) cos(a/2) and sin(a/2) / a come
+/// from their Taylor series to a^4: the first term left out, a^6 / 46080, is below a quarter
+/// of an ulp of 1 there, and no sqrt, sin, cos or division is needed. Above, from sin and cos.
+inline constexpr double kSmallRotationAngle2 = 1e-4;  ///< [rad^2]: |theta| < 0.01 rad
 inline Quat quat_from_rotation_vector(const Vec3& theta) {
-  const double angle = norm(theta);
-  if (angle < 1e-300) return {};
+  const double a2 = norm2(theta);
+  if (a2 < kSmallRotationAngle2) {
+    const double c = 1.0 - a2 * (1.0 / 8 - a2 * (1.0 / 384));
+    const double s = 0.5 - a2 * (1.0 / 48 - a2 * (1.0 / 3840));
+    return {c, theta.x * s, theta.y * s, theta.z * s};
+  }
+  const double angle = std::sqrt(a2);
   const double s = std::sin(0.5 * angle) / angle;
   return {std::cos(0.5 * angle), theta.x * s, theta.y * s, theta.z * s};
 }
+
+/// Rotation matrix of a unit quaternion, by rows: R v = rotate(q, v). Cheaper than rotate()
+/// when one pose turns several vectors (a clump's spheres).
+struct RotationMatrix {
+  Vec3 r0, r1, r2;
+  explicit constexpr RotationMatrix(const Quat& q)
+      : r0{1 - 2 * (q.y * q.y + q.z * q.z), 2 * (q.x * q.y - q.w * q.z),
+           2 * (q.x * q.z + q.w * q.y)},
+        r1{2 * (q.x * q.y + q.w * q.z), 1 - 2 * (q.x * q.x + q.z * q.z),
+           2 * (q.y * q.z - q.w * q.x)},
+        r2{2 * (q.x * q.z - q.w * q.y), 2 * (q.y * q.z + q.w * q.x),
+           1 - 2 * (q.x * q.x + q.y * q.y)} {}
+  /// R v: body frame -> world.
+  constexpr Vec3 operator*(const Vec3& v) const { return {dot(r0, v), dot(r1, v), dot(r2, v)}; }
+  /// R^T v: world -> body frame.
+  constexpr Vec3 transpose_times(const Vec3& v) const { return v.x * r0 + v.y * r1 + v.z * r2; }
+};
 
 }  // namespace dem

@@ -17,6 +17,7 @@ add_executable(test_dem
   servo_test.cpp
   lifted_cylinder_test.cpp
   contact_batch_test.cpp
+  clump_rotation_test.cpp
 )
 target_link_libraries(test_dem PRIVATE gangue::dem gangue_warnings GTest::gtest_main)
 # Whole-run tests (names ending in Slow) get the `slow` label, as in tests/pipelines.

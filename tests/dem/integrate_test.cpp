@@ -78,6 +78,28 @@ TEST(Integrate, ClumpSpinningAboutAPrincipalAxisKeepsItsRateAndMovesItsSpheres) 
   EXPECT_NEAR(max_d2, norm2(s.position[1] - start[1]), 1e-18);
 }
 
+// 300 rad/s at dt = 1e-4 s turns 0.03 rad a step, past the batch's series: kick_drift takes
+// the scalar reference for it, and the result is the same exact spin.
+TEST(Integrate, AClumpTurningFasterThanTheSeriesTakesTheScalarPath) {
+  BodyArrays b = one_body(0.01, {1e-8, 2e-8, 3e-8}, 0);
+  b.force = {{0, 0, 0}};
+  b.velocity = {{0, 0, 0}};
+  const double w = 300.0, dt = 1e-4;
+  ASSERT_GT(w * dt * w * dt, kSmallRotationAngle2);
+  b.angular_velocity = {{0, 0, w}};
+  b.angular_momentum = {{0, 0, 3e-8 * w}};
+  SphereArrays s = spheres_of(2);
+  place_spheres(b, s, {});
+  const int n = 100;
+  for (int k = 0; k < n; ++k) {
+    kick_drift(b, s, dt, {});
+    half_kick(b, dt);
+  }
+  EXPECT_NEAR(b.angular_velocity[0].z, w, 1e-9);
+  EXPECT_NEAR(s.position[1].x, 1e-3 * std::cos(w * n * dt), 1e-12);
+  EXPECT_NEAR(s.position[1].y, 1e-3 * std::sin(w * n * dt), 1e-12);
+}
+
 TEST(Integrate, WallsDriftWithTheirVelocity) {
   Wall platen;
   platen.point = {0, 0, 0.05};
