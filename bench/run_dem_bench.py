@@ -148,18 +148,16 @@ def main():
               file=sys.stderr)
 
     print("gangue ...", file=sys.stderr)
+    # ours_*: the default pair kernel (simulation.pair_kernel = "batch", SIMD; the row names
+    # the instruction set the run-time dispatch chose); scalar_*: the scalar reference law.
     for t in (1, 2):
-        add("ours_b1_%dt" % t, ours(a.bin, "b1", b1_in, b1_steps, t), "gangue", t, "B1")
-        add("ours_b1rf_%dt" % t, ours(a.bin, "b1", b1_in, b1_steps, t, 1), "gangue", t, "B1+rf")
-        add("ours_b2_%dt" % t, ours(a.bin, "b2", b2_in, b2_steps, t), "gangue", t, "B2")
-    # The same with the SIMD batch kernel (simulation.pair_kernel = "batch").
-    for t in (1, 2):
-        r = ours(a.bin, "b1", b1_in, b1_steps, t, 0, "batch")
-        add("batch_b1_%dt" % t, r, "gangue", t, "B1", r["kernel"])
-        r = ours(a.bin, "b1", b1_in, b1_steps, t, 1, "batch")
-        add("batch_b1rf_%dt" % t, r, "gangue", t, "B1+rf", r["kernel"])
-        r = ours(a.bin, "b2", b2_in, b2_steps, t, 0, "batch")
-        add("batch_b2_%dt" % t, r, "gangue", t, "B2", r["kernel"])
+        for kernel, prefix in (("batch", "ours"), ("scalar", "scalar")):
+            r = ours(a.bin, "b1", b1_in, b1_steps, t, 0, kernel)
+            add("%s_b1_%dt" % (prefix, t), r, "gangue", t, "B1", r["kernel"])
+            r = ours(a.bin, "b1", b1_in, b1_steps, t, 1, kernel)
+            add("%s_b1rf_%dt" % (prefix, t), r, "gangue", t, "B1+rf", r["kernel"])
+            r = ours(a.bin, "b2", b2_in, b2_steps, t, 0, kernel)
+            add("%s_b2_%dt" % (prefix, t), r, "gangue", t, "B2", r["kernel"])
 
     have = lambda exe: shutil.which(exe) is not None
     if not a.no_peers and have("liggghts"):
@@ -221,8 +219,9 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     peer_of = {"ours_b1_1t": "lig_b1_1t", "ours_b1_2t": "lig_b1_2t", "ours_b1rf_1t": "lig_b1rf_1t",
                "ours_b1rf_2t": "lig_b1rf_2t", "ours_b2_1t": "lmp_b2_1t", "ours_b2_2t": "lmp_b2_2t",
-               "batch_b1_1t": "lig_b1_1t", "batch_b1_2t": "lig_b1_2t", "batch_b1rf_1t": "lig_b1rf_1t",
-               "batch_b1rf_2t": "lig_b1rf_2t", "batch_b2_1t": "lmp_b2_1t", "batch_b2_2t": "lmp_b2_2t"}
+               "scalar_b1_1t": "lig_b1_1t", "scalar_b1_2t": "lig_b1_2t",
+               "scalar_b1rf_1t": "lig_b1rf_1t", "scalar_b1rf_2t": "lig_b1rf_2t",
+               "scalar_b2_1t": "lmp_b2_1t", "scalar_b2_2t": "lmp_b2_2t"}
     for k, r in rows.items():
         phys = check(k, peer_of[k]) if k in peer_of else ""
         print("| %s | %s | %s | %d%s | %d | %.2f | %.3g | %.3f | %.6f | %.1f | %s |" % (
@@ -243,15 +242,15 @@ def main():
         "b2_ratio_lammps_1t": ratio("ours_b2_1t", "lmp_b2_1t"),
         "b2_ratio_lammps_2t": ratio("ours_b2_2t", "lmp_b2_2t"),
         "b2_ratio_yade": ratio("ours_b2_2t", "yade_b2_2t"),
-        "batch_b1_ratio_liggghts_1t": ratio("batch_b1_1t", "lig_b1_1t"),
-        "batch_b1_ratio_liggghts_2t": ratio("batch_b1_2t", "lig_b1_2t"),
-        "batch_b1rf_ratio_liggghts_1t": ratio("batch_b1rf_1t", "lig_b1rf_1t"),
-        "batch_b1rf_ratio_liggghts_2t": ratio("batch_b1rf_2t", "lig_b1rf_2t"),
-        "batch_b1_speedup_2t": ratio("batch_b1_2t", "batch_b1_1t"),
-        "batch_b2_ratio_lammps_1t": ratio("batch_b2_1t", "lmp_b2_1t"),
-        "batch_b2_ratio_lammps_2t": ratio("batch_b2_2t", "lmp_b2_2t"),
-        "batch_over_scalar_b1_1t": ratio("batch_b1_1t", "ours_b1_1t"),
-        "batch_over_scalar_b2_1t": ratio("batch_b2_1t", "ours_b2_1t"),
+        "scalar_b1_ratio_liggghts_1t": ratio("scalar_b1_1t", "lig_b1_1t"),
+        "scalar_b1_ratio_liggghts_2t": ratio("scalar_b1_2t", "lig_b1_2t"),
+        "scalar_b1rf_ratio_liggghts_1t": ratio("scalar_b1rf_1t", "lig_b1rf_1t"),
+        "scalar_b1rf_ratio_liggghts_2t": ratio("scalar_b1rf_2t", "lig_b1rf_2t"),
+        "scalar_b1_speedup_2t": ratio("scalar_b1_2t", "scalar_b1_1t"),
+        "scalar_b2_ratio_lammps_1t": ratio("scalar_b2_1t", "lmp_b2_1t"),
+        "scalar_b2_ratio_lammps_2t": ratio("scalar_b2_2t", "lmp_b2_2t"),
+        "batch_over_scalar_b1_1t": ratio("ours_b1_1t", "scalar_b1_1t"),
+        "batch_over_scalar_b2_1t": ratio("ours_b2_1t", "scalar_b2_1t"),
         "b1_rate_1t": rows["ours_b1_1t"]["rate"],
         "b1_rate_2t": rows["ours_b1_2t"]["rate"],
         "b2_clump_rate_1t": rows["ours_b2_1t"]["rate"],

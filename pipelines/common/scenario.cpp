@@ -167,13 +167,16 @@ dem::Settings read_settings(const Config& cfg, const std::string& p) {
     s.rolling = dem::RollingModel::kLiggghtsCdt;
   else
     cfg.fail(p + ".rolling_model", "expected \"edem\" (default) or \"liggghts\"");
-  const std::string kernel = cfg.string_or(p + ".pair_kernel", "scalar");
+  // The batch kernel is the default: faster on every benchmark (bench/README.md); the scalar
+  // law stays the reference.
+  const std::string kernel = cfg.string_or(p + ".pair_kernel", "batch");
   if (kernel == "scalar")
     s.pair_kernel = dem::PairKernel::kScalar;
   else if (kernel == "batch")
     s.pair_kernel = dem::PairKernel::kBatch;
   else
-    cfg.fail(p + ".pair_kernel", "expected \"scalar\" (default) or \"batch\" (SIMD)");
+    cfg.fail(p + ".pair_kernel",
+             "expected \"batch\" (SIMD, default) or \"scalar\" (the reference)");
   return s;
 }
 

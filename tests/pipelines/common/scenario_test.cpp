@@ -81,9 +81,9 @@ TEST(Scenario, WallAndParticleKeysOfTheCoreAreReadAndBuilt) {
 
 TEST(Scenario, ThePairKernelIsChosenBySimulationPairKernel) {
   const Config plain = Config::parse("[simulation]\ndt_fraction = 0.2\n", "s.toml", {});
-  EXPECT_EQ(read_settings(plain, "simulation").pair_kernel, dem::PairKernel::kScalar);
-  const Config batch = Config::parse("[simulation]\npair_kernel = \"batch\"\n", "s.toml", {});
-  EXPECT_EQ(read_settings(batch, "simulation").pair_kernel, dem::PairKernel::kBatch);
+  EXPECT_EQ(read_settings(plain, "simulation").pair_kernel, dem::PairKernel::kBatch);  // default
+  const Config scalar = Config::parse("[simulation]\npair_kernel = \"scalar\"\n", "s.toml", {});
+  EXPECT_EQ(read_settings(scalar, "simulation").pair_kernel, dem::PairKernel::kScalar);
   const Config bad = Config::parse("[simulation]\npair_kernel = \"simd\"\n", "s.toml", {});
   try {
     read_settings(bad, "simulation");
