@@ -127,68 +127,83 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
     const double ri = rad[i];
     const int bi = body[i];
     const int mat_i = mat[i];
-    for (int k = start[i]; k < k_end; ++k) {
-      const int j = pj[k];
-      const Vec3 dij = xi - x[j];
-      const double rj = rad[j];
-      const double sum = ri + rj;
-      const double dist2 = norm2(dij);
-      if (dist2 >= sum * sum) {
-        // Most list entries are near misses inside the skin: touch their data only when
-        // the contact just ended.
-        if (active[k]) end_contact(d, k);
-        continue;
+    // The row is sifted first without branches, kSift entries at a time (touching entries
+    // into `touch`, contacts that just ended into `ended`): about half the list entries are
+    // near misses inside the skin, and a branch on each mispredicts often.
+    constexpr int kSift = 64;
+    int32_t touch[kSift], ended[kSift];
+    for (int k0 = start[i]; k0 < k_end; k0 += kSift) {
+      const int k1 = std::min(k_end, k0 + kSift);
+      int n_touch = 0, n_ended = 0;
+      for (int k = k0; k < k1; ++k) {
+        const Vec3 dij = xi - x[pj[k]];
+        const double sum = ri + rad[pj[k]];
+        const int on = norm2(dij) < sum * sum;
+        const int was = active[k];
+        active[k] = static_cast<uint8_t>(on);
+        touch[n_touch] = k;
+        n_touch += on;
+        ended[n_ended] = k;
+        n_ended += was & (on ^ 1);
       }
-      active[k] = 1;
-      const double dist = std::sqrt(dist2);
-      const Vec3 nrm = (1.0 / dist) * dij;
-      const double overlap = sum - dist;
-      const int bj = body[j];
-      const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
-      const Vec3 wi = omega[bi], wj = omega[bj];
-      const double mi = mass[bi], mj = mass[bj];
-      const PairParams& p = materials.pair(mat_i, mat[j]);
-      Vec3 v_rel, lever_i, lever_j;
-      const bool spheres = single[i] & single[j];
-      if (spheres) {
-        // Both bodies are plain spheres: levers lie along the normal, lever_i = -arm_i n and
-        // lever_j = arm_j n, so w x lever needs one cross product for both.
-        v_rel = (vel[bi] - vel[bj]) - cross(arm_i * wi + arm_j * wj, nrm);
-      } else {
-        const Vec3 c = x[j] + arm_j * nrm;  // middle of the overlap
-        lever_i = c - com[bi];
-        lever_j = c - com[bj];
-        v_rel = (vel[bi] + cross(wi, lever_i)) - (vel[bj] + cross(wj, lever_j));
-      }
-      const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum,
-                                  pair_effective_mass(mi, mj, fixed[bi], fixed[bj])};
-      const ContactForce f = Model::force(kin, p, dt, spring[k]);
-      Vec3 ti, tj;
-      if (spheres) {
-        // lever_i x F = -arm_i n x F; lever_j x -F = -arm_j n x F
-        const Vec3 nf = cross(nrm, f.force);
-        ti = -arm_i * nf;
-        tj = -arm_j * nf;
-      } else {
-        ti = cross(lever_i, f.force);
-        tj = cross(lever_j, -f.force);
-      }
-      if (p.mu_r > 0.0) {
-        if (liggghts_rolling) {
-          const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
-          ti += roll;
-          tj -= roll;
+      for (int e = 0; e < n_ended; ++e) end_contact(d, ended[e]);
+      for (int t = 0; t < n_touch; ++t) {
+        const int k = touch[t];
+        const int j = pj[k];
+        const Vec3 dij = xi - x[j];
+        const double rj = rad[j];
+        const double sum = ri + rj;
+        const double dist2 = norm2(dij);
+        const double dist = std::sqrt(dist2);
+        const Vec3 nrm = (1.0 / dist) * dij;
+        const double overlap = sum - dist;
+        const int bj = body[j];
+        const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
+        const Vec3 wi = omega[bi], wj = omega[bj];
+        const double mi = mass[bi], mj = mass[bj];
+        const PairParams& p = materials.pair(mat_i, mat[j]);
+        Vec3 v_rel, lever_i, lever_j;
+        const bool spheres = single[i] & single[j];
+        if (spheres) {
+          // Both bodies are plain spheres: levers lie along the normal, lever_i = -arm_i n and
+          // lever_j = arm_j n, so w x lever needs one cross product for both.
+          v_rel = (vel[bi] - vel[bj]) - cross(arm_i * wi + arm_j * wj, nrm);
         } else {
-          const double li = spheres ? arm_i : norm(lever_i), lj = spheres ? arm_j : norm(lever_j);
-          ti += rolling_torque_cdt(p.mu_r, f.normal_force, li, wi);
-          tj += rolling_torque_cdt(p.mu_r, f.normal_force, lj, wj);
+          const Vec3 c = x[j] + arm_j * nrm;  // middle of the overlap
+          lever_i = c - com[bi];
+          lever_j = c - com[bj];
+          v_rel = (vel[bi] + cross(wi, lever_i)) - (vel[bj] + cross(wj, lever_j));
         }
+        const ContactKinematics kin{nrm, overlap, v_rel, ri * rj / sum,
+                                    pair_effective_mass(mi, mj, fixed[bi], fixed[bj])};
+        const ContactForce f = Model::force(kin, p, dt, spring[k]);
+        Vec3 ti, tj;
+        if (spheres) {
+          // lever_i x F = -arm_i n x F; lever_j x -F = -arm_j n x F
+          const Vec3 nf = cross(nrm, f.force);
+          ti = -arm_i * nf;
+          tj = -arm_j * nf;
+        } else {
+          ti = cross(lever_i, f.force);
+          tj = cross(lever_j, -f.force);
+        }
+        if (p.mu_r > 0.0) {
+          if (liggghts_rolling) {
+            const Vec3 roll = rolling_torque_cdt(p.mu_r, f.normal_force, kin.r_star, wi - wj);
+            ti += roll;
+            tj -= roll;
+          } else {
+            const double li = spheres ? arm_i : norm(lever_i), lj = spheres ? arm_j : norm(lever_j);
+            ti += rolling_torque_cdt(p.mu_r, f.normal_force, li, wi);
+            tj += rolling_torque_cdt(p.mu_r, f.normal_force, lj, wj);
+          }
+        }
+        row_f += f.force;
+        row_t += ti;
+        // The j side goes to the slot its body reads in order; zero when not in contact.
+        jside_force[slot[k]] = -f.force;
+        jside_torque[slot[k]] = tj;
       }
-      row_f += f.force;
-      row_t += ti;
-      // The j side goes to the slot its body reads in order; zero when not in contact.
-      jside_force[slot[k]] = -f.force;
-      jside_torque[slot[k]] = tj;
     }
     row_force[i] = row_f;
     row_torque[i] = row_t;
@@ -257,62 +272,78 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
       d.row_force[i] = {};
       d.row_torque[i] = {};
     }
+    // Each row is sifted first without branches (touching entries into `touch`, contacts
+    // that just ended into `ended`): about half the list entries are near misses, and a
+    // branch on each mispredicts often.
+    constexpr int kSift = 64;
+    int32_t touch[kSift], ended[kSift];
     for (int i = lo; i < hi; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
       const int bi = body[i];
       const int mat_i = mat[i];
-      for (int k = start[i]; k < start[i + 1]; ++k) {
-        const int j = pj[k];
-        const Vec3 dij = xi - x[j];
-        const double rj = rad[j];
-        const double sum = ri + rj;
-        const double dist2 = norm2(dij);
-        if (dist2 >= sum * sum) {
-          if (d.active[k]) end_contact(d, k);
-          continue;
+      for (int k0 = start[i]; k0 < start[i + 1]; k0 += kSift) {
+        const int k1 = std::min(start[i + 1], k0 + kSift);
+        int n_touch = 0, n_ended = 0;
+        for (int k = k0; k < k1; ++k) {
+          const Vec3 dij = xi - x[pj[k]];
+          const double sum = ri + rad[pj[k]];
+          const int on = norm2(dij) < sum * sum;
+          const int was = d.active[k];
+          d.active[k] = static_cast<uint8_t>(on);
+          touch[n_touch] = k;
+          n_touch += on;
+          ended[n_ended] = k;
+          n_ended += was & (on ^ 1);
         }
-        d.active[k] = 1;
-        const int bj = body[j];
-        const int c = b.n;
-        b.pair[c] = k;
-        b.row[c] = i;
-        b.dx[c] = dij.x;
-        b.dy[c] = dij.y;
-        b.dz[c] = dij.z;
-        b.dist2[c] = dist2;
-        b.ri[c] = ri;
-        b.rj[c] = rj;
-        b.m_star[c] = pair_effective_mass(mass[bi], mass[bj], fixed[bi], fixed[bj]);
-        const Vec3 oi = xi - com[bi], oj = x[j] - com[bj];
-        b.oix[c] = oi.x;
-        b.oiy[c] = oi.y;
-        b.oiz[c] = oi.z;
-        b.ojx[c] = oj.x;
-        b.ojy[c] = oj.y;
-        b.ojz[c] = oj.z;
-        const Vec3 dv = vel[bi] - vel[bj], wi = omega[bi], wj = omega[bj];
-        b.dvx[c] = dv.x;
-        b.dvy[c] = dv.y;
-        b.dvz[c] = dv.z;
-        b.wix[c] = wi.x;
-        b.wiy[c] = wi.y;
-        b.wiz[c] = wi.z;
-        b.wjx[c] = wj.x;
-        b.wjy[c] = wj.y;
-        b.wjz[c] = wj.z;
-        const PairParams& p = materials.pair(mat_i, mat[j]);
-        b.e_star[c] = p.e_star;
-        b.g_star[c] = p.g_star;
-        b.beta[c] = p.beta;
-        b.mu_s[c] = p.mu_s;
-        b.mu_r[c] = p.mu_r;
-        b.ratio[c] = p.stiffness_ratio_sqrt;
-        const Vec3 sp = d.spring[k];
-        b.sx[c] = sp.x;
-        b.sy[c] = sp.y;
-        b.sz[c] = sp.z;
-        if (++b.n == kBatchCapacity) flush(d, b, dt, rolling);
+        for (int e = 0; e < n_ended; ++e) end_contact(d, ended[e]);
+        for (int t = 0; t < n_touch; ++t) {
+          const int k = touch[t];
+          const int j = pj[k];
+          const Vec3 dij = xi - x[j];
+          const double rj = rad[j];
+          const double dist2 = norm2(dij);
+          const int bj = body[j];
+          const int c = b.n;
+          b.pair[c] = k;
+          b.row[c] = i;
+          b.dx[c] = dij.x;
+          b.dy[c] = dij.y;
+          b.dz[c] = dij.z;
+          b.dist2[c] = dist2;
+          b.ri[c] = ri;
+          b.rj[c] = rj;
+          b.m_star[c] = pair_effective_mass(mass[bi], mass[bj], fixed[bi], fixed[bj]);
+          const Vec3 oi = xi - com[bi], oj = x[j] - com[bj];
+          b.oix[c] = oi.x;
+          b.oiy[c] = oi.y;
+          b.oiz[c] = oi.z;
+          b.ojx[c] = oj.x;
+          b.ojy[c] = oj.y;
+          b.ojz[c] = oj.z;
+          const Vec3 dv = vel[bi] - vel[bj], wi = omega[bi], wj = omega[bj];
+          b.dvx[c] = dv.x;
+          b.dvy[c] = dv.y;
+          b.dvz[c] = dv.z;
+          b.wix[c] = wi.x;
+          b.wiy[c] = wi.y;
+          b.wiz[c] = wi.z;
+          b.wjx[c] = wj.x;
+          b.wjy[c] = wj.y;
+          b.wjz[c] = wj.z;
+          const PairParams& p = materials.pair(mat_i, mat[j]);
+          b.e_star[c] = p.e_star;
+          b.g_star[c] = p.g_star;
+          b.beta[c] = p.beta;
+          b.mu_s[c] = p.mu_s;
+          b.mu_r[c] = p.mu_r;
+          b.ratio[c] = p.stiffness_ratio_sqrt;
+          const Vec3 sp = d.spring[k];
+          b.sx[c] = sp.x;
+          b.sy[c] = sp.y;
+          b.sz[c] = sp.z;
+          if (++b.n == kBatchCapacity) flush(d, b, dt, rolling);
+        }
       }
     }
     flush(d, b, dt, rolling);
