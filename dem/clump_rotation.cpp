@@ -7,26 +7,17 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "dem/simd_vec3-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace dem {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
 
-using D = hn::ScalableTag<double>;
-using V = hn::Vec<D>;
-
-struct V3 {
-  V x, y, z;
-};
 struct VQ {
   V w, x, y, z;
 };
 
-HWY_INLINE V3 cross(const V3& a, const V3& b) {
-  return {hn::MulSub(a.y, b.z, hn::Mul(a.z, b.y)), hn::MulSub(a.z, b.x, hn::Mul(a.x, b.z)),
-          hn::MulSub(a.x, b.y, hn::Mul(a.y, b.x))};
-}
-/// rotate(q, v) = v + w t + u x t with t = 2 u x v (vec3.hpp); sign -1 rotates by q*.
+/// rotate(q, v) = v + w t + u x t with t = 2 u x v (vec3.hpp); inverse: by q* instead.
 HWY_INLINE V3 rotate(const VQ& q, const V3& v, bool inverse) {
   const V3 u = inverse ? V3{hn::Neg(q.x), hn::Neg(q.y), hn::Neg(q.z)} : V3{q.x, q.y, q.z};
   V3 t = cross(u, v);

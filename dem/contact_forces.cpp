@@ -96,12 +96,37 @@ inline void end_contact(const PairKernelData& d, int k) {
   d.jside_torque[d.slot[k]] = {};
 }
 
+/// Entries of a row sifted at a time by sift().
+inline constexpr int kSift = 64;
+
+/// Sifts list entries [k0, k1) (k1 - k0 <= kSift) of the row of sphere i (at xi, radius ri)
+/// without branches: about half the entries are near misses inside the skin, and a branch on
+/// each mispredicts often. Sets every entry's `active` flag, ends the contacts that just
+/// ended (end_contact) and writes the touching entries to `touch`; returns their count.
+inline int sift(const PairKernelData& d, const Vec3& xi, double ri, int k0, int k1,
+                int32_t* touch) {
+  int32_t ended[kSift];
+  int n_touch = 0, n_ended = 0;
+  for (int k = k0; k < k1; ++k) {
+    const Vec3 dij = xi - d.x[d.pj[k]];
+    const double sum = ri + d.rad[d.pj[k]];
+    const int on = norm2(dij) < sum * sum;
+    const int was = d.active[k];
+    d.active[k] = static_cast<uint8_t>(on);
+    touch[n_touch] = k;
+    n_touch += on;
+    ended[n_ended] = k;
+    n_ended += was & (on ^ 1);
+  }
+  for (int e = 0; e < n_ended; ++e) end_contact(d, ended[e]);
+  return n_touch;
+}
+
 template <class Model>
 void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials, double dt,
                  bool liggghts_rolling) {
   const int32_t* __restrict start = d.start;
   const int32_t* __restrict pj = d.pj;
-  uint8_t* __restrict active = d.active;
   Vec3* __restrict spring = d.spring;
   const int32_t* __restrict slot = d.slot;
   Vec3* __restrict jside_force = d.jside_force;
@@ -127,26 +152,9 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
     const double ri = rad[i];
     const int bi = body[i];
     const int mat_i = mat[i];
-    // The row is sifted first without branches, kSift entries at a time (touching entries
-    // into `touch`, contacts that just ended into `ended`): about half the list entries are
-    // near misses inside the skin, and a branch on each mispredicts often.
-    constexpr int kSift = 64;
-    int32_t touch[kSift], ended[kSift];
+    int32_t touch[kSift];
     for (int k0 = start[i]; k0 < k_end; k0 += kSift) {
-      const int k1 = std::min(k_end, k0 + kSift);
-      int n_touch = 0, n_ended = 0;
-      for (int k = k0; k < k1; ++k) {
-        const Vec3 dij = xi - x[pj[k]];
-        const double sum = ri + rad[pj[k]];
-        const int on = norm2(dij) < sum * sum;
-        const int was = active[k];
-        active[k] = static_cast<uint8_t>(on);
-        touch[n_touch] = k;
-        n_touch += on;
-        ended[n_ended] = k;
-        n_ended += was & (on ^ 1);
-      }
-      for (int e = 0; e < n_ended; ++e) end_contact(d, ended[e]);
+      const int n_touch = sift(d, xi, ri, k0, std::min(k_end, k0 + kSift), touch);
       for (int t = 0; t < n_touch; ++t) {
         const int k = touch[t];
         const int j = pj[k];
@@ -272,31 +280,14 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
       d.row_force[i] = {};
       d.row_torque[i] = {};
     }
-    // Each row is sifted first without branches (touching entries into `touch`, contacts
-    // that just ended into `ended`): about half the list entries are near misses, and a
-    // branch on each mispredicts often.
-    constexpr int kSift = 64;
-    int32_t touch[kSift], ended[kSift];
+    int32_t touch[kSift];
     for (int i = lo; i < hi; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
       const int bi = body[i];
       const int mat_i = mat[i];
       for (int k0 = start[i]; k0 < start[i + 1]; k0 += kSift) {
-        const int k1 = std::min(start[i + 1], k0 + kSift);
-        int n_touch = 0, n_ended = 0;
-        for (int k = k0; k < k1; ++k) {
-          const Vec3 dij = xi - x[pj[k]];
-          const double sum = ri + rad[pj[k]];
-          const int on = norm2(dij) < sum * sum;
-          const int was = d.active[k];
-          d.active[k] = static_cast<uint8_t>(on);
-          touch[n_touch] = k;
-          n_touch += on;
-          ended[n_ended] = k;
-          n_ended += was & (on ^ 1);
-        }
-        for (int e = 0; e < n_ended; ++e) end_contact(d, ended[e]);
+        const int n_touch = sift(d, xi, ri, k0, std::min(start[i + 1], k0 + kSift), touch);
         for (int t = 0; t < n_touch; ++t) {
           const int k = touch[t];
           const int j = pj[k];
