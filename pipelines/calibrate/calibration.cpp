@@ -212,6 +212,7 @@ std::string identity_text(const CalibrationSpec& spec) {
   s << "seeds =";
   for (std::uint64_t seed : spec.seeds) s << " " << seed;
   s << "\noptimizer_seed = " << spec.optimizer_seed << "\n";
+  if (spec.shared_bed) s << "shared_bed = true\n";
   for (const CalibrationParameter& p : spec.parameters)
     s << "parameter " << p.key << " [" << full(p.min) << ", " << full(p.max) << "] "
       << (p.scale == ParameterScale::kLog ? "log" : "linear") << "\n";
@@ -410,6 +411,7 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
       s.seeds.push_back(static_cast<std::uint64_t>(v));
     }
   }
+  s.shared_bed = cfg.boolean_or("calibration.shared_bed", false);
   const long os = cfg.integer_or("calibration.optimizer_seed", static_cast<long>(s.optimizer_seed));
   if (os < 0) cfg.fail("calibration.optimizer_seed", "must be >= 0");
   s.optimizer_seed = static_cast<std::uint64_t>(os);
@@ -451,6 +453,13 @@ CalibrationSpec read_calibration_spec(const Config& cfg) {
     if (!(p.min < p.max)) cfg.fail(k + ".max", "must exceed min = " + brief(p.min));
     if (p.scale == ParameterScale::kLog && !(p.min > 0))
       cfg.fail(k + ".min", "a log-scale bound must be > 0");
+    if (s.shared_bed)
+      for (const char* sample_key : {"sample.", "grading.", "shapes.", "drum."})
+        if (p.key.rfind(sample_key, 0) == 0)
+          cfg.fail(k + ".key", "'" + p.key +
+                                   "' changes the sample, which calibration.shared_bed = true "
+                                   "deposits once for every evaluation; search it without a "
+                                   "shared bed");
     s.parameters.push_back(p);
   }
 
@@ -673,6 +682,35 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
     lo(k) = to_search(spec.parameters[k], spec.parameters[k].min);
     hi(k) = to_search(spec.parameters[k], spec.parameters[k].max);
   }
+  // calibration.shared_bed: one bed per seed, deposited once (kept across resumes).
+  std::vector<fs::path> beds;
+  if (spec.shared_bed) {
+    std::vector<Task> bed_tasks;
+    std::vector<std::size_t> missing;
+    for (std::uint64_t seed : spec.seeds) {
+      const fs::path dir = out / "beds" / ("seed_" + std::to_string(seed));
+      beds.push_back(dir / "bed.bin");
+      if (fs::exists(beds.back())) continue;
+      Task t = gangue_task(gangue, "compress", spec.config, dir, seed, spec.threads, spec.set);
+      t.argv.push_back("--deposit-only");
+      bed_tasks.push_back(std::move(t));
+      missing.push_back(beds.size() - 1);
+    }
+    if (!bed_tasks.empty()) {
+      if (!quiet)
+        std::cerr << "gangue calibrate: depositing " << bed_tasks.size() << " shared bed(s) in "
+                  << (out / "beds").string() << "\n";
+      ExecutorOptions xo = spec.executor;
+      xo.quiet = quiet;
+      const std::vector<TaskResult> res = run_tasks(bed_tasks, xo, out / "exec" / "beds");
+      for (std::size_t k = 0; k < res.size(); ++k)
+        if (!res[k].ok() || !fs::exists(beds[missing[k]]))
+          throw std::runtime_error("gangue calibrate: the shared bed " + beds[missing[k]].string() +
+                                   " could not be deposited; see the logs in " +
+                                   (out / "exec" / "beds").string());
+    }
+  }
+
   dlib::global_function_search search({dlib::function_spec(lo, hi)}, {initial},
                                       spec.relative_noise);
   search.set_seed(static_cast<time_t>(spec.optimizer_seed));
@@ -701,6 +739,9 @@ CalibrationResult calibrate(const CalibrationSpec& spec, const fs::path& out,
       for (std::size_t k = 0; k < runs.size(); ++k) {
         tasks.push_back(gangue_task(gangue, "compress", spec.config, runs[k], spec.seeds[k],
                                     spec.threads, overrides(spec, e.values)));
+        if (spec.shared_bed)
+          tasks.back().argv.insert(tasks.back().argv.end(),
+                                   {"--from-bed", fs::absolute(beds[k]).string()});
       }
       // The angle targets: one `gangue repose` per seed with the same parameters.
       for (std::size_t r_t = 0; r_t < spec.repose_targets.size(); ++r_t) {

@@ -58,6 +58,13 @@ struct CalibrationSpec {
   /// every parameter set). Several seeds make each evaluation that many replicate runs, whose
   /// strains are averaged at each target stress, so the packing's noise is averaged out.
   std::vector<std::uint64_t> seeds{20240611};
+  /// One deposited bed per seed for every evaluation (`calibration.shared_bed`): the bed is
+  /// deposited once with the test configuration and the fixed overrides (beds/seed_<s>/, by
+  /// `gangue compress --deposit-only`), and each evaluation loads it with its parameters
+  /// (`--from-bed`, re-settled under them first). The searched parameters then act in the
+  /// loading only, the deposition is paid once, and every evaluation starts from the same
+  /// packing. Parameters of the sample itself (sample., grading., shapes., drum.) are refused.
+  bool shared_bed = false;
   std::uint64_t optimizer_seed = 1;  ///< seed of the optimizer's random choices
   double relative_noise = 0.001;     ///< dlib's relative_noise_magnitude of the objective
   int threads = 1;                   ///< OpenMP threads per evaluation

@@ -1,5 +1,7 @@
 // gangue compress CONFIG: particle factory, deposition and the confined compression test.
 // gangue compress --resume OUT: continues an interrupted run from OUT/checkpoint.bin.
+// gangue compress CONFIG --deposit-only: deposition only, the bed saved to OUT/bed.bin;
+// gangue compress CONFIG --from-bed BED: loads that bed with CONFIG's parameters.
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -20,10 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kCheckpointName = "checkpoint.bin";
+constexpr const char* kBedName = "bed.bin";
 
 struct CompressArgs {
   std::string config;
   fs::path resume;
+  bool deposit_only = false;
+  fs::path from_bed;
   CommonOptions common;
   bool quiet = false;
 };
@@ -74,7 +79,7 @@ std::uint64_t hash_of(const std::string& text) {
 /// An interruption exits with 128 + the signal number after the checkpoint is written.
 void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& out,
              const RunIdentity& identity, const CompressCheckpoint* resume_from,
-             bool fresh_dir = false) {
+             bool fresh_dir = false, const CompressCheckpoint* bed_from = nullptr) {
   const bool quiet = a.quiet;
   const ProgressFn progress = [quiet](const std::string& s) {
     if (!quiet) std::cerr << "gangue compress: " << s << "\n";
@@ -88,7 +93,20 @@ void execute(const CompressArgs& a, const CompressSpec& spec, const fs::path& ou
     // Only the simulation turns a signal into a checkpoint; while the results are written a
     // signal ends the process as usual (each result file is atomic, the checkpoint stays).
     const SignalGuard guard;
+    if (a.deposit_only) {
+      control.checkpoint_file.clear();  // a deposition that stops is started again
+      const DepositedBed bed = deposit_bed(spec, identity.seed, progress, &control);
+      write_saved_bed(out / kBedName, bed, identity);
+      if (!quiet)
+        std::cout << "bed saved to " << (out / kBedName).string() << ": "
+                  << bed.run.particles.particles.size() << " particles, " << bed.run.n_spheres
+                  << " spheres, height " << bed.run.bed.height * 1e3 << " mm, porosity "
+                  << bed.run.bed.porosity << ", " << bed.run.bed.wall_seconds
+                  << " s of deposition\n";
+      return;
+    }
     run = resume_from ? resume_compression(spec, *resume_from, progress, &control)
+          : bed_from  ? load_saved_bed(spec, *bed_from, a.from_bed, progress, &control)
                       : run_compression(spec, identity.seed, progress, &control);
   } catch (const RunInterrupted& e) {
     throw CommandExit(std::string("compress: ") + e.what() +
@@ -120,6 +138,10 @@ void run_compress(const CompressArgs& a) {
     if (!a.config.empty())
       throw std::runtime_error("--resume " + a.resume.string() + ": give either a CONFIG or " +
                                "--resume OUT, not both (the checkpoint names its configuration)");
+    if (a.deposit_only || !a.from_bed.empty())
+      throw std::runtime_error("--resume " + a.resume.string() +
+                               ": --deposit-only and --from-bed start new runs; a resumed run "
+                               "continues the way it was started");
     if (!a.common.set.empty())
       throw std::runtime_error("--resume " + a.resume.string() +
                                ": --set is refused (a resumed run keeps the configuration "
@@ -144,9 +166,14 @@ void run_compress(const CompressArgs& a) {
   }
   if (a.config.empty())
     throw std::runtime_error("gangue compress: give a CONFIG file, or --resume OUT");
+  if (a.deposit_only && !a.from_bed.empty())
+    throw std::runtime_error("gangue compress: --deposit-only saves a bed, --from-bed " +
+                             a.from_bed.string() + " loads one: give one of them");
   // Read and check everything before anything is written.
   const Config cfg = Config::load(a.config, a.common.set);
   const CompressSpec spec = read_compress_spec(cfg);
+  std::unique_ptr<CompressCheckpoint> bed;
+  if (!a.from_bed.empty()) bed = std::make_unique<CompressCheckpoint>(read_checkpoint(a.from_bed));
   const bool fresh_dir = !fs::exists(a.common.out);
   prepare_output_dir(a.common.out, a.common.force);
   const std::string resolved = cfg.resolved_toml();
@@ -157,8 +184,8 @@ void run_compress(const CompressArgs& a) {
   identity.config_file = fs::absolute(a.config).lexically_normal().string();
   identity.overrides = a.common.set;
   identity.config_hash = hash_of(resolved);
-  identity.seed = a.common.seed;
-  execute(a, spec, a.common.out, identity, nullptr, fresh_dir);
+  identity.seed = bed ? bed->identity.seed : a.common.seed;  // a saved bed keeps its seed
+  execute(a, spec, a.common.out, identity, nullptr, fresh_dir, bed.get());
 }
 
 }  // namespace
@@ -172,6 +199,12 @@ void register_compress_command(CLI::App& app) {
   cmd->add_option("--resume", args->resume,
                   "continue the interrupted run in this results folder from its checkpoint.bin")
       ->check(CLI::ExistingDirectory);
+  cmd->add_flag("--deposit-only", args->deposit_only,
+                "deposit the bed and save it to OUT/bed.bin, without loading it");
+  cmd->add_option("--from-bed", args->from_bed,
+                  "load this saved bed (of --deposit-only, same sample and seed) with CONFIG's "
+                  "materials, contacts and loading, after letting it settle under them")
+      ->check(CLI::ExistingFile);
   add_common_options(*cmd, args->common, "out/compress", R"(compression.rate="0.05 m/s")");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->callback([args] { run_compress(*args); });

@@ -8,10 +8,10 @@ namespace pipelines {
 namespace {
 
 const BinaryFileKind& checkpoint_kind() {
-  // 2: tracked paths, animation frames, wall velocities
+  // 2: tracked paths, animation frames, wall velocities; 3: the identity's sample hash
   static const BinaryFileKind kind{
       {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'},
-      2,
+      3,
       {sizeof(dem::Vec3), sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
        sizeof(dem::ContactRecord), sizeof(RunCursor), sizeof(long), sizeof(std::size_t),
        sizeof(TrajectorySample)},
@@ -46,6 +46,7 @@ void fields(IO& io, Ck& ck) {
   io.put_or_get(ck.identity.overrides);
   io.put_or_get(ck.identity.config_hash);
   io.put_or_get(ck.identity.seed);
+  io.put_or_get(ck.identity.sample_hash);
   io.put_or_get(ck.cursor);
   raw_state_fields(io, ck.dem);
   io.put_or_get(ck.bed);

@@ -145,7 +145,8 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
            run.bed.time,
            run.bed.steps,
            run.bed.wall_seconds,
-           run.bed.rms_speed};
+           run.bed.rms_speed,
+           run.bed_file};
   s.dem = {run.dt, run.rayleigh_time, run.dt / run.rayleigh_time, run.n_spheres, run.warnings};
 
   // Quasi-static checks over the loaded part (stress above 5 % of the final stress).
@@ -362,6 +363,7 @@ void head_to_json(const CompressSummary& s, json& j) {
               {"deposition_steps", b.deposition_steps},
               {"deposition_wall_s", b.deposition_wall_s},
               {"final_rms_speed_m_s", b.final_rms_speed_m_s}};
+  if (!b.from_bed.empty()) j["bed"]["from_bed"] = b.from_bed;
   j["dem"] = {{"dt_s", s.dem.dt_s},
               {"rayleigh_time_min_s", s.dem.rayleigh_time_min_s},
               {"dt_over_rayleigh", s.dem.dt_over_rayleigh},
@@ -588,7 +590,8 @@ void head_from_json(const json& j, CompressSummary& s) {
            get_num(b, "deposition_time_s"),
            b.at("deposition_steps").get<long>(),
            get_num(b, "deposition_wall_s"),
-           get_num(b, "final_rms_speed_m_s")};
+           get_num(b, "final_rms_speed_m_s"),
+           b.value("from_bed", "")};
   const json& d = j.at("dem");
   s.dem = {get_num(d, "dt_s"), get_num(d, "rayleigh_time_min_s"), get_num(d, "dt_over_rayleigh"),
            d.at("spheres").get<long>(), d.at("warnings").get<std::vector<std::string>>()};

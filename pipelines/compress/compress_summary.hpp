@@ -60,6 +60,9 @@ struct SummaryBed {
   double deposition_time_s = 0;
   long deposition_steps = 0;
   double deposition_wall_s = 0, final_rms_speed_m_s = 0;
+  /// The saved bed this run was loaded from (`gangue compress --from-bed`), "" if deposited
+  /// here; then the deposition figures are those of the re-settling under this configuration.
+  std::string from_bed;
 };
 
 struct SummaryDem {

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
+#include "pipelines/common/hash.hpp"
 #include "pipelines/compress/analysis.hpp"
 #include "pipelines/compress/checkpoint.hpp"
 #include "pipelines/compress/deposition.hpp"
@@ -558,6 +560,70 @@ CompressionRun run_compression(const CompressSpec& spec, std::uint64_t seed,
   Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
   RunCursor cursor;
   settle(bed, spec, say, ck, cursor);
+  return load(std::move(bed), spec, say, ck, cursor, false);
+}
+
+std::uint64_t sample_hash(const CompressionRun& run) {
+  Hash h;
+  auto add_double = [&h](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    h.add(buf);
+  };
+  add_double(run.drum_radius);
+  h.add(std::to_string(run.sphere_radius.size()));
+  for (double r : run.sphere_radius) add_double(r);
+  for (std::int32_t f : run.body_first_sphere) h.add(std::to_string(f));
+  return h.h == 0 ? 1 : h.h;  // 0 means "not a saved bed"
+}
+
+void write_saved_bed(const std::filesystem::path& file, const DepositedBed& bed,
+                     RunIdentity identity) {
+  identity.sample_hash = sample_hash(bed.run);
+  CompressCheckpoint ck;
+  ck.identity = std::move(identity);
+  ck.cursor.phase = RunCursor::Phase::kLoading;
+  ck.cursor.deposition_wall_seconds = bed.run.bed.wall_seconds;
+  ck.dem = bed.system.raw_state();
+  ck.bed = bed.run.bed;
+  ck.warnings = bed.run.warnings;
+  write_checkpoint(file, ck);
+}
+
+CompressionRun load_saved_bed(const CompressSpec& spec, const CompressCheckpoint& saved,
+                              const std::filesystem::path& bed_file, const ProgressFn& progress,
+                              const RunControl* control) {
+  const std::string where = bed_file.string();
+  if (saved.identity.sample_hash == 0 || saved.cursor.phase != RunCursor::Phase::kLoading ||
+      !saved.curve.empty())
+    throw std::runtime_error(where +
+                             ": not a saved bed (a checkpoint of a running test; continue it "
+                             "with gangue compress --resume, or save a bed with --deposit-only)");
+  const ProgressFn say = sayer(progress);
+  DepositedBed bed = build_bed(spec, saved.identity.seed, say);
+  if (sample_hash(bed.run) != saved.identity.sample_hash)
+    throw std::runtime_error(
+        where + ": the bed holds another sample than this configuration makes with seed " +
+        std::to_string(saved.identity.seed) + " (bed from " + saved.identity.config_file +
+        "); the sample, grading, shapes, drum and seed must be the bed's");
+  try {
+    bed.system.restore(saved.dem);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  bed.run.bed = saved.bed;
+  bed.run.bed_file = where;
+  say("bed " + where +
+      fmt(" restored (%.1f mm, porosity %.3f); settling it under this configuration",
+          saved.bed.height * 1e3, saved.bed.porosity));
+  // The settling rule's times count from the restore: at least deposition.min_time of
+  // re-settling, so that a bed restored with softer contacts has sunk under its weight.
+  CompressSpec resettle = spec;
+  resettle.deposition.min_time += bed.system.time();
+  resettle.deposition.max_time += bed.system.time();
+  Checkpointer ck(control, spec.checkpoint, bed.system.step_count());
+  RunCursor cursor;  // the wall time of this run only: the saved deposition is the bed's
+  settle(bed, resettle, say, ck, cursor);
   return load(std::move(bed), spec, say, ck, cursor, false);
 }
 

@@ -66,6 +66,28 @@ CompressionRun resume_compression(const CompressSpec& spec, const CompressCheckp
                                   const ProgressFn& progress = {},
                                   const RunControl* control = nullptr);
 
+/// Content hash of the sample a system was built from: sphere radii and their bodies, the
+/// drum radius and the floor. Two runs with equal hashes hold the same particles in the same
+/// drum, so a saved bed may be restored into either.
+std::uint64_t sample_hash(const CompressionRun& run);
+
+/// The saved bed of `gangue compress --deposit-only`: a checkpoint at the start of loading
+/// whose identity carries sample_hash(). Written atomically. \throws std::runtime_error.
+void write_saved_bed(const std::filesystem::path& file, const DepositedBed& bed,
+                     RunIdentity identity);
+
+/// Loads a bed saved by write_saved_bed with the parameters of `spec` (materials, contact
+/// laws, loading): rebuilds the sample from `spec` and the bed's seed, refuses a different
+/// sample (sample_hash), restores the saved state, lets it settle again under spec's
+/// parameters (the deposition rule: at least one check interval, until the rms speed is below
+/// settle_speed) and measures the bed again, then loads it. A softer contact stiffness lowers
+/// the bed under its own weight here, before H0 is taken. `bed_file` is named in errors and
+/// in the run (CompressionRun::bed_file). \throws std::runtime_error (another sample, a file
+/// that is not a saved bed), dem::SimulationError.
+CompressionRun load_saved_bed(const CompressSpec& spec, const CompressCheckpoint& saved,
+                              const std::filesystem::path& bed_file,
+                              const ProgressFn& progress = {}, const RunControl* control = nullptr);
+
 /// Bed height by the column rule of BedState::height [m].
 double bed_height_columns(const std::vector<dem::Vec3>& sphere_pos,
                           const std::vector<double>& sphere_radius, double drum_radius);

@@ -87,6 +87,8 @@ struct CompressionRun {
   double platen_radius = 0;   ///< [m] (the drum's for a full platen)
   double platen_area = 0;     ///< [m^2]
   double initial_height = 0;  ///< H0: the bed height after deposition (BedState::height) [m]
+  /// The saved bed the run was loaded from (`gangue compress --from-bed`); "" if deposited.
+  std::string bed_file;
   double seating_z = 0;       ///< platen height when it first carried load [m]
   double mean_size = 0;       ///< mean sieve size by number [m]
   double dt = 0, rayleigh_time = 0;
@@ -118,6 +120,9 @@ struct RunIdentity {
   std::vector<std::string> overrides;  ///< --set key=value, in order
   std::uint64_t config_hash = 0;       ///< FNV-1a of Config::resolved_toml()
   std::uint64_t seed = 0;
+  /// A saved bed (`gangue compress --deposit-only`): sample_hash() of the particles it holds;
+  /// 0 in a checkpoint.
+  std::uint64_t sample_hash = 0;
 };
 
 }  // namespace pipelines

@@ -14,6 +14,7 @@ add_executable(test_pipelines
   compress/plots_test.cpp
   compress/render_script_test.cpp
   compress/checkpoint_test.cpp
+  compress/saved_bed_test.cpp
   cli/run_test.cpp
   cli/shape_cli_test.cpp
   cli/bad_input_test.cpp

@@ -284,6 +284,65 @@ TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
   fs::remove_all(d);
 }
 
+// calibration.shared_bed: one bed per seed is deposited once (beds/seed_<s>/bed.bin, with the
+// fixed overrides only) and every evaluation loads it with its own parameters; a resumed
+// calibration deposits nothing again. A parameter of the sample itself is refused.
+TEST(CalibrateCli, ASharedBedIsDepositedOnceAndLoadedByEveryEvaluationSlow) {
+  try {
+    read_calibration_spec(Config::parse(
+        cal_text("[[parameters]]\nkey = 'sample.mass'\nmin = '0.05 kg'\nmax = '0.1 kg'\n"),
+        "cal.toml", {"calibration.shared_bed=true"}));
+    ADD_FAILURE() << "a sample parameter with a shared bed was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("parameters.1.key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("shared_bed"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(spec_of("").shared_bed == false);
+
+  const fs::path d = fs::temp_directory_path() / ("gangue_calib_bed_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "cal.toml");
+    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\nshared_bed = true\n"
+      << "seeds = [1, 2]\nset = ['sample.mass=\"0.03 kg\"']\n"
+      << "[executor]\njobs = 2\n"
+      << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
+      << "max = '200 MPa'\nscale = 'log'\n"
+      << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n";
+  }
+  const fs::path out = d / "out", log = d / "log.txt";
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
+      << test_subprocess::slurp(log);
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    const fs::path bed = out / "beds" / seed / "bed.bin";
+    ASSERT_TRUE(fs::exists(bed)) << bed;
+    // The bed was made with the fixed overrides, not with an evaluation's parameters.
+    const Config made = Config::load(out / "beds" / seed / "config.resolved.toml", {});
+    EXPECT_DOUBLE_EQ(made.number("sample.mass", Unit::kMass), 0.03);
+    EXPECT_DOUBLE_EQ(made.number("materials.gangue.youngs_modulus", Unit::kPressure), 50e6);
+    for (const char* ev : {"eval_0001", "eval_0002"}) {
+      std::ifstream in(out / ev / seed / "summary.json");
+      const nlohmann::json j = nlohmann::json::parse(in);
+      EXPECT_EQ(fs::path(j["bed"]["from_bed"].get<std::string>()), fs::absolute(bed)) << ev;
+      // Each evaluation's own modulus is in its run.
+      const Config used = Config::load(out / ev / seed / "config.resolved.toml", {});
+      std::ifstream pin(out / ev / "parameters.json");
+      const nlohmann::json p = nlohmann::json::parse(pin);
+      EXPECT_NEAR(used.number("materials.gangue.youngs_modulus", Unit::kPressure),
+                  p["materials.gangue.youngs_modulus"].get<double>(), 1.0);
+    }
+  }
+  const auto bed_time = fs::last_write_time(out / "beds" / "seed_1" / "bed.bin");
+  ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string(), "--budget", "3"}, log),
+            0)
+      << test_subprocess::slurp(log);
+  EXPECT_EQ(test_subprocess::slurp(log).find("depositing 1 shared bed"), std::string::npos);
+  EXPECT_EQ(fs::last_write_time(out / "beds" / "seed_1" / "bed.bin"), bed_time);
+  EXPECT_TRUE(fs::exists(out / "eval_0003" / "seed_2" / "summary.json"));
+  fs::remove_all(d);
+}
+
 TEST(CalibrateCli, AReposeTargetRunsGangueReposeBesideEachEvaluationSlow) {
   const fs::path d =
       fs::temp_directory_path() / ("gangue_calib_repose_" + std::to_string(getpid()));
