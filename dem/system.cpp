@@ -278,7 +278,9 @@ void System::initialize() {
   rayleigh_min_ = 1e300;
   double r_sum = 0.0;
   max_radius_ = 0.0;
+  min_radius_ = 1e300;
   for (int s = 0; s < n_spheres(); ++s) {
+    min_radius_ = std::min(min_radius_, spheres_.radius[s]);
     const Material& m = materials_.material(spheres_.material[s]);
     rayleigh_min_ = std::min(rayleigh_min_, rayleigh_time(spheres_.radius[s], m.density,
                                                           m.shear_modulus, m.poisson_ratio));
@@ -339,6 +341,23 @@ void System::check_finite() const {
         << " s) may be too large for the contact stiffness";
       throw SimulationError(s.str());
     }
+  // A body that moves more than half the smallest sphere radius in one step is not resolved
+  // by the contact detection: the run has become unstable (energy grows without bound), even
+  // while every number is still finite.
+  const double step_limit = 0.5 * min_radius_;
+  for (int b = 0; b < n_bodies(); ++b) {
+    const double speed = norm(bodies_.velocity[b]);
+    if (dt_ * speed > step_limit) {
+      std::ostringstream s;
+      s << "the simulation is unstable at step " << step_ << " (t = " << time_ << " s): body " << b
+        << " moves at " << speed << " m/s, " << dt_ * speed
+        << " m in one step, more than half the smallest sphere radius (" << min_radius_
+        << " m); the time step (" << dt_
+        << " s) is too large for the contacts at these overlaps: lower the time step "
+           "(simulation.dt_fraction)";
+      throw SimulationError(s.str());
+    }
+  }
 }
 
 void System::step(int n) {

@@ -205,7 +205,7 @@ class System {
   std::vector<Wall> walls_;
   std::vector<std::string> warnings_;
   bool initialized_ = false;
-  double dt_ = 0.0, rayleigh_min_ = 0.0, time_ = 0.0, max_radius_ = 0.0;
+  double dt_ = 0.0, rayleigh_min_ = 0.0, time_ = 0.0, max_radius_ = 0.0, min_radius_ = 0.0;
   long step_ = 0;
   bool contact_dt_warned_ = false;
   PhaseTimes phase_times_;

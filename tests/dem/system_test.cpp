@@ -366,6 +366,39 @@ TEST(SystemErrors, TooLargeTimeStepIsRefusedNamingTheRayleighTime) {
   }
 }
 
+// A body that moves more than half the smallest sphere radius in one step cannot be resolved
+// by the contact detection: the run is unstable even while every number is finite (a 2 kg
+// compression at a soft modulus once ended with the bed at 38 km/s and a "stress" of 577 MPa).
+// The check runs with the non-finite one, every finite_check_interval steps.
+TEST(SystemErrors, ABodyMovingHalfTheSmallestRadiusInOneStepStopsTheRun) {
+  Settings s;
+  s.gravity = {0, 0, 0};
+  System sys(s, study_materials());
+  sys.add_sphere(kRadius, 0, {{0, 0, 0}, {}, {}, {}});
+  // dt * v just below the limit: runs.
+  sys.add_sphere(0.5 * kRadius, 0, {{1, 0, 0}, {}, {}, {}});
+  sys.initialize();
+  const double limit_speed = 0.5 * (0.5 * kRadius) / sys.dt();
+  System ok(s, study_materials());
+  ok.add_sphere(kRadius, 0, {{0, 0, 0}, {}, {0.99 * limit_speed, 0, 0}, {}});
+  ok.add_sphere(0.5 * kRadius, 0, {{1, 0, 0}, {}, {}, {}});
+  ok.initialize();
+  EXPECT_NO_THROW(ok.step(s.finite_check_interval));
+  System fast(s, study_materials());
+  fast.add_sphere(kRadius, 0, {{0, 0, 0}, {}, {1.01 * limit_speed, 0, 0}, {}});
+  fast.add_sphere(0.5 * kRadius, 0, {{1, 0, 0}, {}, {}, {}});
+  fast.initialize();
+  try {
+    fast.step(s.finite_check_interval);
+    FAIL() << "a body moving " << 1.01 * limit_speed << " m/s was not stopped";
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unstable"), std::string::npos) << m;
+    EXPECT_NE(m.find("body 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("dt_fraction"), std::string::npos) << m;
+  }
+}
+
 TEST(SystemErrors, NegativeRadiusIsRefused) {
   System sys(Settings{}, study_materials());
   EXPECT_THROW(sys.add_sphere(-1e-3, 0, {{0, 0, 0}, {}, {}, {}}), std::invalid_argument);
