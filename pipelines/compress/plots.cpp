@@ -363,10 +363,14 @@ void write_line_plot(const fs::path& file, const std::string& title, const std::
   if (!(x1 > x0)) x1 = x0 + 1;
   if (!(y1 > y0)) y1 = y0 + 1;
   const double px = 0.04 * (x1 - x0);
+  // y from 0 for data >= 0 (stress, strain); below 0 (e.g. a log10 objective) both ends get
+  // a margin, so no marker sits on the frame.
+  const double py = 0.05 * (y1 - y0);
+  const double y_lo = y0 < 0 ? y0 - py : y0;
   render(file, 1000, 560, [&](plstream& pls) {
     pls.schr(0, 0.8);
     pls.vpor(0.09, 0.68, 0.12, 0.90);
-    pls.wind(x0 - px, x1 + px, y0, y1 * 1.05);
+    pls.wind(x0 - px, x1 + px, y_lo, y1 + py);
     frame(pls, x_label.c_str(), y_label.c_str(), title.c_str());
     std::vector<std::string> names;
     for (const PlotSeries& s : series) {
