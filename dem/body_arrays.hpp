@@ -35,19 +35,6 @@ struct BodyArrays {
     const Quat& q = orientation[b];
     return rotate(q, hadamard(inv_inertia[b], rotate_inverse(q, angular_momentum[b])));
   }
-  /// The second half kick of velocity Verlet for body b with its new force and torque:
-  /// v += (dt/2) F/m; plain spheres omega += (dt/2) T/I, clumps L += (dt/2) T and omega
-  /// from L. `h` = dt/2 [s]. Fixed bodies are left alone.
-  void half_kick_body(int b, double h) {
-    if (fixed[b]) return;
-    velocity[b] += (h * inv_mass[b]) * force[b];
-    if (template_index[b] < 0) {
-      angular_velocity[b] += (h * inv_inertia[b].x) * torque[b];
-    } else {
-      angular_momentum[b] += h * torque[b];
-      angular_velocity[b] = omega_from_angular_momentum(b);
-    }
-  }
 };
 
 }  // namespace dem

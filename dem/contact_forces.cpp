@@ -358,9 +358,8 @@ struct GatherData {
 template <class Model>
 void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays& bodies,
                    const std::vector<Wall>& walls, const MaterialTable& materials,
-                   const ContactSetup& setup, int n_blocks, double half_kick_dt) {
+                   const ContactSetup& setup, int n_blocks) {
   const int nb = bodies.size();
-  const double h_kick = 0.5 * half_kick_dt;
   const int nw = static_cast<int>(walls.size());
   const double dt = setup.dt;
   const Vec3 g = setup.gravity;
@@ -415,7 +414,6 @@ void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays&
       }
       bodies.force[b] = f;
       bodies.torque[b] = t;
-      if (h_kick > 0.0) bodies.half_kick_body(b, h_kick);
     }
   }
 }
@@ -487,15 +485,13 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
 }
 
 void ContactForces::gather(NeighbourList& nl, const SphereArrays& spheres, BodyArrays& bodies,
-                           const std::vector<Wall>& walls, const MaterialTable& materials,
-                           double half_kick_dt) {
+                           const std::vector<Wall>& walls, const MaterialTable& materials) {
   const GatherData d{row_force_.data(),   row_torque_.data(),      body_ref_start_.data(),
                      jside_force_.data(), jside_torque_.data(),    nl.wall_start().data(),
                      nl.wall_id().data(), nl.wall_spring().data(), wall_contact_force_.data(),
                      block_wall_.data()};
   with_contact_model(setup_.law, [&](auto model) {
-    gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_,
-                                   half_kick_dt);
+    gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_);
   });
   const int nw = static_cast<int>(walls.size());
   for (int wi = 0; wi < nw; ++wi) {

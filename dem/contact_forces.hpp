@@ -82,13 +82,9 @@ class ContactForces {
   void pair_forces(NeighbourList& nl, const SphereArrays& spheres, const BodyArrays& bodies,
                    const MaterialTable& materials);
   /// Gather: per body, gravity + pair forces + wall forces (wall kernel) into
-  /// bodies.force/torque; updates the wall springs and the per-wall totals. With
-  /// `half_kick_dt` > 0 each body then takes its second half kick
-  /// (BodyArrays::half_kick_body(b, half_kick_dt / 2)) while its data is in cache: the same
-  /// arithmetic as a separate half_kick() pass, one pass over the bodies fewer.
+  /// bodies.force/torque; updates the wall springs and the per-wall totals.
   void gather(NeighbourList& nl, const SphereArrays& spheres, BodyArrays& bodies,
-              const std::vector<Wall>& walls, const MaterialTable& materials,
-              double half_kick_dt = 0.0);
+              const std::vector<Wall>& walls, const MaterialTable& materials);
 
   /// Net force exerted BY the particles ON each wall in the last gather [N].
   const std::vector<Vec3>& wall_force() const { return wall_force_; }

@@ -84,7 +84,16 @@ void half_kick(BodyArrays& bodies, double dt) {
   const double h = 0.5 * dt;
   const int nb = bodies.size();
 #pragma omp parallel for schedule(static) if (nb >= kParallelMin)
-  for (int b = 0; b < nb; ++b) bodies.half_kick_body(b, h);
+  for (int b = 0; b < nb; ++b) {
+    if (bodies.fixed[b]) continue;
+    bodies.velocity[b] += (h * bodies.inv_mass[b]) * bodies.force[b];
+    if (bodies.template_index[b] < 0) {
+      bodies.angular_velocity[b] += (h * bodies.inv_inertia[b].x) * bodies.torque[b];
+    } else {
+      bodies.angular_momentum[b] += h * bodies.torque[b];
+      bodies.angular_velocity[b] = bodies.omega_from_angular_momentum(b);
+    }
+  }
 }
 
 double place_spheres(const BodyArrays& bodies, SphereArrays& spheres,

@@ -3,8 +3,7 @@
 /// drift, the rotation of clumps, the placement of their spheres and the drift of walls.
 ///
 /// A step is kick_drift() (half kick with the last forces, drift, rotation, sphere
-/// placement), then new forces, then half_kick() (System::step() does it inside the force
-/// gather, body by body: BodyArrays::half_kick_body()). Plain spheres rotate with their scalar
+/// placement), then new forces, then half_kick(). Plain spheres rotate with their scalar
 /// inertia; clumps carry their world angular momentum and rotate by the implicit midpoint
 /// rule. Each body is advanced on its own, so the thread count never changes a result.
 

@@ -381,9 +381,10 @@ void System::step(int n) {
     // (2) pair kernel; (3) per body: gather with the wall kernel, second half kick.
     forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);
     lap(pt.pairs);
-    // The gather ends each body with its second half kick (same arithmetic as half_kick()).
-    forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_, dt_);
+    forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_);
     lap(pt.gather);
+    half_kick(bodies_, dt_);
+    lap(pt.integrate);
     update_servo_walls();
     ++step_;
     time_ += dt_;
