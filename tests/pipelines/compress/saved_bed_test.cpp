@@ -53,7 +53,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-TEST(SavedBed, LoadsWithTheNewParametersAfterSettlingAgain) {
+TEST(SavedBed, LoadsWithTheNewParametersAfterSettlingAgainSlow) {
   const fs::path dir = fresh_dir("lib");
   const CompressSpec stiff = spec_with({});
   DepositedBed bed = deposit_bed(stiff, 7);
