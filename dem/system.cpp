@@ -331,7 +331,11 @@ void System::rebuild() {
 }
 
 void System::check_finite() const {
-  for (int b = 0; b < n_bodies(); ++b)
+  // Non-finite state, or a body that moves more than half the smallest sphere radius in one
+  // step: the contact detection cannot resolve that step, so the run has become unstable
+  // (energy grows without bound) even while every number is still finite.
+  const double step_limit = 0.5 * min_radius_;
+  for (int b = 0; b < n_bodies(); ++b) {
     if (!is_finite(bodies_.position[b]) || !is_finite(bodies_.velocity[b]) ||
         !is_finite(bodies_.angular_velocity[b])) {
       std::ostringstream s;
@@ -341,11 +345,6 @@ void System::check_finite() const {
         << " s) may be too large for the contact stiffness";
       throw SimulationError(s.str());
     }
-  // A body that moves more than half the smallest sphere radius in one step is not resolved
-  // by the contact detection: the run has become unstable (energy grows without bound), even
-  // while every number is still finite.
-  const double step_limit = 0.5 * min_radius_;
-  for (int b = 0; b < n_bodies(); ++b) {
     const double speed = norm(bodies_.velocity[b]);
     if (dt_ * speed > step_limit) {
       std::ostringstream s;

@@ -70,6 +70,28 @@ void update_tracked_speed(const dem::System& sys, CompressionRun& run) {
 
 /// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
 /// a stop request into RunInterrupted once the checkpoint is on disk.
+/// Everything a checkpoint (or a saved bed) holds of a run at a loop boundary.
+CompressCheckpoint checkpoint_of(const dem::System& sys, const CompressionRun& run,
+                                 const RunCursor& cursor, RunIdentity identity) {
+  CompressCheckpoint ck;
+  ck.identity = std::move(identity);
+  ck.cursor = cursor;
+  ck.dem = sys.raw_state();
+  ck.bed = run.bed;
+  ck.initial_height = run.initial_height;
+  ck.curve = run.curve;
+  ck.snapshots = run.snapshots;
+  ck.tracked = run.tracked;
+  ck.trajectory = run.trajectory;
+  ck.tracked_max_speed = run.tracked_max_speed;
+  ck.animation = run.animation;
+  ck.warnings = run.warnings;
+  for (const std::string& w : sys.warnings())
+    if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
+      ck.warnings.push_back(w);
+  return ck;
+}
+
 class Checkpointer {
  public:
   Checkpointer(const RunControl* control, const CheckpointSpec& spec, long step_now)
@@ -91,23 +113,7 @@ class Checkpointer {
       if (stop) throw RunInterrupted("interrupted during " + where + " (no checkpoint file)", {});
       return;
     }
-    CompressCheckpoint ck;
-    ck.identity = c_->identity;
-    ck.cursor = cursor;
-    ck.dem = sys.raw_state();
-    ck.bed = run.bed;
-    ck.initial_height = run.initial_height;
-    ck.curve = run.curve;
-    ck.snapshots = run.snapshots;
-    ck.tracked = run.tracked;
-    ck.trajectory = run.trajectory;
-    ck.tracked_max_speed = run.tracked_max_speed;
-    ck.animation = run.animation;
-    ck.warnings = run.warnings;
-    for (const std::string& w : sys.warnings())
-      if (std::find(ck.warnings.begin(), ck.warnings.end(), w) == ck.warnings.end())
-        ck.warnings.push_back(w);
-    write_checkpoint(c_->checkpoint_file, ck);
+    write_checkpoint(c_->checkpoint_file, checkpoint_of(sys, run, cursor, c_->identity));
     last_step_ = sys.step_count();
     last_wall_ = Clock::now();
     if (stop)
@@ -580,14 +586,10 @@ std::uint64_t sample_hash(const CompressionRun& run) {
 void write_saved_bed(const std::filesystem::path& file, const DepositedBed& bed,
                      RunIdentity identity) {
   identity.sample_hash = sample_hash(bed.run);
-  CompressCheckpoint ck;
-  ck.identity = std::move(identity);
-  ck.cursor.phase = RunCursor::Phase::kLoading;
-  ck.cursor.deposition_wall_seconds = bed.run.bed.wall_seconds;
-  ck.dem = bed.system.raw_state();
-  ck.bed = bed.run.bed;
-  ck.warnings = bed.run.warnings;
-  write_checkpoint(file, ck);
+  RunCursor cursor;
+  cursor.phase = RunCursor::Phase::kLoading;
+  cursor.deposition_wall_seconds = bed.run.bed.wall_seconds;
+  write_checkpoint(file, checkpoint_of(bed.system, bed.run, cursor, std::move(identity)));
 }
 
 CompressionRun load_saved_bed(const CompressSpec& spec, const CompressCheckpoint& saved,

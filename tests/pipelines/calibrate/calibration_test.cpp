@@ -228,20 +228,26 @@ TEST(CalibrateCli, EveryShippedCalibrationPassesCheck) {
   fs::remove(log);
 }
 
-TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
+/// A fresh folder holding cal.toml: the tiny sample at 0.03 kg, budget 2 in one batch of 2,
+/// two local jobs, E searched in 20-200 MPa (log) against a two-point curve; `calibration_extra`
+/// goes into the [calibration] table.
+fs::path tiny_calibration(const std::string& name, const std::string& calibration_extra) {
   const fs::path d =
-      fs::temp_directory_path() / ("gangue_calib_resume_" + std::to_string(getpid()));
+      fs::temp_directory_path() / ("gangue_calib_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
-  {
-    std::ofstream f(d / "cal.toml");
-    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\n"
-      << "set = ['sample.mass=\"0.03 kg\"']\n"
-      << "[executor]\njobs = 2\n"
-      << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
-      << "max = '200 MPa'\nscale = 'log'\n"
-      << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n";
-  }
+  std::ofstream f(d / "cal.toml");
+  f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\n"
+    << calibration_extra << "set = ['sample.mass=\"0.03 kg\"']\n"
+    << "[executor]\njobs = 2\n"
+    << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
+    << "max = '200 MPa'\nscale = 'log'\n"
+    << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n";
+  return d;
+}
+
+TEST(CalibrateCli, ResumedCalibrationNeverRerunsAFinishedEvaluationSlow) {
+  const fs::path d = tiny_calibration("resume", "");
   const fs::path out = d / "out", log = d / "log.txt";
   ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
       << test_subprocess::slurp(log);
@@ -299,18 +305,7 @@ TEST(CalibrateCli, ASharedBedIsDepositedOnceAndLoadedByEveryEvaluationSlow) {
   }
   EXPECT_TRUE(spec_of("").shared_bed == false);
 
-  const fs::path d = fs::temp_directory_path() / ("gangue_calib_bed_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  {
-    std::ofstream f(d / "cal.toml");
-    f << "[calibration]\nconfig = '" << kTiny << "'\nbudget = 2\nbatch = 2\nshared_bed = true\n"
-      << "seeds = [1, 2]\nset = ['sample.mass=\"0.03 kg\"']\n"
-      << "[executor]\njobs = 2\n"
-      << "[[parameters]]\nkey = 'materials.gangue.youngs_modulus'\nmin = '20 MPa'\n"
-      << "max = '200 MPa'\nscale = 'log'\n"
-      << "[[targets]]\nname = 'lab'\nstress = ['0.1 MPa', '0.2 MPa']\nstrain = [0.15, 0.2]\n";
-  }
+  const fs::path d = tiny_calibration("bed", "shared_bed = true\nseeds = [1, 2]\n");
   const fs::path out = d / "out", log = d / "log.txt";
   ASSERT_EQ(run_calibrate({(d / "cal.toml").string(), "--out", out.string()}, log), 0)
       << test_subprocess::slurp(log);

@@ -19,6 +19,7 @@
 #include "pipelines/common/config.hpp"
 #include "pipelines/compress/compress_spec.hpp"
 #include "pipelines/compress/compression.hpp"
+#include "tests/pipelines/compress/tiny_ci_run.hpp"
 #include "tests/pipelines/subprocess_util.hpp"
 
 namespace pipelines {
@@ -29,30 +30,12 @@ using test_subprocess::slurp;
 using test_subprocess::spawn;
 using test_subprocess::wait_for;
 
-const fs::path kCiSample = fs::path(GANGUE_SOURCE_DIR) / "samples" / "compress" / "ci.toml";
-
-// ~46 particles in a 30 mm drum, loaded fast to 0.3 MPa: a few seconds, real contacts.
-const std::vector<std::string> kTiny = {"sample.mass=\"0.1 kg\"",
-                                        "drum.diameter=\"30 mm\"",
-                                        "grading.d_max=\"10 mm\"",
-                                        "grading.sieves=[\"5 mm\",\"7.5 mm\",\"10 mm\"]",
-                                        "grading.cutoff=\"5 mm\"",
-                                        "compression.target_stress=\"0.3 MPa\"",
-                                        "analysis.stresses=[\"0.1 MPa\"]",
-                                        "output.vtk=false",
-                                        "output.plots=false",
-                                        "deposition.settle_speed=\"0.02 m/s\"",
-                                        "compression.rate=\"0.3 m/s\""};
+const fs::path& kCiSample = tiny_ci::kSample;
+const std::vector<std::string>& kTiny = tiny_ci::kOverrides;
 
 CompressSpec tiny_spec() { return read_compress_spec(Config::load(kCiSample, kTiny)); }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("gangue_ckpt_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return tiny_ci::fresh_dir("gangue_ckpt", name); }
 
 void expect_same_vec(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b,
                      const char* what) {
