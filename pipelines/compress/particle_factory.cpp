@@ -309,8 +309,12 @@ ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
     return plan;
   };
 
-  // Classes wholly below the cut-off are not resolved; their mass (keep_fraction) goes to the
-  // class that contains the cut-off, which is resolved on [cutoff, upper].
+  // Classes wholly below the cut-off are not resolved; their mass goes to the class that
+  // contains the cut-off, which is resolved on [cutoff, upper] (keep_fraction), nowhere (drop),
+  // or to every resolved class in proportion to its resolved mass (renormalize).
+  const double passing_cutoff = passing_percent(spec.grading, spec.cutoff);
+  const double renormalize =
+      spec.fines == FinesPolicy::kRenormalize ? 100.0 / (100.0 - passing_cutoff) : 1.0;
   double fines_percent = 0;
   for (std::size_t c = 0; c < cls.size(); ++c) {
     ClassStats st;
@@ -325,9 +329,9 @@ ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
     }
     double percent = cls[c].mass_percent;
     if (cls[c].lower < spec.cutoff)
-      percent = spec.fines == FinesPolicy::kDrop
-                    ? cls[c].passing_upper - passing_percent(spec.grading, spec.cutoff)
-                    : percent + fines_percent;
+      percent = spec.fines == FinesPolicy::kKeepFraction ? percent + fines_percent
+                                                         : cls[c].passing_upper - passing_cutoff;
+    percent *= renormalize;
     st.target_mass = spec.target_mass * percent / 100.0;
     const std::array<CellPlan, core::kNumShapeClasses> plan = plan_cells(st.lower, st.upper);
     std::vector<double> ratio(core::kNumShapeClasses);

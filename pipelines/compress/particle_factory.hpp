@@ -9,7 +9,9 @@
 /// containing it is drawn on [cutoff, upper]. `kKeepFraction` gives that class the mass of
 /// everything below its upper sieve (the fines and any class wholly below the cut-off), so
 /// every coarser class keeps its Table 1 fraction; `kDrop` leaves the mass below the cut-off
-/// out (the sample is lighter than the target).
+/// out (the sample is lighter than the target); `kRenormalize` keeps the target mass and
+/// shares the mass below the cut-off among all resolved classes in proportion to their own
+/// (the resolved part of the curve, P'(d) = (P(d) - P(c)) / (100 - P(c)), scaled to 100 %).
 
 ///
 /// Shapes: each sieve class takes its own shape ratio by number and, within a (sieve class,
@@ -39,7 +41,7 @@
 namespace pipelines {
 
 /// What happens to the mass finer than the cut-off.
-enum class FinesPolicy { kKeepFraction, kDrop };
+enum class FinesPolicy { kKeepFraction, kDrop, kRenormalize };
 
 /// One shape class without a measured template: its proportions, or a template file.
 struct ShapeSpec {

@@ -183,8 +183,10 @@ SampleSpec read_sample_spec(const Config& cfg) {
     f.fines = FinesPolicy::kKeepFraction;
   else if (fines == "drop")
     f.fines = FinesPolicy::kDrop;
+  else if (fines == "renormalize")
+    f.fines = FinesPolicy::kRenormalize;
   else
-    cfg.fail("grading.fines", "expected \"keep_fraction\" (default) or \"drop\"");
+    cfg.fail("grading.fines", "expected \"keep_fraction\" (default), \"drop\" or \"renormalize\"");
 
   // --- shapes ---------------------------------------------------------------------------
   // shapes.templates (measured shapes) replaces the config's shapes.ratio, so that a

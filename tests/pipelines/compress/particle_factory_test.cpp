@@ -53,6 +53,26 @@ TEST(ParticleFactory, DropPolicyLeavesOutTheFines) {
   EXPECT_NEAR(ps.mass / spec.target_mass, kept, 0.02);
 }
 
+TEST(ParticleFactory, RenormalizePolicySharesTheFinesAmongTheResolvedClasses) {
+  FactorySpec spec = small_spec();
+  spec.fines = FinesPolicy::kRenormalize;
+  const ParticleSet ps = make_particles(spec, 7);
+  EXPECT_NEAR(ps.mass, spec.target_mass, 0.01 * spec.target_mass);
+  // Resolved curve P'(d) = (P(d) - P(6 mm)) / (1 - P(6 mm)), P(d) = (d / 16 mm)^0.4.
+  auto passing = [](double d_mm) { return std::pow(d_mm / 16.0, 0.4); };
+  auto resolved = [&](double lo, double hi) {
+    return (passing(hi) - passing(std::max(lo, 6.0))) / (1.0 - passing(6.0));
+  };
+  EXPECT_EQ(ps.classes[0].count, 0);
+  EXPECT_NEAR(ps.classes[1].target_mass / spec.target_mass, resolved(4, 8), 1e-12);
+  EXPECT_NEAR(ps.classes[2].target_mass / spec.target_mass, resolved(8, 12), 1e-12);
+  EXPECT_NEAR(ps.classes[3].target_mass / spec.target_mass, resolved(12, 16), 1e-12);
+  // Against keep_fraction, 6-8 mm gives up mass to the coarser classes (0.7579 -> 0.2538).
+  EXPECT_NEAR(ps.classes[1].target_mass / spec.target_mass, 0.2538, 1e-3);
+  for (std::size_t c = 1; c < 4; ++c)
+    EXPECT_NEAR(ps.classes[c].mass, ps.classes[c].target_mass, 0.01 * spec.target_mass) << c;
+}
+
 TEST(ParticleFactory, IsReproducibleAndFollowsTheShapeRatioByNumber) {
   FactorySpec spec = small_spec();
   spec.target_mass = 1.0;
