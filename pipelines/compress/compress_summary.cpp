@@ -114,6 +114,7 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
   const ParticleSet& ps = run.particles;
   s.sample.particles = ps.particles.size();
   s.sample.spheres = ps.n_spheres;
+  s.sample.sphere_particles = ps.n_sphere_particles;
   s.sample.mass_kg = ps.mass;
   s.sample.solid_volume_m3 = ps.volume;
   s.sample.mean_size_mm = run.mean_size * 1e3;
@@ -328,6 +329,7 @@ void head_to_json(const CompressSummary& s, json& j) {
   j["sample"] = {{"particles", sa.particles},       {"spheres", sa.spheres},
                  {"mass_kg", sa.mass_kg},           {"solid_volume_m3", sa.solid_volume_m3},
                  {"mean_size_mm", sa.mean_size_mm}, {"largest_length_mm", sa.largest_length_mm}};
+  j["sample"]["sphere_particles"] = sa.sphere_particles;
   for (int k = 0; k < core::kNumShapeClasses; ++k)
     j["sample"]["shape_count"][std::string(core::shape_name(core::ShapeClass(k)))] =
         sa.shape_count[k];
@@ -556,6 +558,7 @@ void head_from_json(const json& j, CompressSummary& s) {
   const json& sa = j.at("sample");
   s.sample.particles = sa.at("particles").get<std::uint64_t>();
   s.sample.spheres = sa.at("spheres").get<long>();
+  s.sample.sphere_particles = sa.value("sphere_particles", 0L);
   s.sample.mass_kg = get_num(sa, "mass_kg");
   s.sample.solid_volume_m3 = get_num(sa, "solid_volume_m3");
   s.sample.mean_size_mm = get_num(sa, "mean_size_mm");

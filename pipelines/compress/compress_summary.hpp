@@ -47,6 +47,7 @@ struct SummaryCell {
 struct SummarySample {
   std::uint64_t particles = 0;
   long spheres = 0;
+  long sphere_particles = 0;  ///< fines drawn as single spheres (shapes.sphere_below)
   double mass_kg = 0, solid_volume_m3 = 0, mean_size_mm = 0, largest_length_mm = 0;
   std::array<int, core::kNumShapeClasses> shape_count{};  ///< in class order
   std::vector<SummaryClass> classes;

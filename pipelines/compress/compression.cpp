@@ -179,6 +179,9 @@ DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const Progr
                                  : std::max(spec.drum.height, 4.0 * solid_height);
   say(fmt("factory: %.0f particles, %.0f spheres, %.4f kg; placing in a %.0f mm fill cylinder",
           double(ps.particles.size()), double(ps.n_spheres), ps.mass, fill_height * 1e3));
+  if (ps.n_sphere_particles > 0)
+    say(fmt("factory: %.0f fines below %.1f mm are single spheres", double(ps.n_sphere_particles),
+            spec.factory.sphere_below * 1e3));
   const std::vector<Placement> place = place_particles(ps, run.drum_radius, fill_height, seed + 1);
 
   // --- the system: floor, drum (extended upward to the fill height), platen -------------

@@ -148,6 +148,20 @@ core::ClumpTemplateRecord parametric_record(core::ShapeClass c, double elongatio
   return core::template_from_json(core::template_to_json(r), "parametric template");
 }
 
+dem::BodyTemplate sphere_template(double volume, double mass) {
+  dem::BodyTemplate t;
+  const double r = std::cbrt(3.0 * volume / (4.0 * std::acos(-1.0)));
+  t.centers = {{0, 0, 0}};
+  t.radii = {r};
+  t.has_mass_properties = true;
+  t.mass.volume = volume;
+  t.mass.mass = mass;
+  const double i0 = 0.4 * mass * r * r;
+  t.mass.inertia = {i0, 0, 0, 0, i0, 0, 0, 0, i0};
+  t.mass_density = mass / volume;
+  return t;
+}
+
 std::array<ShapeSpec, core::kNumShapeClasses> default_shapes() {
   std::array<ShapeSpec, core::kNumShapeClasses> s;
   for (core::ShapeClass c : core::kShapeClasses) {
@@ -382,7 +396,14 @@ ParticleSet make_particles(const FactorySpec& spec, std::uint64_t seed) {
       p.volume = unit.tmpl.mass.volume * d * d * d;
       p.tmpl = static_cast<int>(out.templates.size());
       p.cell = cell_index[k];
-      dem::BodyTemplate body = scaled_template(unit.tmpl, d);
+      dem::BodyTemplate body;
+      if (d < spec.sphere_below) {
+        body = sphere_template(p.volume, p.mass);
+        p.length = 2.0 * body.radii[0];
+        out.n_sphere_particles += 1;
+      } else {
+        body = scaled_template(unit.tmpl, d);
+      }
       body.name = plan[k].names[t];
       out.n_spheres += static_cast<long>(body.radii.size());
       out.templates.push_back(std::move(body));

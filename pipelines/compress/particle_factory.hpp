@@ -102,6 +102,10 @@ struct FactorySpec {
   std::vector<MeasuredSieve> measured;  ///< empty: no library
   TemplateFillSpec fill;
   double density = 2700.0;  ///< particle material density [kg/m^3], > 0
+  /// Particles of a sieve size below this are single spheres of the volume their drawn
+  /// shape has at that size (the fines' coarse-graining in shape, docs/compress.md); their
+  /// shape class is drawn and counted as for any particle [m], >= 0 (0: none).
+  double sphere_below = 0.0;
 };
 
 /// \throws std::invalid_argument naming the field and its value.
@@ -148,7 +152,8 @@ struct ParticleSet {
   std::array<int, core::kNumShapeClasses> shape_count{};
   double mass = 0, volume = 0;  ///< totals [kg], [m^3]
   long n_spheres = 0;
-  double largest_length = 0;  ///< largest L [m]
+  int n_sphere_particles = 0;  ///< particles drawn as single spheres (FactorySpec::sphere_below)
+  double largest_length = 0;   ///< largest L [m]
 };
 
 /// A template ready to be scaled: I = 1 m, mass properties at `density`.
@@ -160,6 +165,9 @@ struct UnitTemplate {
 /// (source.dimensions_LIS_m) when recorded, else the spheres' intermediate bounding-box
 /// extent; mass properties of the surface rescaled to `density`, or the sphere union's.
 UnitTemplate unit_template(const core::ClumpTemplateRecord& record, double density);
+
+/// One sphere of the given volume [m^3] and mass [kg], centred on its centre of mass.
+dem::BodyTemplate sphere_template(double volume, double mass);
 
 /// The filled parametric template of class c with L/I = elongation, S/I = flatness (I = 1 m),
 /// from fill.cache_dir when it holds it (bit-identical to a fresh fill), else filled by

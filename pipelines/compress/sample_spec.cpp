@@ -223,6 +223,9 @@ SampleSpec read_sample_spec(const Config& cfg) {
   fill.min_radius_ratio =
       cfg.number_or("shapes.min_radius_ratio", Unit::kNone, fill.min_radius_ratio);
   fill.accuracy = cfg.number_or("shapes.accuracy", Unit::kNone, fill.accuracy);
+  f.sphere_below = cfg.number_or("shapes.sphere_below", Unit::kLength, f.sphere_below);
+  if (!(f.sphere_below >= 0) || !std::isfinite(f.sphere_below))
+    cfg.fail("shapes.sphere_below", "expected a length >= 0 (0: every particle a clump)");
   fill.prism_sides = static_cast<int>(cfg.integer_or("shapes.prism_sides", fill.prism_sides));
   fill.rounding = cfg.number_or("shapes.rounding", Unit::kNone, fill.rounding);
   fill.cache_dir = cfg.has("shapes.cache") ? std::filesystem::path(cfg.string("shapes.cache"))

@@ -34,6 +34,7 @@ TEST(CompressSpec, BadInputIsRefusedNamingKeyAndValue) {
   expect_refused("grading.n=1.5", "grading.n", "1.5");
   expect_refused("grading.n=0", "grading.n", "0");
   expect_refused("grading.fines=\"lump\"", "grading.fines", "lump");
+  expect_refused("shapes.sphere_below=\"-2 mm\"", "shapes.sphere_below", "-2 mm");
   expect_refused("grading.sieves=[\"20 mm\",\"10 mm\",\"30 mm\",\"40 mm\"]", "grading.sieves",
                  "out of order");
   expect_refused("shapes.ratio=[3,-1,2.3,1.5,2]", "shapes.ratio", "-1");

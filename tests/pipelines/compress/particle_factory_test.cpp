@@ -73,6 +73,38 @@ TEST(ParticleFactory, RenormalizePolicySharesTheFinesAmongTheResolvedClasses) {
     EXPECT_NEAR(ps.classes[c].mass, ps.classes[c].target_mass, 0.01 * spec.target_mass) << c;
 }
 
+TEST(ParticleFactory, FinesBelowTheSphereSizeAreSpheresOfTheirShapesVolume) {
+  FactorySpec spec = small_spec();
+  const ParticleSet clumps = make_particles(spec, 7);
+  spec.sphere_below = 0.007;
+  const ParticleSet ps = make_particles(spec, 7);
+  // The same draw (sizes, shapes, masses); only the bodies below 7 mm change.
+  ASSERT_EQ(ps.particles.size(), clumps.particles.size());
+  int spheres = 0;
+  for (std::size_t k = 0; k < ps.particles.size(); ++k) {
+    const Particle& p = ps.particles[k];
+    EXPECT_EQ(p.size, clumps.particles[k].size);
+    EXPECT_EQ(p.shape, clumps.particles[k].shape);
+    EXPECT_EQ(p.mass, clumps.particles[k].mass);
+    const dem::BodyTemplate& t = ps.templates[p.tmpl];
+    if (p.size >= 0.007) {
+      EXPECT_EQ(t.radii, clumps.templates[clumps.particles[k].tmpl].radii);
+      continue;
+    }
+    ++spheres;
+    ASSERT_EQ(t.radii.size(), 1u);
+    const double r = t.radii[0];
+    EXPECT_NEAR(4.0 / 3.0 * std::acos(-1.0) * r * r * r, p.volume, 1e-12 * p.volume);
+    EXPECT_DOUBLE_EQ(t.mass.mass, p.mass);
+    EXPECT_NEAR(t.mass.inertia[0], 0.4 * p.mass * r * r, 1e-15);  // a solid sphere
+    EXPECT_DOUBLE_EQ(p.length, 2 * r);
+  }
+  EXPECT_EQ(ps.n_sphere_particles, spheres);
+  EXPECT_GT(spheres, 20);
+  EXPECT_LT(ps.n_spheres, clumps.n_spheres);
+  EXPECT_NEAR(ps.mass, clumps.mass, 1e-12);
+}
+
 TEST(ParticleFactory, IsReproducibleAndFollowsTheShapeRatioByNumber) {
   FactorySpec spec = small_spec();
   spec.target_mass = 1.0;
