@@ -153,8 +153,8 @@ double peak_rss_mib() {
 int main(int argc, char** argv) {
   try {
     if (argc < 3) {
-      std::cerr
-          << "usage: gangue_dem_bench b1|b2 INPUT [--steps N] [--threads N] [--rolling 0|1]\n";
+      std::cerr << "usage: gangue_dem_bench b1|b2 INPUT [--steps N] [--threads N] [--rolling 0|1] "
+                   "[--kernel scalar|batch] [--inner-skin F]\n";
       return 2;
     }
     const std::string which = argv[1], input = argv[2];
@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
     dem::PairKernel kernel = dem::PairKernel::kScalar;
     int threads = 0;
     double rolling = 0.0;
+    double inner_skin = dem::Settings{}.inner_skin_fraction;
     for (int a = 3; a + 1 < argc; a += 2) {
       const std::string k = argv[a];
       if (k == "--steps")
@@ -176,6 +177,8 @@ int main(int argc, char** argv) {
         kernel = v == "batch" ? dem::PairKernel::kBatch : dem::PairKernel::kScalar;
       } else if (k == "--spheres")
         n_target = std::atol(argv[a + 1]);
+      else if (k == "--inner-skin")
+        inner_skin = std::atof(argv[a + 1]);
       else if (k == "--rolling")
         rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
       else
@@ -193,6 +196,7 @@ int main(int argc, char** argv) {
     s.rolling = dem::RollingModel::kLiggghtsCdt;  // parity with LIGGGHTS `rolling_friction cdt`
     s.finite_check_interval = 1000;
     s.pair_kernel = kernel;
+    s.inner_skin_fraction = inner_skin;
     if (which != "b1" && which != "b2" && which != "scale")
       throw std::invalid_argument("unknown case " + which + " (b1, b2 or scale)");
     if (which == "scale" && n_target <= 0)
@@ -253,6 +257,8 @@ int main(int argc, char** argv) {
     std::printf("Z_pp=%.4f\nke_J=%.6g\nerot_J=%.6g\nzave_m=%.6f\nrebuilds=%ld\n",
                 2.0 * sys.n_pair_contacts() / n, e.kinetic_translational, e.kinetic_rotational,
                 zsum / n, sys.n_rebuilds());
+    std::printf("inner_skin_fraction=%g\nlist_refreshes=%ld\ntable_pairs=%zu\nouter_pairs=%zu\n",
+                inner_skin, sys.n_list_refreshes(), sys.n_listed_pairs(), sys.n_outer_pairs());
     // Where the stepping time went (wall time per phase, ms per 1000 steps).
     const dem::PhaseTimes& pt = sys.phase_times();
     const double per_k = 1e6 / double(steps);

@@ -26,14 +26,24 @@ inline constexpr int kBatchPadding = 8;
 /// Inputs and outputs of one batch, structure of arrays, kBatchCapacity + kBatchPadding long.
 struct ContactBatch {
   static constexpr int kSize = kBatchCapacity + kBatchPadding;
-  int n = 0;            ///< contacts in the batch
+  int n = 0;  ///< contacts in the batch
+  /// Hints of the filler, so that it need not write what every lane shares: every lane's
+  /// oi and oj are zero (plain spheres: the arrays are not read) ...
+  bool offsets_zero = false;
+  /// ... every lane has the pair parameters `uniform` (the six arrays are not read).
+  bool params_uniform = false;
+  struct Params {
+    double e_star, g_star, beta, mu_s, mu_r, ratio;
+  } uniform{};
   int32_t pair[kSize];  ///< the contact's pair index in the neighbour list (for the write-back)
   int32_t row[kSize];   ///< its sphere i
   // --- inputs (the pair kernel gathers them) --------------------------------------------
-  alignas(64) double dx[kSize], dy[kSize], dz[kSize];  ///< x_i - x_j [m]
-  alignas(64) double dist2[kSize];                     ///< |x_i - x_j|^2 [m^2]
-  alignas(64) double ri[kSize], rj[kSize];             ///< sphere radii [m]
-  alignas(64) double m_star[kSize];                    ///< effective mass [kg]
+  /// x_i - x_j [m]; a wall batch: the unit normal from the wall to sphere i [-]
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize];
+  alignas(64) double dist2[kSize];          ///< |x_i - x_j|^2 [m^2] (not read by a wall batch)
+  alignas(64) double overlap[kSize];        ///< a wall batch only: the overlap [m], > 0
+  alignas(64) double ri[kSize], rj[kSize];  ///< sphere radii [m]
+  alignas(64) double m_star[kSize];         ///< effective mass [kg]
   /// Sphere centre minus its body's centre of mass, for i and j [m] (zero for spheres).
   alignas(64) double oix[kSize], oiy[kSize], oiz[kSize], ojx[kSize], ojy[kSize], ojz[kSize];
   alignas(64) double dvx[kSize], dvy[kSize], dvz[kSize];  ///< v_i - v_j of the bodies [m/s]
@@ -62,6 +72,16 @@ enum class BatchRolling : int {
 /// the torques, exactly the law of hertz_mindlin() and the levers of the pair kernel. Lanes
 /// from b.n up to the vector width are padding and must hold finite inputs (copies).
 void hertz_mindlin_batch(ContactBatch& b, double dt, BatchRolling rolling);
+
+/// The same law for sphere-wall contacts, as the wall kernel forms them (a partner of
+/// infinite radius and mass M): the normal (dx, dy, dz) and `overlap` are given, R* = r_i,
+/// the lever runs from i's body centre to the middle of the overlap, v_rel = dv + w_i x lever
+/// (dv = v_i - v_wall), and rolling friction acts with w_i alone (LIGGGHTS form: R* = r_i;
+/// EDEM form: |lever|). rj, oj, wj and the j torques are neither read nor written.
+void hertz_mindlin_wall_batch(ContactBatch& b, double dt, BatchRolling rolling);
+
+/// Fills the padding lanes [b.n, b.n + kBatchPadding) with copies of the last contact.
+void pad_batch(ContactBatch& b);
 
 /// The instruction set the run-time dispatch chose, e.g. "AVX2" (for the benchmark).
 const char* batch_kernel_target();

@@ -232,17 +232,43 @@ void write_back(const PairKernelData& d, const ContactBatch& b) {
   }
 }
 
+/// An empty pair batch: every lane so far has zero offsets and the same parameters (the
+/// filler clears the hints at the first lane that breaks them).
+inline void start_batch(ContactBatch& b) {
+  b.n = 0;
+  b.offsets_zero = true;
+  b.params_uniform = true;
+}
+
+/// Lane c's offsets oi, oj; at the first lane with offsets the earlier ones are set to zero.
+inline void put_offsets(ContactBatch& b, int c, const Vec3& oi, const Vec3& oj) {
+  if (b.offsets_zero) {
+    b.offsets_zero = false;
+    for (int e = 0; e < c; ++e)
+      b.oix[e] = b.oiy[e] = b.oiz[e] = b.ojx[e] = b.ojy[e] = b.ojz[e] = 0.0;
+  }
+  b.oix[c] = oi.x;
+  b.oiy[c] = oi.y;
+  b.oiz[c] = oi.z;
+  b.ojx[c] = oj.x;
+  b.ojy[c] = oj.y;
+  b.ojz[c] = oj.z;
+}
+
+/// Lane c's pair parameters.
+inline void put_params(ContactBatch& b, int c, const PairParams& p) {
+  b.e_star[c] = p.e_star;
+  b.g_star[c] = p.g_star;
+  b.beta[c] = p.beta;
+  b.mu_s[c] = p.mu_s;
+  b.mu_r[c] = p.mu_r;
+  b.ratio[c] = p.stiffness_ratio_sqrt;
+}
+
 /// Evaluates the batch and writes it back; the padding lanes repeat the last contact.
 void flush(const PairKernelData& d, ContactBatch& b, double dt, BatchRolling rolling) {
   if (b.n == 0) return;
-  const int last = b.n - 1;
-  for (int c = b.n; c < b.n + kBatchPadding && c < ContactBatch::kSize; ++c) {
-    double* arrays[] = {b.dx,   b.dy,   b.dz,   b.dist2, b.ri,  b.rj,  b.m_star, b.oix,
-                        b.oiy,  b.oiz,  b.ojx,  b.ojy,   b.ojz, b.dvx, b.dvy,    b.dvz,
-                        b.wix,  b.wiy,  b.wiz,  b.wjx,   b.wjy, b.wjz, b.e_star, b.g_star,
-                        b.beta, b.mu_s, b.mu_r, b.ratio, b.sx,  b.sy,  b.sz};
-    for (double* a : arrays) a[c] = a[last];
-  }
+  pad_batch(b);
   hertz_mindlin_batch(b, dt, rolling);
   write_back(d, b);
   b.n = 0;
@@ -275,7 +301,8 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
     const int lo = static_cast<int>(static_cast<long>(n) * t / nt);
     const int hi = static_cast<int>(static_cast<long>(n) * (t + 1) / nt);
     ContactBatch& b = *batches[t];
-    b.n = 0;
+    start_batch(b);
+    const PairParams* uniform_params = nullptr;
     for (int i = lo; i < hi; ++i) {
       d.row_force[i] = {};
       d.row_torque[i] = {};
@@ -286,6 +313,7 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
       const double ri = rad[i];
       const int bi = body[i];
       const int mat_i = mat[i];
+      const uint8_t single_i = d.single[i];
       for (int k0 = start[i]; k0 < start[i + 1]; k0 += kSift) {
         const int n_touch = sift(d, xi, ri, k0, std::min(start[i + 1], k0 + kSift), touch);
         for (int t = 0; t < n_touch; ++t) {
@@ -305,13 +333,11 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
           b.ri[c] = ri;
           b.rj[c] = rj;
           b.m_star[c] = pair_effective_mass(mass[bi], mass[bj], fixed[bi], fixed[bj]);
-          const Vec3 oi = xi - com[bi], oj = x[j] - com[bj];
-          b.oix[c] = oi.x;
-          b.oiy[c] = oi.y;
-          b.oiz[c] = oi.z;
-          b.ojx[c] = oj.x;
-          b.ojy[c] = oj.y;
-          b.ojz[c] = oj.z;
+          if (!(single_i & d.single[j])) {
+            put_offsets(b, c, xi - com[bi], x[j] - com[bj]);
+          } else if (!b.offsets_zero) {
+            put_offsets(b, c, {}, {});
+          }
           const Vec3 dv = vel[bi] - vel[bj], wi = omega[bi], wj = omega[bj];
           b.dvx[c] = dv.x;
           b.dvy[c] = dv.y;
@@ -323,17 +349,26 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
           b.wjy[c] = wj.y;
           b.wjz[c] = wj.z;
           const PairParams& p = materials.pair(mat_i, mat[j]);
-          b.e_star[c] = p.e_star;
-          b.g_star[c] = p.g_star;
-          b.beta[c] = p.beta;
-          b.mu_s[c] = p.mu_s;
-          b.mu_r[c] = p.mu_r;
-          b.ratio[c] = p.stiffness_ratio_sqrt;
+          if (c == 0) {
+            uniform_params = &p;
+            b.uniform = {p.e_star, p.g_star, p.beta, p.mu_s, p.mu_r, p.stiffness_ratio_sqrt};
+          } else if (&p != uniform_params) {
+            if (b.params_uniform) {  // the first lane with other parameters: fill the rest
+              for (int e = 0; e < c; ++e) put_params(b, e, *uniform_params);
+              b.params_uniform = false;
+            }
+            put_params(b, c, p);
+          } else if (!b.params_uniform) {
+            put_params(b, c, p);
+          }
           const Vec3 sp = d.spring[k];
           b.sx[c] = sp.x;
           b.sy[c] = sp.y;
           b.sz[c] = sp.z;
-          if (++b.n == kBatchCapacity) flush(d, b, dt, rolling);
+          if (++b.n == kBatchCapacity) {
+            flush(d, b, dt, rolling);
+            start_batch(b);
+          }
         }
       }
     }
@@ -355,6 +390,23 @@ struct GatherData {
   Vec3* block_wall;
 };
 
+/// Body b's gravity, then its spheres' row totals, then its j-side slots, in that order.
+inline void body_sums(const GatherData& d, const BodyArrays& bodies, int b, const Vec3& g, Vec3& f,
+                      Vec3& t) {
+  const int first = bodies.first_sphere[b], last = first + bodies.n_spheres[b];
+  Vec3 sf = bodies.mass[b] * g, st{};
+  for (int s = first; s < last; ++s) {
+    sf += d.row_force[s];
+    st += d.row_torque[s];
+  }
+  for (int r = d.body_ref_start[b]; r < d.body_ref_start[b + 1]; ++r) {
+    sf += d.jside_force[r];
+    st += d.jside_torque[r];
+  }
+  f = sf;
+  t = st;
+}
+
 template <class Model>
 void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays& bodies,
                    const std::vector<Wall>& walls, const MaterialTable& materials,
@@ -370,16 +422,8 @@ void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays&
     const int b_end = std::min(nb, (blk + 1) * kBlock);
     for (int b = blk * kBlock; b < b_end; ++b) {
       const int first = bodies.first_sphere[b], last = first + bodies.n_spheres[b];
-      Vec3 f = bodies.mass[b] * g;
-      Vec3 t{};
-      for (int s = first; s < last; ++s) {
-        f += d.row_force[s];
-        t += d.row_torque[s];
-      }
-      for (int r = d.body_ref_start[b]; r < d.body_ref_start[b + 1]; ++r) {
-        f += d.jside_force[r];
-        t += d.jside_torque[r];
-      }
+      Vec3 f, t;
+      body_sums(d, bodies, b, g, f, t);
       // Wall kernel: the wall is a partner of infinite mass and radius.
       const Vec3 com = bodies.position[b], v = bodies.velocity[b], w = bodies.angular_velocity[b];
       const double m = bodies.mass[b];
@@ -418,7 +462,115 @@ void gather_kernel(const GatherData& d, const SphereArrays& spheres, BodyArrays&
   }
 }
 
+/// The gather with the wall contacts through the batch law (Hertz-Mindlin, batch kernel):
+/// per block of bodies, each body's own sums first, then its touching wall candidates
+/// evaluated in batches and added in candidate order, so a body's sum has one fixed order.
+void gather_kernel_batched(const GatherData& d, const SphereArrays& spheres, BodyArrays& bodies,
+                           const std::vector<Wall>& walls, const MaterialTable& materials,
+                           const ContactSetup& setup, int n_blocks, BatchRolling rolling,
+                           std::vector<std::unique_ptr<ContactBatch>>& batches) {
+  const int nb = bodies.size();
+  const int nw = static_cast<int>(walls.size());
+  const double dt = setup.dt;
+  const Vec3 g = setup.gravity;
+  std::fill(d.block_wall, d.block_wall + static_cast<std::size_t>(n_blocks) * nw, Vec3{});
+  // Results back in the order the contacts were added: spring, force on the wall, body sums.
+  auto flush_walls = [&](ContactBatch& b, int blk) {
+    if (b.n == 0) return;
+    pad_batch(b);
+    hertz_mindlin_wall_batch(b, dt, rolling);
+    for (int c = 0; c < b.n; ++c) {
+      const int slot = b.pair[c], body = b.row[c];
+      const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
+      d.wall_spring[slot] = {b.sx[c], b.sy[c], b.sz[c]};
+      d.wall_contact_force[slot] = f;
+      bodies.force[body] += f;
+      bodies.torque[body] += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+      d.block_wall[static_cast<std::size_t>(blk) * nw + d.wall_id[slot]] -= f;
+    }
+    b.n = 0;
+  };
+#pragma omp parallel for schedule(static) if (nb >= kParallelMin)
+  for (int blk = 0; blk < n_blocks; ++blk) {
+    int thread = 0;
+#ifdef _OPENMP
+    thread = omp_get_thread_num();
+#endif
+    ContactBatch& b = *batches[thread];
+    b.n = 0;
+    b.offsets_zero = false;  // wall lanes fill every array
+    b.params_uniform = false;
+    const int b_end = std::min(nb, (blk + 1) * kBlock);
+    for (int body = blk * kBlock; body < b_end; ++body) {
+      const int first = bodies.first_sphere[body], last = first + bodies.n_spheres[body];
+      body_sums(d, bodies, body, g, bodies.force[body], bodies.torque[body]);
+      const Vec3 com = bodies.position[body], v = bodies.velocity[body];
+      const Vec3 w = bodies.angular_velocity[body];
+      const double m = bodies.mass[body];
+      for (int s = first; s < last; ++s) {
+        for (int slot = d.wall_start[s]; slot < d.wall_start[s + 1]; ++slot) {
+          const Wall& wall = walls[d.wall_id[slot]];
+          const Vec3 x = spheres.position[s];
+          const double r = spheres.radius[s];
+          const WallGap gap = wall_gap(wall, x, r);
+          if (gap.overlap <= 0.0) {
+            d.wall_spring[slot] = {};
+            d.wall_contact_force[slot] = {};
+            continue;
+          }
+          const int c = b.n;
+          b.pair[c] = slot;
+          b.row[c] = body;
+          b.dx[c] = gap.normal.x;
+          b.dy[c] = gap.normal.y;
+          b.dz[c] = gap.normal.z;
+          b.overlap[c] = gap.overlap;
+          b.ri[c] = r;
+          b.m_star[c] = wall_effective_mass(m, wall.mass);
+          const Vec3 o = x - com, dv = v - wall.velocity;
+          b.oix[c] = o.x;
+          b.oiy[c] = o.y;
+          b.oiz[c] = o.z;
+          b.dvx[c] = dv.x;
+          b.dvy[c] = dv.y;
+          b.dvz[c] = dv.z;
+          b.wix[c] = w.x;
+          b.wiy[c] = w.y;
+          b.wiz[c] = w.z;
+          put_params(b, c, materials.pair(spheres.material[s], wall.material));
+          const Vec3 sp = d.wall_spring[slot];
+          b.sx[c] = sp.x;
+          b.sy[c] = sp.y;
+          b.sz[c] = sp.z;
+          if (++b.n == kBatchCapacity) flush_walls(b, blk);
+        }
+      }
+    }
+    flush_walls(b, blk);
+  }
+}
+
+/// How rolling friction enters the batch kernels: none when no interaction has it.
+BatchRolling batch_rolling(const MaterialTable& materials, bool liggghts) {
+  bool rolling = false;
+  for (int a = 0; a < materials.size(); ++a)
+    for (int b = 0; b < materials.size(); ++b)
+      rolling = rolling || (materials.has_interaction(a, b) && materials.pair(a, b).mu_r > 0.0);
+  return !rolling ? BatchRolling::kNone : liggghts ? BatchRolling::kLiggghts : BatchRolling::kEdem;
+}
+
 }  // namespace
+
+void ContactForces::ensure_batches() {
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  // Made once (the first step, or when the thread count grows), never inside the loop.
+  std::vector<std::unique_ptr<ContactBatch>>& batches = scratch_.batches;
+  while (static_cast<int>(batches.size()) < threads)
+    batches.push_back(std::make_unique<ContactBatch>());
+}
 
 void ContactForces::configure(const ContactSetup& setup, int n_bodies, int n_walls) {
   setup_ = setup;
@@ -436,10 +588,9 @@ void ContactForces::layout(const NeighbourList& nl, const SphereArrays& spheres,
   for (std::size_t k = 0; k < np; ++k) ++body_ref_start_[spheres.body[pair_j[k]] + 1];
   for (int b = 0; b < n_bodies; ++b) body_ref_start_[b + 1] += body_ref_start_[b];
   pair_slot_.resize(np);
-  {
-    std::vector<int32_t> fill(body_ref_start_.begin(), body_ref_start_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) pair_slot_[k] = fill[spheres.body[pair_j[k]]]++;
-  }
+  std::vector<int32_t>& fill = scratch_.fill;
+  fill.assign(body_ref_start_.begin(), body_ref_start_.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) pair_slot_[k] = fill[spheres.body[pair_j[k]]]++;
   jside_force_.assign(np, Vec3{});
   jside_torque_.assign(np, Vec3{});
   row_force_.assign(spheres.size(), Vec3{});
@@ -461,22 +612,9 @@ void ContactForces::pair_forces(NeighbourList& nl, const SphereArrays& spheres,
                          bodies.fixed.data()};
   const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
   if (setup_.pair_kernel == PairKernel::kBatch && setup_.law == ContactLaw::kHertzMindlin) {
-    int threads = 1;
-#ifdef _OPENMP
-    threads = omp_get_max_threads();
-#endif
-    // Made once (the first step, or when the thread count grows), never inside the loop.
-    std::vector<std::unique_ptr<ContactBatch>>& batches = scratch_.batches;
-    while (static_cast<int>(batches.size()) < threads)
-      batches.push_back(std::make_unique<ContactBatch>());
-    bool rolling = false;
-    for (int a = 0; a < materials.size(); ++a)
-      for (int b = 0; b < materials.size(); ++b)
-        rolling = rolling || (materials.has_interaction(a, b) && materials.pair(a, b).mu_r > 0.0);
-    const BatchRolling mode = !rolling   ? BatchRolling::kNone
-                              : liggghts ? BatchRolling::kLiggghts
-                                         : BatchRolling::kEdem;
-    pair_kernel_batched(d, spheres.size(), materials, setup_.dt, mode, batches);
+    ensure_batches();
+    pair_kernel_batched(d, spheres.size(), materials, setup_.dt, batch_rolling(materials, liggghts),
+                        scratch_.batches);
     return;
   }
   with_contact_model(setup_.law, [&](auto model) {
@@ -490,9 +628,16 @@ void ContactForces::gather(NeighbourList& nl, const SphereArrays& spheres, BodyA
                      jside_force_.data(), jside_torque_.data(),    nl.wall_start().data(),
                      nl.wall_id().data(), nl.wall_spring().data(), wall_contact_force_.data(),
                      block_wall_.data()};
-  with_contact_model(setup_.law, [&](auto model) {
-    gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_);
-  });
+  if (setup_.pair_kernel == PairKernel::kBatch && setup_.law == ContactLaw::kHertzMindlin) {
+    ensure_batches();
+    const bool liggghts = setup_.rolling == RollingModel::kLiggghtsCdt;
+    gather_kernel_batched(d, spheres, bodies, walls, materials, setup_, n_blocks_,
+                          batch_rolling(materials, liggghts), scratch_.batches);
+  } else {
+    with_contact_model(setup_.law, [&](auto model) {
+      gather_kernel<decltype(model)>(d, spheres, bodies, walls, materials, setup_, n_blocks_);
+    });
+  }
   const int nw = static_cast<int>(walls.size());
   for (int wi = 0; wi < nw; ++wi) {
     Vec3 sum{};

@@ -110,6 +110,7 @@ class ContactForces {
   std::size_t memory_bytes() const;
 
  private:
+  void ensure_batches();  // the batch kernels' per-thread batches
   ContactSetup setup_;
   // Per sphere: force and torque of the pairs of its own row (the i side).
   std::vector<Vec3> row_force_, row_torque_;
@@ -122,10 +123,12 @@ class ContactForces {
   // Per block of bodies and wall: partial wall sums; then the totals.
   std::vector<Vec3> block_wall_, wall_force_;
   int n_blocks_ = 0;
-  // The batch kernel's per-thread batches (~90 kB each), made before the first step. Scratch
-  // space: a copy of the system starts without them and makes its own.
+  // The batch kernel's per-thread batches (~90 kB each), made before the first step, and the
+  // layout's fill counters. Scratch space: a copy of the system starts without them and
+  // makes its own.
   struct Scratch {
     std::vector<std::unique_ptr<ContactBatch>> batches;
+    std::vector<int32_t> fill;
     Scratch() = default;
     Scratch(const Scratch&) {}
     Scratch& operator=(const Scratch&) { return *this; }

@@ -10,7 +10,47 @@ void NeighbourList::build(const SphereArrays& spheres, const std::vector<Wall>& 
   ++n_rebuilds_;
   build_pairs(spheres, max_radius);
   build_wall_candidates(spheres, walls);
+  pos_at_outer_build_ = spheres.position;
   pos_at_build_ = spheres.position;
+}
+
+void NeighbourList::refresh(const SphereArrays& spheres) {
+  ++n_refreshes_;
+  build_table(spheres);
+  pos_at_build_ = spheres.position;
+}
+
+void NeighbourList::build_table(const SphereArrays& spheres) {
+  const int n = spheres.size();
+  const std::vector<Vec3>& pos = spheres.position;
+  const std::vector<double>& rad = spheres.radius;
+  const bool carry = pair_start_.size() == static_cast<std::size_t>(n) + 1;
+  next_start_.assign(n + 1, 0);
+  next_j_.clear();
+  next_active_.clear();
+  next_spring_.clear();
+  for (int i = 0; i < n; ++i) {
+    const Vec3 pi = pos[i];
+    const double ri = rad[i];
+    int a = carry ? pair_start_[i] : 0;
+    const int a_end = carry ? pair_start_[i + 1] : 0;
+    for (int k = outer_start_[i]; k < outer_start_[i + 1]; ++k) {
+      const int j = outer_j_[k];
+      const double cut = ri + rad[j] + inner_skin_;
+      if (!(norm2(pos[j] - pi) < cut * cut)) continue;
+      // Carry the spring and the touching flag of a pair that stays (both rows sorted by j).
+      while (a < a_end && pair_j_[a] < j) ++a;
+      const bool kept = a < a_end && pair_j_[a] == j;
+      next_j_.push_back(j);
+      next_spring_.push_back(kept ? pair_spring_[a] : Vec3{});
+      next_active_.push_back(kept ? pair_active_[a] : 0);
+    }
+    next_start_[i + 1] = static_cast<int32_t>(next_j_.size());
+  }
+  pair_start_.swap(next_start_);
+  pair_j_.swap(next_j_);
+  pair_spring_.swap(next_spring_);
+  pair_active_.swap(next_active_);
 }
 
 void NeighbourList::build_pairs(const SphereArrays& spheres, double max_radius) {
@@ -24,7 +64,7 @@ void NeighbourList::build_pairs(const SphereArrays& spheres, double max_radius) 
   // Candidate pairs i < j of different bodies within r_i + r_j + skin, CSR by i, j ascending.
   std::vector<int32_t> new_start(n + 1, 0);
   std::vector<int32_t> new_j;
-  new_j.reserve(pair_j_.size() + n);
+  new_j.reserve(outer_j_.size() + n);
   std::vector<int32_t> row;
   for (int i = 0; i < n; ++i) {
     row.clear();
@@ -43,25 +83,13 @@ void NeighbourList::build_pairs(const SphereArrays& spheres, double max_radius) 
   // The cell list is scratch: give its memory back until the next build.
   cells_.release();
 
-  // Carry the tangential springs of pairs that stay in the list (both rows sorted by j).
-  const std::size_t np = new_j.size();
-  std::vector<Vec3> new_spring(np, Vec3{});
-  if (!pair_start_.empty()) {
-    for (int i = 0; i < n; ++i) {
-      int a = pair_start_[i];
-      const int a_end = pair_start_[i + 1];
-      for (int k = new_start[i]; k < new_start[i + 1] && a < a_end; ++k) {
-        while (a < a_end && pair_j_[a] < new_j[k]) ++a;
-        if (a < a_end && pair_j_[a] == new_j[k]) new_spring[k] = pair_spring_[a];
-      }
-    }
-  }
-  pair_start_ = std::move(new_start);
-  pair_j_ = std::move(new_j);
-  pair_spring_ = std::move(new_spring);
-  // New springs are zero; a pair is active once its spheres overlap.
-  pair_active_.assign(np, 0);
-  for (std::size_t k = 0; k < np; ++k) pair_active_[k] = norm2(pair_spring_[k]) > 0.0;
+  outer_start_ = std::move(new_start);
+  outer_j_ = std::move(new_j);
+  // The pair table from the new outer list, carrying the springs of pairs that stay; a
+  // pair is flagged touching when it carries a spring (new ones start at zero).
+  build_table(spheres);
+  for (std::size_t k = 0; k < pair_spring_.size(); ++k)
+    pair_active_[k] = norm2(pair_spring_[k]) > 0.0;
 }
 
 void NeighbourList::build_wall_candidates(const SphereArrays& spheres,
@@ -103,15 +131,30 @@ void NeighbourList::build_wall_candidates(const SphereArrays& spheres,
   for (const Wall& w : walls) wall_point_at_build_.push_back(w.point);
 }
 
-bool NeighbourList::needs_rebuild(double max_sphere_d2, const std::vector<Wall>& walls) const {
+ListUpdate NeighbourList::rebuild_kind(double max_sphere_d2, const std::vector<Wall>& walls,
+                                       const SphereArrays& spheres) const {
   double wall_d2 = 0.0;
   for (std::size_t w = 0; w < walls.size() && w < wall_point_at_build_.size(); ++w)
     wall_d2 = std::max(wall_d2, norm2(walls[w].point - wall_point_at_build_[w]));
-  return std::max(max_sphere_d2, wall_d2) > 0.25 * skin_ * skin_;
+  if (wall_d2 > 0.25 * skin_ * skin_) return ListUpdate::kRebuild;
+  if (!(max_sphere_d2 > 0.25 * inner_skin_ * inner_skin_)) return ListUpdate::kNone;
+  // A refreshed table holds every pair within r_i + r_j + inner_skin only if no sphere
+  // moved more than (skin - inner_skin)/2 since the outer build (two spheres closing in
+  // by that much each use up the difference); nor then can one reach a wall it is not a
+  // candidate of before the next refresh (it stays within skin/2).
+  const double margin = 0.5 * (skin_ - inner_skin_);
+  if (margin <= 0.0) return ListUpdate::kRebuild;
+  const std::vector<Vec3>& pos = spheres.position;
+  for (std::size_t s = 0; s < pos.size(); ++s)
+    if (norm2(pos[s] - pos_at_outer_build_[s]) > margin * margin) return ListUpdate::kRebuild;
+  return ListUpdate::kRefresh;
 }
 
 void NeighbourList::forget() {
   pos_at_build_.clear();
+  pos_at_outer_build_.clear();
+  outer_start_.clear();
+  outer_j_.clear();
   pair_start_.clear();
   wall_start_.clear();
 }
@@ -178,8 +221,10 @@ long NeighbourList::n_overlapping_pairs(const SphereArrays& spheres) const {
 
 std::size_t NeighbourList::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(pair_start_) + bytes(pair_j_) + bytes(pair_active_) + bytes(pair_spring_) +
-         bytes(wall_start_) + bytes(wall_id_) + bytes(wall_spring_) + bytes(pos_at_build_) +
+  return bytes(outer_start_) + bytes(outer_j_) + bytes(pos_at_outer_build_) + bytes(next_start_) +
+         bytes(next_j_) + bytes(next_active_) + bytes(next_spring_) + bytes(pair_start_) +
+         bytes(pair_j_) + bytes(pair_active_) + bytes(pair_spring_) + bytes(wall_start_) +
+         bytes(wall_id_) + bytes(wall_spring_) + bytes(pos_at_build_) +
          bytes(wall_point_at_build_) + cells_.memory_bytes();
 }
 

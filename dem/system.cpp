@@ -37,6 +37,10 @@ System::System(Settings settings, MaterialTable materials)
                                 "; expected a value in (0, 1]");
   if (settings_.skin < 0.0)
     throw std::invalid_argument("skin = " + std::to_string(settings_.skin) + " m; must be >= 0");
+  if (!(settings_.inner_skin_fraction > 0.0 && settings_.inner_skin_fraction <= 1.0))
+    throw std::invalid_argument(
+        "inner_skin_fraction = " + std::to_string(settings_.inner_skin_fraction) +
+        "; expected a value in (0, 1]");
 }
 
 int System::add_template(const BodyTemplate& t) {
@@ -305,7 +309,8 @@ void System::initialize() {
   } else {
     dt_ = settings_.dt_fraction * rayleigh_min_;
   }
-  neighbours_.set_skin(settings_.skin > 0.0 ? settings_.skin : 0.25 * r_sum / n_spheres());
+  const double skin = settings_.skin > 0.0 ? settings_.skin : 0.25 * r_sum / n_spheres();
+  neighbours_.set_skin(skin, settings_.inner_skin_fraction * skin);
   forces_.configure(
       {settings_.contact_law, settings_.rolling, dt_, settings_.gravity, settings_.pair_kernel},
       n_bodies(), n_walls());
@@ -375,7 +380,17 @@ void System::step(int n) {
     const double max_d2 = kick_drift(bodies_, spheres_, dt_, neighbours_.positions_at_build());
     drift_walls(walls_, dt_);
     lap(pt.integrate);
-    if (neighbours_.needs_rebuild(max_d2, walls_)) rebuild();
+    switch (neighbours_.rebuild_kind(max_d2, walls_, spheres_)) {
+      case ListUpdate::kRebuild:
+        rebuild();
+        break;
+      case ListUpdate::kRefresh:
+        neighbours_.refresh(spheres_);
+        forces_.layout(neighbours_, spheres_, n_bodies());
+        break;
+      case ListUpdate::kNone:
+        break;
+    }
     lap(pt.rebuild);
     // (2) pair kernel; (3) per body: gather with the wall kernel, second half kick.
     forces_.pair_forces(neighbours_, spheres_, bodies_, materials_);

@@ -37,6 +37,9 @@ struct Settings {
   double dt = 0.0;                ///< time step [s]; 0 = dt_fraction x smallest Rayleigh time
   double dt_fraction = 0.2;       ///< fraction of the Rayleigh time used when dt = 0 [-]
   double skin = 0.0;              ///< Verlet skin [m]; 0 = a quarter of the mean sphere radius
+  /// Skin of the pair table the kernels walk, as a fraction of `skin` (neighbour_list.hpp,
+  /// two levels), in (0, 1]; 1 = the one-level list.
+  double inner_skin_fraction = 0.25;
   RollingModel rolling = RollingModel::kEdemCdt;
   ContactLaw contact_law = ContactLaw::kHertzMindlin;  ///< chosen once (contact_model.hpp)
   /// Sphere-sphere kernel: the scalar reference or the SIMD batch (contact_forces.hpp).
@@ -118,6 +121,11 @@ class System {
   int n_spheres() const { return spheres_.size(); }
   int n_walls() const { return static_cast<int>(walls_.size()); }
   long n_rebuilds() const { return neighbours_.n_rebuilds(); }
+  /// Refreshes of the pair table between rebuilds (neighbour_list.hpp, two levels).
+  long n_list_refreshes() const { return neighbours_.n_refreshes(); }
+  /// Entries of the pair table the kernels walk, and of the outer list it is refreshed from.
+  std::size_t n_listed_pairs() const { return neighbours_.n_pairs(); }
+  std::size_t n_outer_pairs() const { return neighbours_.n_outer_pairs(); }
   /// Wall time per phase of step() so far.
   const PhaseTimes& phase_times() const { return phase_times_; }
 

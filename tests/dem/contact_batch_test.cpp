@@ -158,10 +158,85 @@ TEST(ContactBatch, AgreesWithTheScalarLawOnRandomContacts) {
   }
 }
 
+TEST(ContactBatch, WallBatchAgreesWithTheScalarWallKernelOnRandomContacts) {
+  // The wall kernel's contact (contact_forces.cpp): a partner of infinite radius, the lever
+  // to the middle of the overlap, the wall's own velocity, rolling with the body's spin.
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
+  const double dt = 1e-6;
+  for (BatchRolling rolling : {BatchRolling::kNone, BatchRolling::kLiggghts, BatchRolling::kEdem}) {
+    ContactBatch b;
+    std::vector<Reference> ref;
+    std::vector<double> scale;
+    int sliding = 0;
+    for (int c = 0; c < 200; ++c) {
+      const double r = 2e-3 + 2e-3 * pos(rng);
+      const double overlap = r * std::pow(10.0, -12 + 10.3 * pos(rng));
+      const Vec3 dir{u(rng), u(rng), u(rng) + 1e-3};
+      const Vec3 n = (1.0 / norm(dir)) * dir;
+      const Vec3 x{u(rng) * 0.05, u(rng) * 0.05, u(rng) * 0.05};
+      const bool clump = c % 2 == 1;
+      const Vec3 com = clump ? x + 3e-3 * Vec3{u(rng), u(rng), u(rng)} : x;
+      const Vec3 v{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)}, v_wall{0, 0, 0.05 * u(rng)};
+      const Vec3 w = c % 4 == 0 ? Vec3{} : Vec3{20 * u(rng), 20 * u(rng), 20 * u(rng)};
+      const double m = 1e-4 * (0.2 + pos(rng));
+      const PairParams p =
+          make_pair_params(1.45e10, 3.2e9, 0.23, 0.27, rolling == BatchRolling::kNone ? 0.0 : 0.05);
+      const int kind = c % 3;
+      const Vec3 spring0 = kind == 0   ? Vec3{}
+                           : kind == 1 ? 1e-9 * Vec3{u(rng), u(rng), u(rng)}
+                                       : overlap * Vec3{u(rng), u(rng), u(rng)};
+      Vec3 spring = spring0;
+      const Vec3 lever = (x - (r - 0.5 * overlap) * n) - com;
+      const Vec3 v_rel = v + cross(w, lever) - v_wall;
+      const ContactForce f = hertz_mindlin({n, overlap, v_rel, r, m}, p, dt, spring);
+      Vec3 t = cross(lever, f.force);
+      if (rolling != BatchRolling::kNone)
+        t += rolling_torque_cdt(p.mu_r, f.normal_force,
+                                rolling == BatchRolling::kLiggghts ? r : norm(lever), w);
+      ref.push_back({f.force, t, {}, spring});
+      scale.push_back(std::max(norm(f.force), 1e-30));
+      const Vec3 o = x - com, dv = v - v_wall;
+      b.dx[c] = n.x, b.dy[c] = n.y, b.dz[c] = n.z, b.overlap[c] = overlap;
+      b.ri[c] = r, b.m_star[c] = m;
+      b.oix[c] = o.x, b.oiy[c] = o.y, b.oiz[c] = o.z;
+      b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
+      b.wix[c] = w.x, b.wiy[c] = w.y, b.wiz[c] = w.z;
+      b.e_star[c] = p.e_star, b.g_star[c] = p.g_star, b.beta[c] = p.beta;
+      b.mu_s[c] = p.mu_s, b.mu_r[c] = p.mu_r, b.ratio[c] = p.stiffness_ratio_sqrt;
+      b.sx[c] = spring0.x, b.sy[c] = spring0.y, b.sz[c] = spring0.z;
+      const double cap = p.mu_s * std::max(0.0, dot(f.force, n));
+      sliding += std::abs(norm(f.force - dot(f.force, n) * n) - cap) <= 1e-9 * norm(f.force);
+    }
+    b.n = 200;
+    pad_batch(b);
+    hertz_mindlin_wall_batch(b, dt, rolling);
+    double worst_f = 0, worst_t = 0, worst_s = 0;
+    for (int c = 0; c < b.n; ++c) {
+      const Reference& r = ref[c];
+      ASSERT_TRUE(is_finite(Vec3{b.fx[c], b.fy[c], b.fz[c]})) << c;
+      worst_f = std::max(worst_f, rel({b.fx[c], b.fy[c], b.fz[c]}, r.force, scale[c]));
+      worst_t = std::max(worst_t, rel({b.tix[c], b.tiy[c], b.tiz[c]}, r.ti, scale[c] * 1e-2));
+      worst_s = std::max(
+          worst_s, rel({b.sx[c], b.sy[c], b.sz[c]}, r.spring, std::max(norm(r.spring), 1e-30)));
+    }
+    // The pair batch's bound: 1e-9 of the contact's own force (torque: force x 10 mm).
+    EXPECT_LT(worst_f, 1e-9) << "rolling mode " << static_cast<int>(rolling);
+    EXPECT_LT(worst_t, 1e-9) << "rolling mode " << static_cast<int>(rolling);
+    EXPECT_LT(worst_s, 1e-9) << "rolling mode " << static_cast<int>(rolling);
+    EXPECT_GT(sliding, 20) << "the set must exercise the Coulomb cap";
+    EXPECT_GT(b.n - sliding, 10) << "and sticking contacts";
+    std::printf(
+        "wall batch, rolling mode %d: worst relative error force %.2e torque %.2e spring "
+        "%.2e (%d sliding)\n",
+        static_cast<int>(rolling), worst_f, worst_t, worst_s, sliding);
+  }
+}
+
 /// A pre-stressed cubic lattice of 7 x 10 x 10 spheres of 2.5 mm in a closed box, neighbours
 /// overlapping by 1 um (about 1,900 contacts), shaken by random velocities and spins, stepped
-/// with the given kernel. Every second body is a clump (a one-sphere template whose centre of mass sits
-/// 0.3 mm off the sphere centre), so the general levers are exercised too.
+/// with the given kernel. Every second body is a clump (a one-sphere template whose centre of mass
+/// sits 0.3 mm off the sphere centre), so the general levers are exercised too.
 System run_bed(PairKernel kernel, int threads, int steps) {
 #ifdef _OPENMP
   omp_set_num_threads(threads);

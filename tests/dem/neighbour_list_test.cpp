@@ -125,12 +125,99 @@ TEST(NeighbourList, RebuildRuleIsHalfTheSkinForSpheresAndWalls) {
   EXPECT_FALSE(nl.built());
   nl.build(s, walls, max_radius(s));
   EXPECT_TRUE(nl.built());
-  EXPECT_FALSE(nl.needs_rebuild(0.49 * 0.49 * skin * skin, walls));
-  EXPECT_TRUE(nl.needs_rebuild(0.51 * 0.51 * skin * skin, walls));
+  // One level (inner skin = skin): a sphere past skin/2 means a rebuild, never a refresh.
+  EXPECT_EQ(nl.rebuild_kind(0.49 * 0.49 * skin * skin, walls, s), ListUpdate::kNone);
+  EXPECT_EQ(nl.rebuild_kind(0.51 * 0.51 * skin * skin, walls, s), ListUpdate::kRebuild);
   walls[0].point.z += 0.49 * skin;
-  EXPECT_FALSE(nl.needs_rebuild(0.0, walls));
+  EXPECT_EQ(nl.rebuild_kind(0.0, walls, s), ListUpdate::kNone);
   walls[0].point.z += 0.02 * skin;
-  EXPECT_TRUE(nl.needs_rebuild(0.0, walls));
+  EXPECT_EQ(nl.rebuild_kind(0.0, walls, s), ListUpdate::kRebuild);
+}
+
+TEST(NeighbourList, TwoLevelsRefreshThePairTableAndRebuildPastTheMargin) {
+  SphereArrays s = random_spheres(300, 9);
+  const double skin = 0.8e-3, inner = 0.2e-3;
+  NeighbourList nl;
+  nl.set_skin(skin, inner);
+  EXPECT_EQ(nl.inner_skin(), inner);
+  nl.build(s, {}, max_radius(s));
+  // The table holds exactly the pairs within r_i + r_j + inner; the outer list more.
+  std::set<std::pair<int, int>> expected;
+  for (int i = 0; i < s.size(); ++i)
+    for (int j = i + 1; j < s.size(); ++j)
+      if (norm(s.position[i] - s.position[j]) < s.radius[i] + s.radius[j] + inner)
+        expected.insert({i, j});
+  EXPECT_EQ(listed_pairs(nl), expected);
+  EXPECT_GT(nl.n_outer_pairs(), expected.size() + 50);
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = nl.pair_start()[i]; k < nl.pair_start()[i + 1]; ++k)
+      nl.pair_spring()[k] = {double(i), double(nl.pair_j()[k]), 1.0};
+  // Past inner/2 since the refresh: a refresh while every sphere is within (skin - inner)/2
+  // = 0.3 mm of its outer-build place, a rebuild beyond.
+  const double past = 0.51 * 0.51 * inner * inner;
+  EXPECT_EQ(nl.rebuild_kind(0.49 * 0.49 * inner * inner, {}, s), ListUpdate::kNone);
+  EXPECT_EQ(nl.rebuild_kind(past, {}, s), ListUpdate::kRefresh);
+  SphereArrays moved = s;
+  moved.position[5].x += 0.29e-3;
+  EXPECT_EQ(nl.rebuild_kind(past, {}, moved), ListUpdate::kRefresh);
+  moved.position[5].x += 0.02e-3;
+  EXPECT_EQ(nl.rebuild_kind(past, {}, moved), ListUpdate::kRebuild);
+  // A refresh carries springs and touching flags of the pairs that stay.
+  for (std::size_t k = 0; k < nl.pair_active().size(); ++k) nl.pair_active()[k] = k % 2;
+  std::set<std::pair<int, int>> flagged;
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = nl.pair_start()[i]; k < nl.pair_start()[i + 1]; ++k)
+      if (nl.pair_active()[k]) flagged.insert({i, nl.pair_j()[k]});
+  moved.position[5].x -= 0.2e-3;
+  nl.refresh(moved);
+  EXPECT_EQ(nl.n_refreshes(), 1);
+  EXPECT_EQ(nl.n_rebuilds(), 1);
+  int kept = 0;
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = nl.pair_start()[i]; k < nl.pair_start()[i + 1]; ++k) {
+      const int j = nl.pair_j()[k];
+      if (expected.count({i, j})) {
+        ++kept;
+        EXPECT_EQ(nl.pair_spring()[k].x, double(i));
+        EXPECT_EQ(nl.pair_spring()[k].y, double(j));
+        EXPECT_EQ(nl.pair_active()[k], flagged.count({i, j}));
+      } else {
+        EXPECT_EQ(norm2(nl.pair_spring()[k]), 0.0);
+        EXPECT_EQ(nl.pair_active()[k], 0);
+      }
+    }
+  EXPECT_GT(kept, 100);
+}
+
+TEST(NeighbourList, TwoLevelsNeverMissATouchingPairWhileSpheresWander) {
+  // Random walks with the rule applied every step: every overlapping pair is in the table.
+  SphereArrays s = random_spheres(250, 4);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> step(0.0, 0.02e-3);
+  const double skin = 0.6e-3;
+  NeighbourList nl;
+  nl.set_skin(skin, 0.25 * skin);
+  nl.build(s, {}, max_radius(s));
+  long checked = 0;
+  for (int t = 0; t < 400; ++t) {
+    for (Vec3& p : s.position) p += Vec3{step(rng), step(rng), step(rng)};
+    double d2 = 0;
+    for (int k = 0; k < s.size(); ++k)
+      d2 = std::max(d2, norm2(s.position[k] - nl.positions_at_build()[k]));
+    const ListUpdate u = nl.rebuild_kind(d2, {}, s);
+    if (u == ListUpdate::kRebuild) nl.build(s, {}, max_radius(s));
+    if (u == ListUpdate::kRefresh) nl.refresh(s);
+    const std::set<std::pair<int, int>> listed = listed_pairs(nl);
+    for (int i = 0; i < s.size(); ++i)
+      for (int j = i + 1; j < s.size(); ++j)
+        if (norm(s.position[i] - s.position[j]) < s.radius[i] + s.radius[j]) {
+          ASSERT_TRUE(listed.count({i, j})) << "step " << t << ": pair " << i << ", " << j;
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(nl.n_refreshes(), 5);  // both levels were exercised
+  EXPECT_GT(nl.n_rebuilds(), 2);
 }
 
 TEST(NeighbourList, WallCandidatesAreTheWallsWithinTheSkin) {

@@ -57,11 +57,12 @@ void expect_no_allocation_between_rebuilds(PairKernel kernel) {
     }
   sys.initialize();
   sys.step(200);
-  const long rebuilds = sys.n_rebuilds();
+  const long rebuilds = sys.n_rebuilds(), refreshes = sys.n_list_refreshes();
   const long before = g_allocations.load();
   sys.step(500);
   const long allocated = g_allocations.load() - before;
   ASSERT_EQ(sys.n_rebuilds(), rebuilds) << "the bed moved: the window saw a rebuild";
+  ASSERT_EQ(sys.n_list_refreshes(), refreshes) << "the bed moved: the window saw a refresh";
   EXPECT_LT(sys.wall_force(0).z, 0.0);  // the layer rests on the floor
   EXPECT_EQ(allocated, 0);
 }
