@@ -237,7 +237,7 @@ TEST(ContactBatch, WallBatchAgreesWithTheScalarWallKernelOnRandomContacts) {
 /// overlapping by 1 um (about 1,900 contacts), shaken by random velocities and spins, stepped
 /// with the given kernel. Every second body is a clump (a one-sphere template whose centre of mass
 /// sits 0.3 mm off the sphere centre), so the general levers are exercised too.
-System run_bed(PairKernel kernel, int threads, int steps) {
+System run_bed(PairKernel kernel, int threads, int steps, bool two_materials = false) {
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #else
@@ -283,10 +283,13 @@ System run_bed(PairKernel kernel, int threads, int steps) {
         const Vec3 p{h * x, h * y, r + h * z};
         const Vec3 v{0.02 * u(rng), 0.02 * u(rng), 0.02 * u(rng)};
         const Vec3 w{30 * u(rng), 30 * u(rng), 30 * u(rng)};
+        // With two materials every seventh body is steel, so that batches hold contacts of
+        // three material pairs (the filler's shared-parameter hint broken and back-filled).
+        const int material = two_materials && k % 7 == 3 ? 1 : 0;
         if (k % 2)  // the sphere of the clump at the lattice site: its COM 0.3 mm off
-          sys.add_clump(tmpl, 0, {p - Vec3{0.3e-3, 0, 0}, {}, v, w});
+          sys.add_clump(tmpl, material, {p - Vec3{0.3e-3, 0, 0}, {}, v, w});
         else
-          sys.add_sphere(r, 0, {p, {}, v, w});
+          sys.add_sphere(r, material, {p, {}, v, w});
       }
   sys.initialize();
   sys.step(steps);
@@ -313,6 +316,16 @@ TEST(ContactBatch, StepAgreesWithTheScalarKernelAndIgnoresTheThreadCount) {
     EXPECT_EQ(batch1.body_angular_velocity()[b].y, batch2.body_angular_velocity()[b].y);
   }
 #endif
+}
+
+TEST(ContactBatch, StepWithTwoParticleMaterialsAgreesWithTheScalarKernel) {
+  const System scalar = run_bed(PairKernel::kScalar, 1, 500, true);
+  const System batch = run_bed(PairKernel::kBatch, 1, 500, true);
+  ASSERT_GT(scalar.n_pair_contacts(), 1000);
+  double worst = 0;
+  for (int b = 0; b < scalar.n_bodies(); ++b)
+    worst = std::max(worst, norm(batch.body_position()[b] - scalar.body_position()[b]));
+  EXPECT_LT(worst, 1e-9) << "largest position difference [m]";
 }
 
 }  // namespace
