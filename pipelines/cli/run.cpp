@@ -91,7 +91,11 @@ std::string compression_tables(const CompressSummary& s) {
   const SummaryLoading& load = s.loading;
   r << "**Sample**: " << sample.particles << " particles (" << sample.spheres << " spheres), "
     << fmt(sample.mass_kg) << " kg, mean sieve size " << fmt(sample.mean_size_mm)
-    << " mm, longest particle " << fmt(sample.largest_length_mm) << " mm.\n\n";
+    << " mm, longest particle " << fmt(sample.largest_length_mm) << " mm.";
+  if (sample.sphere_particles > 0)
+    r << " " << sample.sphere_particles
+      << " of the particles are fines drawn as single spheres (`shapes.sphere_below`).";
+  r << "\n\n";
   r << "| shape |";
   for (core::ShapeClass c : core::kShapeClasses) r << " " << core::shape_name(c) << " |";
   r << "\n|---|";
