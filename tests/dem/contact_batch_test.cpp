@@ -57,6 +57,13 @@ Reference scalar_contact(const Vec3& xi, const Vec3& xj, double ri, double rj, c
 
 double rel(const Vec3& a, const Vec3& b, double scale) { return norm(a - b) / scale; }
 
+/// Lane c's pair parameters and tangential spring, as the kernels' fillers write them.
+void put_params_and_spring(ContactBatch& b, int c, const PairParams& p, const Vec3& spring) {
+  b.e_star[c] = p.e_star, b.g_star[c] = p.g_star, b.beta[c] = p.beta;
+  b.mu_s[c] = p.mu_s, b.mu_r[c] = p.mu_r, b.ratio[c] = p.stiffness_ratio_sqrt;
+  b.sx[c] = spring.x, b.sy[c] = spring.y, b.sz[c] = spring.z;
+}
+
 TEST(ContactBatch, AgreesWithTheScalarLawOnRandomContacts) {
   std::mt19937 rng(20261219);
   std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
@@ -114,22 +121,14 @@ TEST(ContactBatch, AgreesWithTheScalarLawOnRandomContacts) {
       b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
       b.wix[c] = wi.x, b.wiy[c] = wi.y, b.wiz[c] = wi.z;
       b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
-      b.e_star[c] = p.e_star, b.g_star[c] = p.g_star, b.beta[c] = p.beta;
-      b.mu_s[c] = p.mu_s, b.mu_r[c] = p.mu_r, b.ratio[c] = p.stiffness_ratio_sqrt;
-      b.sx[c] = spring.x, b.sy[c] = spring.y, b.sz[c] = spring.z;
+      put_params_and_spring(b, c, p, spring);
       // Sliding when the spring after the step carries the capped force.
       const double cap = p.mu_s * std::max(0.0, dot(r.force, n));
       const double ft = norm(r.force - dot(r.force, n) * n);
       (std::abs(ft - cap) <= 1e-9 * std::max(cap, norm(r.force)) ? sliding : sticking)++;
     }
     b.n = kBatchCapacity;
-    for (int c = b.n; c < ContactBatch::kSize; ++c) {  // padding: copies, as the kernel expects
-      double* arrays[] = {b.dx,   b.dy,   b.dz,   b.dist2, b.ri,  b.rj,  b.m_star, b.oix,
-                          b.oiy,  b.oiz,  b.ojx,  b.ojy,   b.ojz, b.dvx, b.dvy,    b.dvz,
-                          b.wix,  b.wiy,  b.wiz,  b.wjx,   b.wjy, b.wjz, b.e_star, b.g_star,
-                          b.beta, b.mu_s, b.mu_r, b.ratio, b.sx,  b.sy,  b.sz};
-      for (double* a : arrays) a[c] = a[b.n - 1];
-    }
+    pad_batch(b);  // padding: copies, as the kernel expects
     hertz_mindlin_batch(b, dt, rolling);
     double worst_f = 0, worst_t = 0, worst_s = 0;
     int finite = 0;
@@ -202,9 +201,7 @@ TEST(ContactBatch, WallBatchAgreesWithTheScalarWallKernelOnRandomContacts) {
       b.oix[c] = o.x, b.oiy[c] = o.y, b.oiz[c] = o.z;
       b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
       b.wix[c] = w.x, b.wiy[c] = w.y, b.wiz[c] = w.z;
-      b.e_star[c] = p.e_star, b.g_star[c] = p.g_star, b.beta[c] = p.beta;
-      b.mu_s[c] = p.mu_s, b.mu_r[c] = p.mu_r, b.ratio[c] = p.stiffness_ratio_sqrt;
-      b.sx[c] = spring0.x, b.sy[c] = spring0.y, b.sz[c] = spring0.z;
+      put_params_and_spring(b, c, p, spring0);
       const double cap = p.mu_s * std::max(0.0, dot(f.force, n));
       sliding += std::abs(norm(f.force - dot(f.force, n) * n) - cap) <= 1e-9 * norm(f.force);
     }
