@@ -19,8 +19,10 @@ namespace dem {
 /// Half kick with bodies.force/torque, drift by dt [s], rotation and sphere placement, in
 /// one pass over the bodies (fixed bodies are skipped). Returns the largest squared displacement
 /// [m^2] of a sphere from `reference` (positions at the last neighbour build; empty: 0).
+/// close_last_step: first make the last step's second half kick (half_kick()) in the same
+/// pass, bitwise as the two passes would; one pass over the bodies' arrays instead of two.
 double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
-                  const std::vector<Vec3>& reference);
+                  const std::vector<Vec3>& reference, bool close_last_step = false);
 /// Second half kick with bodies.force/torque: v += dt/2 F/m, omega (or L) += dt/2 tau.
 void half_kick(BodyArrays& bodies, double dt);
 /// Places every sphere at its body's pose; returns the largest squared displacement [m^2]

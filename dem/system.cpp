@@ -373,11 +373,18 @@ void System::step(int n) {
     t = now;
   };
   PhaseTimes& pt = phase_times_;
+  // The second half kick of a step that another step follows within this call is made in
+  // the next step's kick_drift() pass (bitwise the same): nothing in between reads the bodies'
+  // velocities (wall programs and the servo read time and wall forces). A step that ends the
+  // call or is checked (check_finite()) closes its own.
+  bool kick_pending = false;
   for (int s = 0; s < n; ++s) {
     // (1) half kick, drift, rotation, sphere placement; rebuild the lists past skin/2.
     apply_wall_programs();
     lap(pt.other);
-    const double max_d2 = kick_drift(bodies_, spheres_, dt_, neighbours_.positions_at_build());
+    const double max_d2 =
+        kick_drift(bodies_, spheres_, dt_, neighbours_.positions_at_build(), kick_pending);
+    kick_pending = false;
     drift_walls(walls_, dt_);
     lap(pt.integrate);
     switch (neighbours_.rebuild_kind(max_d2, walls_, spheres_)) {
@@ -397,12 +404,17 @@ void System::step(int n) {
     lap(pt.pairs);
     forces_.gather(neighbours_, spheres_, bodies_, walls_, materials_);
     lap(pt.gather);
-    half_kick(bodies_, dt_);
+    const bool checked =
+        settings_.finite_check_interval > 0 && (step_ + 1) % settings_.finite_check_interval == 0;
+    if (s + 1 < n && !checked)
+      kick_pending = true;
+    else
+      half_kick(bodies_, dt_);
     lap(pt.integrate);
     update_servo_walls();
     ++step_;
     time_ += dt_;
-    if (settings_.finite_check_interval > 0 && step_ % settings_.finite_check_interval == 0) {
+    if (checked) {
       check_finite();
       check_contact_time_step();
     }

@@ -2,6 +2,7 @@
 // freshly built system, and N more steps, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <utility>
@@ -85,6 +86,28 @@ TEST(Checkpoint, RestoredRunIsBitwiseTheUninterruptedRun) {
   for (const Vec3& v : saved.pair_spring) springs += norm2(v) > 0;
   for (const Vec3& v : saved.wall_spring) springs += norm2(v) > 0;
   EXPECT_GT(springs, 5);
+}
+
+// step(n) makes a step's second half kick in the next step's pass (integrate.hpp); one call of
+// 3000 steps, 3000 calls of one, and calls of odd lengths across the finite checks must give
+// the same state bit for bit, velocities included.
+TEST(Checkpoint, OneCallOfManyStepsIsBitwiseTheStepsOneByOne) {
+  const int n = 3000;
+  System whole = make_pile(5);
+  whole.step(n);
+  System single = make_pile(5);
+  for (int k = 0; k < n; ++k) single.step(1);
+  System odd = make_pile(5);
+  for (int done = 0, len = 7; done < n; done += len, len = len * 3 % 997 + 1)
+    odd.step(std::min(len, n - done));
+  expect_same(whole, single);
+  expect_same(whole, odd);
+  for (int k = 0; k < whole.n_bodies(); ++k) {
+    EXPECT_EQ(whole.body_velocity()[k].x, single.body_velocity()[k].x) << k;
+    EXPECT_EQ(whole.body_velocity()[k].z, odd.body_velocity()[k].z) << k;
+    EXPECT_EQ(whole.body_angular_velocity()[k].z, odd.body_angular_velocity()[k].z) << k;
+  }
+  EXPECT_GT(whole.contacts().size(), 10u);  // the pile interacts
 }
 
 TEST(Checkpoint, RestoreRefusesAStateOfAnotherSystem) {
