@@ -138,7 +138,8 @@ std::string compression_tables(const CompressSummary& s) {
     << " m/s from H0 = " << fmt(load.initial_height_mm) << " mm";
   r << " (platen " << fmt(load.platen_diameter_mm) << " mm; stress: " << load.stress_rule
     << "; the curve starts when the platen carries " << fmt(load.seating_stress_kPa)
-    << " kPa, after " << fmt(load.approach_mm) << " mm of approach)";
+    << " kPa, after " << fmt(load.approach_mm) << " mm of approach, "
+    << fmt(load.seated_above_mean_mm) << " mm above the bed's mean surface)";
   r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";

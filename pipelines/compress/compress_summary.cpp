@@ -182,6 +182,7 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
           : "platen force / drum area; floor stress = floor force / drum area";
   l.seating_stress_kPa = spec.loading.seating_stress * 1e-3;
   l.approach_mm = (run.bed.top_max - run.seating_z) * 1e3;
+  l.seated_above_mean_mm = (run.seating_z - run.bed.height) * 1e3;
   l.steps = run.loading_steps;
   l.wall_s = run.loading_wall_seconds;
   l.quasi_static = {"rows with stress > 5 % of the final stress", i_max, n_q ? i_mean / n_q : 0.0,
@@ -386,6 +387,7 @@ void head_to_json(const CompressSummary& s, json& j) {
                   {"stress_rule", l.stress_rule},
                   {"seating_stress_kPa", l.seating_stress_kPa},
                   {"approach_mm", l.approach_mm},
+                  {"seated_above_mean_mm", l.seated_above_mean_mm},
                   {"steps", l.steps},
                   {"wall_s", l.wall_s},
                   {"quasi_static",
@@ -614,6 +616,8 @@ void head_from_json(const json& j, CompressSummary& s) {
   sl.stress_rule = l.at("stress_rule").get<std::string>();
   sl.seating_stress_kPa = get_num(l, "seating_stress_kPa");
   sl.approach_mm = get_num(l, "approach_mm");
+  sl.seated_above_mean_mm =
+      l.contains("seated_above_mean_mm") ? get_num(l, "seated_above_mean_mm") : kNaN;
   sl.steps = l.at("steps").get<long>();
   sl.wall_s = get_num(l, "wall_s");
   const json& q = l.at("quasi_static");

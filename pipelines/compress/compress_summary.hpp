@@ -99,6 +99,9 @@ struct SummaryLoading {
   std::string stress_rule;             ///< how `stress` is defined
   double seating_stress_kPa = 0;       ///< the curve starts when the platen carries this
   double approach_mm = 0;              ///< platen travel from the highest grain to seating
+  /// platen height at seating above the bed's mean surface (H0) [mm]: > 0 when protruding
+  /// grains carry the platen first
+  double seated_above_mean_mm = 0;
   long steps = 0;
   double wall_s = 0;
   SummaryQuasiStatic quasi_static;

@@ -21,6 +21,9 @@ using Clock = SteadyClock;
 /// The platen is seated when its stress stays at or above compression.seating_stress over
 /// the first row and this many more (docs/compress.md).
 constexpr int kSeatRows = 5;
+/// A warning when the platen first carries load more than this fraction of H0 above the
+/// bed's mean surface (protruding grains carry it: 5 % of strain before the bulk is reached).
+constexpr double kSeatedAboveWarn = 0.05;
 
 /// The state now; `keep_contacts` false drops the contact list (animation frames), the
 /// resultant force per body is kept either way.
@@ -528,6 +531,15 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   run.loading_steps = sys.step_count() - step0;
   run.loading_wall_seconds = cursor.loading_wall_seconds;
   run.walls = sys.walls();
+  if (const double above = run.seating_z - run.bed.height; above > kSeatedAboveWarn * h0)
+    run.warnings.push_back(
+        fmt("the platen first carried load %.1f mm above the bed's mean surface (H0 = %.1f mm; ",
+            above * 1e3, h0 * 1e3) +
+        fmt("the highest grain top is %.1f mm above it): up to strain %.3f ",
+            (run.bed.top_max - run.bed.height) * 1e3, above / h0) +
+        "it pushes protruding grains into the bed rather than compressing it, and a protruding "
+        "grain that gives way can unload the platen entirely (stress drops of kind 'platen'; "
+        "docs/compress.md, \"Protruding grains\")");
   for (const std::string& w : sys.warnings())
     if (std::find(run.warnings.begin(), run.warnings.end(), w) == run.warnings.end())
       run.warnings.push_back(w);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -69,12 +70,26 @@ TEST(Compression, CiSamplePhysicsAndOutputsSlow) {
     ASSERT_LE(run.curve[k].porosity, run.curve[k - 1].porosity + 1e-12) << "row " << k;
   // The platen's approach before it carried load is not strain.
   EXPECT_GT(run.bed.top_max - run.seating_z, 0.0);
+  // Seated more than 5 % of H0 above the mean surface (protruding grains carry the platen
+  // first): a warning says so, and only then.
+  const bool high_seat = run.seating_z - run.bed.height > 0.05 * run.initial_height;
+  const bool warned =
+      std::any_of(run.warnings.begin(), run.warnings.end(), [](const std::string& w) {
+        return w.find("above the bed's mean surface") != std::string::npos;
+      });
+  EXPECT_EQ(warned, high_seat) << "seated " << (run.seating_z - run.bed.height) * 1e3
+                               << " mm above the mean surface, H0 " << run.initial_height * 1e3;
 
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "pipes_ci_test";
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   const CompressReport rep = write_compress_results(spec, run, "ci.toml", out);
   ASSERT_GE(rep.micro.size(), 3u);
+  {  // summary.json: approach + seating height over the mean surface = highest top - H0
+    const CompressSummary sum = read_compress_summary(out / "summary.json");
+    EXPECT_NEAR(sum.loading.approach_mm + sum.loading.seated_above_mean_mm,
+                sum.bed.top_max_mm - sum.bed.height_mm, 1e-9);
+  }
   // Force chains rise with stress from the first loaded state to the final one; strong
   // chains (> 1/3 of the maximum force) are a minority.
   const MicroState* first_loaded = nullptr;
