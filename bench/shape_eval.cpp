@@ -331,7 +331,7 @@ void separate_section() {
 }
 
 // Item 4: the scale from a ruler, on rendered rulers of known scale (1 mm every period_px)
-// and, as a loose check, on the Barton Creek photo's scale card (inferred ~0.283 mm/px).
+// and on the Barton Creek photo's GSA scale card (its CM bar of 1 cm blocks).
 void ruler_section(const fs::path& photos) {
   std::printf("\n== scale from a ruler (find_ruler): rendered rulers, 1 mm ticks, target 2 %%\n");
   struct Case {
@@ -378,22 +378,22 @@ void ruler_section(const fs::path& photos) {
   const fs::path barton = photos / "segmenteverygrain" / "barton_creek_image.jpg";
   if (!fs::exists(barton)) return;
   const Image img = read_image(barton);
-  // The card's CM bar alternates 1 cm black and white blocks: a 20 mm period over ~5 periods,
-  // so it is tried as such with min_periods 4 too.
-  for (const auto& [grad, min_periods] : {std::pair{1.0, 12}, std::pair{20.0, 4}}) {
-    RulerSettings st;
-    st.graduation_mm = grad;
-    st.min_periods = min_periods;
+  // The card's graduations: the 1 mm ticks the ruler finder looks for are not on it; its CM
+  // bar alternates 1 cm light and dark blocks (RulerPattern::kBlocks, 5 light blocks). Its IN
+  // bar, measured by hand (edges of the same kind two inches apart: 188, 190, 191 px), gives
+  // 0.2678 mm/px; segmenteverygrain's CSV implies ~0.283 (inferred, not stated, SOURCES.md).
+  for (const bool blocks : {false, true}) {
+    const RulerSettings st = blocks ? gsa_card_settings() : RulerSettings{};
+    const char* what = blocks ? "--card gsa: CM bar, 10 mm blocks" : "1 mm ticks";
     try {
       const RulerMatch m = find_ruler(img, st);
       std::printf(
-          "barton_creek (GSA card), graduation %g mm, min %d periods: %.4f +- %.4f mm/px (period "
-          "%.2f px, %d periods, from (%.0f, %.0f) to (%.0f, %.0f)); inferred ~0.283 mm/px\n",
-          grad, min_periods, m.mm_per_px, m.mm_per_px_uncertainty, m.period_px, m.n_periods,
-          m.start_px.x(), m.start_px.y(), m.end_px.x(), m.end_px.y());
+          "barton_creek (GSA card), %s: %.4f +- %.4f mm/px (%d periods, from (%.0f, %.0f) to "
+          "(%.0f, %.0f)); its IN bar by hand 0.2678 mm/px: error %+.2f %%\n",
+          what, m.mm_per_px, m.mm_per_px_uncertainty, m.n_periods, m.start_px.x(), m.start_px.y(),
+          m.end_px.x(), m.end_px.y(), 100 * (m.mm_per_px / 0.2678 - 1));
     } catch (const std::exception& e) {
-      std::printf("barton_creek (GSA card), graduation %g mm, min %d periods: %s\n", grad,
-                  min_periods, e.what());
+      std::printf("barton_creek (GSA card), %s: %s\n", what, e.what());
     }
   }
 }

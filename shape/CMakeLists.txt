@@ -5,6 +5,7 @@ add_library(shape
   segment.cpp
   scale.cpp
   ruler.cpp
+  scale_card.cpp
   fourier_descriptors.cpp
   indices.cpp
   measure.cpp

@@ -289,15 +289,18 @@ PhotoResult process_photo(const PhotoInput& in, const PhotoSettings& st) {
       });
       r.n_removed_ruler = static_cast<int>(n_before - s.particles.size());
       std::ostringstream lab;
-      lab << std::setprecision(4) << "ruler " << m.mm_per_px << " +- " << std::setprecision(2)
-          << m.mm_per_px_uncertainty << " mm/px";
+      const bool card = st.ruler->pattern == RulerPattern::kBlocks;
+      lab << std::setprecision(4) << (card ? "scale card " : "ruler ") << m.mm_per_px << " +- "
+          << std::setprecision(2) << m.mm_per_px_uncertainty << " mm/px";
       items.push_back({m.strip_px, 0, lab.str(), 5});
       for (const Outline& o : m.more_strips_px)
         items.push_back({o, 0, "ruler (same graduation)", 5});
       r.ruler = std::move(m);
     } catch (const std::invalid_argument& e) {
-      problem(std::string("ruler (graduation ") + fmt_mm(st.ruler->graduation_mm) +
-              " mm): " + e.what() + "; the photo's scale falls back to its .scale file, if any");
+      problem(std::string(st.ruler->pattern == RulerPattern::kBlocks ? "scale card (blocks of "
+                                                                     : "ruler (graduation ") +
+              fmt_mm(st.ruler->graduation_mm) + " mm): " + e.what() +
+              "; the photo's scale falls back to its .scale file, if any");
     }
   }
   if (!(r.mm_per_px > 0)) {

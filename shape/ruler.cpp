@@ -31,6 +31,22 @@ void validate(const RulerSettings& s) {
   if (!(s.max_phase_rms > 0)) bad("max_phase_rms", s.max_phase_rms, "must be > 0 [rad]");
   if (!(s.min_edge_length_px >= 10))
     bad("min_edge_length_px", s.min_edge_length_px, "must be >= 10 [px]");
+  if (!(s.card_along_mm >= 0)) bad("card_along_mm", s.card_along_mm, "must be >= 0 [mm]");
+  if (!(s.card_near_mm >= 0)) bad("card_near_mm", s.card_near_mm, "must be >= 0 [mm]");
+  if (!(s.card_far_mm >= 0)) bad("card_far_mm", s.card_far_mm, "must be >= 0 [mm]");
+  if (!(s.card_side_probe_mm > 0))
+    bad("card_side_probe_mm", s.card_side_probe_mm, "must be > 0 [mm]");
+}
+
+RulerSettings gsa_card_settings() {
+  RulerSettings s;
+  s.pattern = RulerPattern::kBlocks;
+  s.graduation_mm = 10;
+  s.min_periods = 4;
+  s.card_along_mm = 52;
+  s.card_near_mm = 10;
+  s.card_far_mm = 72;
+  return s;
 }
 
 bool inside_convex_polygon(const Outline& poly, const Eigen::Vector2d& p) {
@@ -500,6 +516,7 @@ std::vector<Candidate> examine_edge(const cv::Mat& grey, const Segment& seg,
 RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
                       std::optional<PixelRect> region) {
   validate(st);
+  if (st.pattern == RulerPattern::kBlocks) return find_block_bar(photo, st, region);
   if (photo.width <= 0 || photo.height <= 0 || (photo.channels != 1 && photo.channels != 3))
     throw std::invalid_argument("find_ruler: empty image or unsupported channel count");
   const int type = photo.channels == 1 ? CV_8UC1 : CV_8UC3;

@@ -11,9 +11,16 @@
 
 namespace shape {
 
+/// What marks the scale: a ruler's ticks, or a scale card's bar of equal light and dark
+/// blocks (the GSA photo scale card's centimetre bar: graduation_mm = 10).
+enum class RulerPattern { kTicks, kBlocks };
+
 /// What find_ruler() looks for.
 struct RulerSettings {
-  double graduation_mm = 1;    ///< spacing of the ruler's finest graduation [mm] (1: mm ticks)
+  RulerPattern pattern = RulerPattern::kTicks;
+  /// spacing of the ruler's finest graduation [mm] (1: mm ticks); for kBlocks the length of
+  /// one block (a light and a dark block make one period of the bar)
+  double graduation_mm = 1;
   int min_periods = 12;        ///< the graduation must repeat over at least this many ticks
   double min_period_px = 3;    ///< finest tick spacing searched [px]
   double max_period_px = 150;  ///< coarsest tick spacing searched [px]
@@ -24,7 +31,19 @@ struct RulerSettings {
   /// [rad] (0.4 rad = 6 % of a tick spacing): beyond it the strip is not one regular pattern.
   double max_phase_rms = 0.4;
   double min_edge_length_px = 60;  ///< shortest straight edge tried as the ruler's [px]
+  /// kBlocks: the card around its bar, left out of the particles with it [mm] (0 = the bar's
+  /// strip only): past the centre of the first and of the last light block along the bar, and
+  /// across it on the near and the far side. The far side is the darker of the two lines
+  /// card_side_probe_mm from the bar's axis, along it. The GSA card: 52, 10, 72 and 10 mm
+  /// (gsa_card_settings(); 10 mm from the CM bar lies the card's plain dark bar).
+  double card_along_mm = 0, card_near_mm = 0, card_far_mm = 0;
+  double card_side_probe_mm = 10;
 };
+
+/// The GSA photo scale card: its CM bar's 1 cm blocks, and the card's extent around the bar
+/// (measured on the card in ../shared's Barton Creek photo: 41 and 51 mm past the first and last
+/// light block, 9 mm on the bar's outer side, 71 mm on the inner, each rounded up).
+RulerSettings gsa_card_settings();
 
 /// Checks the settings. \throws std::invalid_argument naming the field and its value.
 void validate(const RulerSettings& s);
@@ -56,7 +75,8 @@ struct RulerMatch {
   int n_edges_tried = 0;  ///< straight edges examined
 };
 
-/// Finds a ruler's graduation in `photo` (grey or BGR), inside `region` if given:
+/// Finds a ruler's graduation in `photo` (grey or BGR), inside `region` if given (a
+/// settings.pattern of kBlocks goes to find_block_bar() instead):
 /// 1. candidate edges: long straight segments (Canny edges, probabilistic Hough) of at least
 ///    min_edge_length_px, near-duplicates merged;
 /// 2. on each side of each edge, the grey levels are sampled in a strip parallel to it
@@ -87,6 +107,23 @@ struct RulerMatch {
 /// edges were tried and the best peak ratio and period seen (never a made-up scale).
 RulerMatch find_ruler(const Image& photo, const RulerSettings& s,
                       std::optional<PixelRect> region = std::nullopt);
+
+/// Finds a scale card's bar of equal light and dark blocks (RulerPattern::kBlocks): at each
+/// of a ladder of grey thresholds (80, 90, ..., 240) the light components whose pixels fill
+/// >= 85 % of their minimum-area rectangle (aspect <= 3) are the candidate blocks; from every
+/// two of similar area (within 30 %) whose centres are 1.5-3.5 block sides apart, a run is grown
+/// both ways by the same step (each next centre within 12 % of a step of where the step puts
+/// it), and kept when the middle third between each two neighbours is darker than the
+/// threshold. The longest run over all thresholds wins (ties: the smaller residual); its
+/// centres' positions along the run, fitted against their index by a straight line, give the
+/// period (two blocks) and, from the residuals, its standard error. The run must span
+/// >= min_periods periods with a phase RMS (2 pi residual RMS / period) <= max_phase_rms.
+/// mm_per_px = graduation_mm / (period / 2); the uncertainty is 2 standard errors, at least
+/// 1/(20 n) of the period for n periods. The strip is the bar from half a period before the
+/// first light block to half a period past the last, 3 block widths across; peak_ratio is 0.
+/// \throws std::invalid_argument when no run passes, naming the longest run seen.
+RulerMatch find_block_bar(const Image& photo, const RulerSettings& s,
+                          std::optional<PixelRect> region = std::nullopt);
 
 /// Whether point p lies inside the convex polygon (any orientation).
 bool inside_convex_polygon(const Outline& poly, const Eigen::Vector2d& p);

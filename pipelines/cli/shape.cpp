@@ -34,6 +34,7 @@ struct ShapeArgs {
   std::string bed = "auto";
   std::string marker;   ///< "disc:D_MM" / "square:S_MM": a known-size object in every photo
   double ruler_mm = 0;  ///< finest graduation of a ruler in every photo [mm]; 0 = none
+  std::string card;     ///< a scale card in every photo: "gsa" or its bar's block length [mm]
   CommonOptions common;
   bool quiet = false;
 };
@@ -109,6 +110,30 @@ shape::PhotoSettings photo_settings(const ShapeArgs& a, bool has_side_views) {
                                   a.marker + ": give one of them (each sets the photo's scale)");
     st.ruler = shape::RulerSettings{};
     st.ruler->graduation_mm = a.ruler_mm;
+  }
+  if (!a.card.empty()) {
+    if (a.ruler_mm != 0 || a.mm_per_px > 0 || !a.marker.empty())
+      throw std::invalid_argument("--card " + a.card +
+                                  " with --ruler, --marker or --mm-per-px: give one of them "
+                                  "(each sets the photo's scale)");
+    if (a.card == "gsa") {
+      st.ruler = shape::gsa_card_settings();
+    } else {
+      double mm = 0;
+      std::size_t used = 0;
+      try {
+        mm = std::stod(a.card, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != a.card.size() || !(mm > 0) || !std::isfinite(mm))
+        throw std::invalid_argument("--card " + a.card +
+                                    ": give gsa or the block length of the card's bar in mm (> 0)");
+      st.ruler = shape::RulerSettings{};
+      st.ruler->pattern = shape::RulerPattern::kBlocks;
+      st.ruler->graduation_mm = mm;
+      st.ruler->min_periods = 4;
+    }
   }
   std::vector<std::string> keys;
   for (const std::string& kv : a.common.set) {
@@ -461,6 +486,12 @@ void register_shape_command(CLI::App& app) {
       "a ruler or folding rule in every photo sets its scale: MM is the spacing of its finest "
       "graduation in mm (1 for mm ticks, 10 for a rule marked in cm); the ruler is not counted "
       "as a particle; not with --mm-per-px or --marker");
+  cmd->add_option(
+      "--card", args->card,
+      "a scale card in every photo sets its scale: gsa (the GSA photo scale card: its CM bar, "
+      "the card left out of the particles) or MM, the length of one block of a bar of equal "
+      "light and dark blocks with at least 5 light ones (the bar left out); not with --ruler, "
+      "--mm-per-px or --marker");
   cmd->add_option("--sieve-mm", args->sieve_mm, "sieve class edges [mm]")->capture_default_str();
   cmd->add_option("--thickness", args->thickness_csv,
                   "CSV photo,id,thickness_mm (third dimension S)");

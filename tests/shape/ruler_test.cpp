@@ -154,6 +154,106 @@ TEST(Ruler, PipelineTakesTheScaleAndLeavesTheRulerOut) {
 // A real folding rule: packed-bed tile 6 (samples/, ImageGrains FH) has one along its right
 // side, mm ticks. Read by hand off its printed cm numbers (6 to 0 over ~314 px, 6 to 1 over
 // ~265 px): 0.189-0.191 mm/px, a reading good to ~2 %.
+// A scale card painted over a ruler scene's grains (without its ruler): a pale card, a dark
+// bar of 12 blocks of block_px along it, the light blocks inset across (as the GSA card's CM
+// bar), centred at (450, 350), turned by angle_deg; 3 x 3 samples a pixel.
+Image card_scene(double angle_deg, double block_px) {
+  RulerSceneSettings rs;
+  rs.draw_ruler = false;
+  rs.n_grains = 30;
+  Image img = make_ruler_scene(rs).photo;
+  const double c = std::cos(angle_deg * M_PI / 180), sn = std::sin(angle_deg * M_PI / 180);
+  const double half_len = 6 * block_px, bar_half = 0.75 * block_px, light_half = 0.5 * block_px;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      double sum = 0;
+      int inside = 0;
+      for (int sy = 0; sy < 3; ++sy)
+        for (int sx = 0; sx < 3; ++sx) {
+          const double dx = x + (sx - 1) / 3.0 - 450, dy = y + (sy - 1) / 3.0 - 350;
+          const double u = c * dx + sn * dy, v = -sn * dx + c * dy;
+          if (std::abs(u) > half_len + 1.5 * block_px || std::abs(v) > 2.5 * block_px) continue;
+          ++inside;
+          double g = 225;  // the card
+          if (std::abs(u) < half_len && std::abs(v) < bar_half) {
+            const int j = static_cast<int>(std::floor((u + half_len) / block_px));
+            g = (j % 2 == 0 && std::abs(v) < light_half) ? 235 : 35;
+          }
+          sum += g;
+        }
+      if (inside == 0) continue;
+      std::uint8_t* px = &img.data[(static_cast<std::size_t>(y) * img.width + x) * 3];
+      for (int ch = 0; ch < 3; ++ch)
+        px[ch] = static_cast<std::uint8_t>(std::lround((sum + (9 - inside) * px[ch]) / 9));
+    }
+  return img;
+}
+
+TEST(Ruler, ScaleCardBarWithin1PercentAtEveryRotation) {
+  RulerSettings st;
+  st.pattern = RulerPattern::kBlocks;
+  st.graduation_mm = 10;
+  st.min_periods = 4;
+  for (double angle : {0.0, 20.0, 45.0, 90.0, 133.0})
+    for (double block : {18.0, 23.5}) {
+      SCOPED_TRACE("angle " + std::to_string(angle) + " deg, block " + std::to_string(block));
+      const RulerMatch m = find_ruler(card_scene(angle, block), st);
+      const double truth = 10 / block;
+      EXPECT_LT(std::abs(m.mm_per_px / truth - 1), 0.01) << m.mm_per_px << " vs " << truth;
+      EXPECT_LE(std::abs(m.mm_per_px - truth), m.mm_per_px_uncertainty);
+      EXPECT_EQ(m.n_periods, 5);  // 6 light blocks
+      EXPECT_TRUE(inside_convex_polygon(m.strip_px, {450, 350}));
+    }
+}
+
+TEST(Ruler, NoScaleCardIsAnErrorNotAScale) {
+  RulerSceneSettings rs;
+  rs.draw_ruler = false;
+  rs.n_grains = 30;
+  RulerSettings st;
+  st.pattern = RulerPattern::kBlocks;
+  st.graduation_mm = 10;
+  st.min_periods = 4;
+  try {
+    const RulerMatch m = find_ruler(make_ruler_scene(rs).photo, st);
+    ADD_FAILURE() << "made up a scale of " << m.mm_per_px << " mm/px";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no bar of light and dark blocks"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The GSA photo scale card in the Barton Creek photo (../shared): its CM bar of 1 cm blocks.
+// Independent check: its IN bar by hand, edges of the same kind two inches apart (188, 190 and
+// 191 px at x = 365): 50.8 mm / 189.7 px = 0.2678 mm/px.
+TEST(Ruler, FindsTheGsaCardsCentimetreBarInBartonCreek) {
+  const fs::path shared = fs::exists(fs::path(GANGUE_SHARED_DIR) / "data")
+                              ? fs::path(GANGUE_SHARED_DIR)
+                              : fs::path(GANGUE_SHARED_DIR_WORKTREE);
+  const fs::path photo =
+      shared / "data" / "photos" / "segmenteverygrain" / "barton_creek_image.jpg";
+  if (!fs::exists(photo))
+    GTEST_SKIP() << photo.string() << " absent (../shared not beside the clone)";
+  const RulerMatch m = find_ruler(read_image(photo), gsa_card_settings());
+  EXPECT_NEAR(m.mm_per_px, 0.2678, 0.2678 * 0.02);
+  // The card is left out, and no more: its seal, its IN bar and its "mm" print are inside the
+  // strip, the grains 2 cm past its edges are not.
+  for (const Eigen::Vector2d& on : {Eigen::Vector2d{280, 820}, Eigen::Vector2d{365, 1060},
+                                    Eigen::Vector2d{410, 1340}, Eigen::Vector2d{170, 760}})
+    EXPECT_TRUE(inside_convex_polygon(m.strip_px, on)) << on.transpose();
+  for (const Eigen::Vector2d& off : {Eigen::Vector2d{80, 1000}, Eigen::Vector2d{530, 1000},
+                                     Eigen::Vector2d{300, 650}, Eigen::Vector2d{300, 1480}})
+    EXPECT_FALSE(inside_convex_polygon(m.strip_px, off)) << off.transpose();
+  EXPECT_EQ(m.n_periods, 4);  // its 5 light blocks
+  // The bar: x ~175-200, y ~880-1215 in the 2000 x 1500 photo.
+  for (const Eigen::Vector2d& p : {m.start_px, m.end_px}) {
+    EXPECT_GT(p.x(), 170);
+    EXPECT_LT(p.x(), 205);
+    EXPECT_GT(p.y(), 870);
+    EXPECT_LT(p.y(), 1225);
+  }
+}
+
 TEST(Ruler, FindsTheFoldingRuleInPackedTile6) {
   const fs::path tile =
       fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed" / "6_P1060355_0.jpg";

@@ -168,8 +168,8 @@ TEST(GangueShape, RulerSetsTheScaleAndConflictsAreRefused) {
   EXPECT_GT(u, 0);
   EXPECT_LE(std::abs(mm_per_px - 0.125), u);
   EXPECT_EQ(photo.at("ruler").at("strip_px").size(), 4u);
-  for (const std::vector<std::string> extra : {std::vector<std::string>{"--mm-per-px", "0.2"},
-                                               std::vector<std::string>{"--marker", "disc:25"}}) {
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--mm-per-px", "0.2"},
+                                                std::vector<std::string>{"--marker", "disc:25"}}) {
     std::ofstream(log, std::ios::trunc).close();
     std::vector<std::string> args = {GANGUE_BIN, "shape", (dir / "ruler.png").string(), "--ruler",
                                      "1",        "--out", (dir / "out2").string()};
@@ -178,6 +178,45 @@ TEST(GangueShape, RulerSetsTheScaleAndConflictsAreRefused) {
     EXPECT_NE(slurp(log).find("give one of them"), std::string::npos) << slurp(log);
   }
   EXPECT_FALSE(fs::exists(dir / "out2"));
+  fs::remove_all(dir);
+}
+
+// `gangue shape --card MM|gsa`: a bad value, or a card with another scale, is refused naming
+// --card, before anything is written (exit 2); a photo without a card is a problem of that
+// photo, not a made-up scale.
+TEST(GangueShape, CardArgumentsAreChecked) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gangue_shape_card_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  shape::RulerSceneSettings rs;
+  rs.draw_ruler = false;
+  const std::vector<std::uint8_t> png = shape::encode_png(shape::make_ruler_scene(rs).photo);
+  std::ofstream(dir / "grains.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const fs::path log = dir / "log.txt";
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--card", "ten"}, std::vector<std::string>{"--card", "-10"},
+        std::vector<std::string>{"--card", "gsa", "--ruler", "1"},
+        std::vector<std::string>{"--card", "10", "--mm-per-px", "0.2"}}) {
+    std::ofstream(log, std::ios::trunc).close();
+    std::vector<std::string> args = {GANGUE_BIN, "shape", (dir / "grains.png").string(), "--out",
+                                     (dir / "out").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(wait_for(spawn(args, log)), 2) << extra[1];
+    EXPECT_NE(slurp(log).find("--card"), std::string::npos) << slurp(log);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  std::ofstream(log, std::ios::trunc).close();
+  ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "shape", (dir / "grains.png").string(), "--card", "gsa",
+                            "--bed", "separate", "--out", (dir / "out3").string(), "-q"},
+                           log)),
+            0)
+      << slurp(log);
+  const auto report = nlohmann::json::parse(slurp(dir / "out3" / "report.json"));
+  EXPECT_EQ(report.at("photos").at(0).at("scale_source"), "none");
+  EXPECT_NE(report.at("problems").dump().find("no bar of light and dark blocks"), std::string::npos)
+      << report.at("problems").dump();
   fs::remove_all(dir);
 }
 
