@@ -198,6 +198,9 @@ std::string train_grain_classifier(const std::vector<Image>& photos,
     throw std::invalid_argument("train_grain_classifier: " + std::to_string(photos.size()) +
                                 " photos and " + std::to_string(masks.size()) +
                                 " masks; need as many of each, at least one");
+  if (!(s.per_grain_fraction >= 0 && s.per_grain_fraction <= 1))
+    throw std::invalid_argument("train_grain_classifier: per_grain_fraction = " +
+                                std::to_string(s.per_grain_fraction) + ": must be in [0, 1]");
   if (s.samples_per_class < 1 || s.n_trees < 1 || s.max_depth < 1 || s.min_sample_count < 1)
     throw std::invalid_argument(
         "train_grain_classifier: samples_per_class, n_trees, max_depth "
@@ -218,8 +221,25 @@ std::string train_grain_classifier(const std::vector<Image>& photos,
       std::vector<int>& v = of_class[c];
       std::shuffle(v.begin(), v.end(), rng);
       const int n = std::min<int>(s.samples_per_class, static_cast<int>(v.size()));
-      for (int j = 0; j < n; ++j) {
+      // Interior samples: the first n - n_grain per pixel, the others a grain at random, then
+      // a pixel of it.
+      const int n_grain = c == static_cast<int>(PixelClass::kInterior)
+                              ? static_cast<int>(std::lround(s.per_grain_fraction * n))
+                              : 0;
+      for (int j = 0; j < n - n_grain; ++j) {
         samples.push_back(f.row(v[j]));
+        responses.push_back(c);
+      }
+      if (n_grain == 0) continue;
+      std::map<std::int32_t, std::vector<int>> by_grain;  // ordered: deterministic
+      for (int i : v) by_grain[masks[k].labels[static_cast<std::size_t>(i)]].push_back(i);
+      std::vector<const std::vector<int>*> grains;
+      for (const auto& [label, px] : by_grain) grains.push_back(&px);
+      std::uniform_int_distribution<std::size_t> pick(0, grains.size() - 1);
+      for (int j = 0; j < n_grain; ++j) {
+        const std::vector<int>& px = *grains[pick(rng)];
+        std::uniform_int_distribution<std::size_t> in(0, px.size() - 1);
+        samples.push_back(f.row(px[in(rng)]));
         responses.push_back(c);
       }
     }

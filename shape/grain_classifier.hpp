@@ -31,7 +31,12 @@ std::vector<float> pixel_features(const Image& image);
 
 /// Settings of train_grain_classifier().
 struct GrainTrainingSettings {
-  int samples_per_class = 6000;   ///< per photo and class, drawn uniformly (fewer if scarce)
+  int samples_per_class = 6000;  ///< per photo and class, drawn uniformly (fewer if scarce)
+  /// Of the interior class's samples, this fraction is drawn per grain (a grain at random,
+  /// then one of its pixels), the rest per pixel: drawn per pixel, the few large grains give
+  /// most samples and the forest misses small dark grains (held-out count -24.8 % at 0;
+  /// -8.0 % at 0.5, shape/README.md). In [0, 1].
+  double per_grain_fraction = 0.5;
   int n_trees = 30;               ///< forest size, >= 1
   int max_depth = 10;             ///< tree depth, >= 1
   int min_sample_count = 20;      ///< smallest node split, >= 1

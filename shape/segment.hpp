@@ -163,8 +163,8 @@ void validate(const PackedBedSettings& s);
 /// P(interior) < min_mean_interior, mean P(edge) along their rim < min_rim_edge (shadows, sand
 /// patches: not outlined) or below min_area_px are dropped. Outlines by marching squares on
 /// each grain's mask. On the held-out imagegrains tiles 6 and 7, grains >= 20 px, IoU >= 0.5,
-/// rulers removed as `gangue shape --ruler 1` does: precision 0.96, recall 0.72, d_eq median
-/// -1.5 %, count -24.8 % (bench/shape_eval; grains are missed, the count target is not met).
+/// rulers removed as `gangue shape --ruler 1` does: precision 0.84, recall 0.77, d_eq median
+/// +0.3 %, count -6.2 % and -9.7 % (bench/shape_eval; shape/README.md).
 /// \throws std::invalid_argument for an empty image, bad settings or an unreadable model.
 Segmentation segment_packed(const Image& image, const PackedBedSettings& settings = {});
 

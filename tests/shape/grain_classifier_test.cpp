@@ -57,6 +57,13 @@ TEST(GrainClassifier, LearnsInteriorEdgeAndMatrixDeterministically) {
   for (std::size_t i = 0; i < p.matrix.size(); ++i)
     ASSERT_NEAR(p.matrix[i] + p.interior[i] + p.edge[i], 1.0, 1e-4);
   EXPECT_THROW(train_grain_classifier(imgs, {}), std::invalid_argument);
+  // Drawing the interior samples per grain or per pixel changes the forest; either is
+  // deterministic, and a fraction outside [0, 1] is refused.
+  GrainTrainingSettings per_pixel = st;
+  per_pixel.per_grain_fraction = 0;
+  EXPECT_NE(train_grain_classifier(imgs, masks, per_pixel), model);
+  per_pixel.per_grain_fraction = 1.2;
+  EXPECT_THROW(train_grain_classifier(imgs, masks, per_pixel), std::invalid_argument);
   EXPECT_THROW(classify_pixels(test, "gangue.grain_forest/1 26 1\n1\n5 0 0 0 0\n"),
                std::invalid_argument);
 }

@@ -18,18 +18,23 @@ namespace fs = std::filesystem;
 const fs::path kTiles = fs::path(GANGUE_SOURCE_DIR) / "samples" / "shape" / "packed_bed";
 
 // Floors just under what the segmenter reaches on the two held-out tiles without their ruler
-// removed (precision 0.943, recall 0.723, d_eq error median -1.5 %, count -23.4 %:
-// bench/shape_eval); before the weak-border merging and the rim test, precision 0.769, recall
-// 0.657, count -14.6 %; before the pixel classifier, precision 0.53 and recall 0.22 on all six
-// tiles. The count is low: grains are missed, not split (the target, 15 %, is not met).
+// removed (precision 0.826, recall 0.796, d_eq error median +0.3 %, count -3.6 %, per tile
+// within 15 %: bench/shape_eval), and issue 18's targets (precision 0.8, recall 0.6, median
+// within 5 %, count per tile within 15 %). Before the forest drew half its interior samples per
+// grain: precision 0.943, recall 0.723, count -23.4 % (grains missed); before the weak-border
+// merging and the rim test, precision 0.769, recall 0.657; before the pixel classifier,
+// precision 0.53 and recall 0.22 on all six tiles.
 TEST(SegmentPacked, HeldOutTilesAgainstHandMasks) {
   SegmentationScore s;  // grains of >= 20 px d_eq, one-to-one at IoU >= 0.5
   for (const char* tile : {"6_P1060355_0", "7_P1060359_3"}) {
     PackedBedSettings st;
     st.remove_border = false;  // the hand masks label the grains the tile's edge cuts, too
     const Segmentation seg = segment_packed(read_image(kTiles / (std::string(tile) + ".jpg")), st);
-    s += score_segmentation(read_label_image(kTiles / (std::string(tile) + "_mask.png")),
-                            seg.labels);
+    const SegmentationScore t = score_segmentation(
+        read_label_image(kTiles / (std::string(tile) + "_mask.png")), seg.labels);
+    EXPECT_LT(std::abs(double(t.detected) / t.truth - 1), 0.15)
+        << tile << ": " << t.detected << " found, " << t.truth << " by hand";
+    s += t;
     // Labels and particles agree.
     for (const DetectedParticle& p : seg.particles)
       EXPECT_GT(std::count(seg.labels.labels.begin(), seg.labels.labels.end(), p.id), 0);
@@ -40,10 +45,10 @@ TEST(SegmentPacked, HeldOutTilesAgainstHandMasks) {
   std::cout << "held-out tiles: precision " << precision << " recall " << recall
             << " d_eq error median " << med << " count " << s.detected << " vs hand " << s.truth
             << "\n";
-  EXPECT_GE(precision, 0.92);
-  EXPECT_GE(recall, 0.70);
+  EXPECT_GE(precision, 0.80);
+  EXPECT_GE(recall, 0.75);
   EXPECT_LT(std::abs(med), 0.03);
-  EXPECT_LT(std::abs(double(s.detected) / s.truth - 1), 0.25);
+  EXPECT_LT(std::abs(double(s.detected) / s.truth - 1), 0.10);
 }
 
 TEST(SegmentPacked, BadSettingsAndModelAreRefused) {
