@@ -902,6 +902,7 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
       t << "\n";
     }
   }
+  for (const std::string& w : s.dem.warnings) t << "  warning: " << w << "\n";
   t << "results in " << out.string() << "\n";
   return t.str();
 }

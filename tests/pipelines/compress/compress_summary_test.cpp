@@ -44,6 +44,17 @@ TEST(CompressSummary, WrittenReadAndWrittenAgainIsTheSameText) {
   EXPECT_FALSE(back.vtk_files.has_value());
 }
 
+// The run's warnings end the terminal summary, one line each, as summary.json keeps them.
+TEST(CompressSummary, TheTerminalSummaryRepeatsTheWarnings) {
+  CompressSummary s = synthetic_summary();
+  s.dem.warnings = {"the platen first carried load 14.6 mm above the bed's mean surface"};
+  const std::string text = summary_text(s, "out");
+  EXPECT_NE(text.find("  warning: the platen first carried load 14.6 mm"), std::string::npos)
+      << text;
+  s.dem.warnings.clear();
+  EXPECT_EQ(summary_text(s, "out").find("warning:"), std::string::npos);
+}
+
 TEST(CompressSummary, AFileWithAMissingKeyIsRefusedNamingTheFile) {
   const auto f = std::filesystem::temp_directory_path() / "gangue_summary_missing.json";
   nlohmann::json j = to_json(synthetic_summary());
