@@ -143,6 +143,11 @@ std::string compression_tables(const CompressSummary& s) {
   r << "; inertial number ≤ " << fmt(load.quasi_static.inertial_number_max)
     << ", kinetic / elastic energy ≤ " << fmt(load.quasi_static.kinetic_elastic_ratio_max);
   r << ".\n\n";
+  if (!s.dem.warnings.empty()) {
+    r << "**Warnings of the run**:\n\n";
+    for (const std::string& w : s.dem.warnings) r << "- " << w << "\n";
+    r << "\n";
+  }
   if (!load.stress_drops.empty()) {
     r << "Stress drops (more than 10 % of their peak; *skeleton*: the floor stress fell by at "
          "least "

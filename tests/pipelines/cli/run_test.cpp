@@ -89,6 +89,11 @@ TEST(GangueRun, TinyProjectReportSkipAndResumeSlow) {
   // each class's share being its count over all particles, not its most populous cell's.
   const auto lib = nlohmann::json::parse(slurp(straight / "shape" / "library.json"));
   const auto summary = nlohmann::json::parse(slurp(straight / "compress" / "summary.json"));
+  // Every warning of the run is in the report, too (this tiny bed has one: its platen is
+  // seated on protruding grains).
+  EXPECT_FALSE(summary.at("dem").at("warnings").empty());
+  for (const std::string w : summary.at("dem").at("warnings"))
+    EXPECT_NE(report.find("- " + w), std::string::npos) << w;
   const auto tlib = nlohmann::json::parse(slurp(straight / "clump" / "templates.json"));
   EXPECT_EQ(tlib.at("shape_ratio"), lib.at("shape_ratio"));
   ASSERT_EQ(tlib.at("cells").size(), lib.at("classes").size());  // a template per cell
