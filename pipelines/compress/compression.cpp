@@ -538,7 +538,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         fmt("the highest grain top is %.1f mm above it): up to strain %.3f ",
             (run.bed.top_max - run.bed.height) * 1e3, above / h0) +
         "it pushes protruding grains into the bed rather than compressing it, and a protruding "
-        "grain that gives way can unload the platen entirely (stress drops of kind 'platen'; "
+        "grain that gives way can unload the platen entirely (a stress drop of the report; "
         "docs/compress.md, \"Protruding grains\")");
   for (const std::string& w : sys.warnings())
     if (std::find(run.warnings.begin(), run.warnings.end(), w) == run.warnings.end())
