@@ -61,7 +61,6 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
     for (int k = 0; k < n_blocks; ++k) {
       const int b0 = k * kRotationBatchCapacity, b1 = std::min(nb, b0 + kRotationBatchCapacity);
       batch.n = 0;
-      bool clumps = false;
       for (int b = b0; b < b1; ++b) {
         if (fixed[b]) continue;  // never moves: its spheres stay where they were built
         // The last step's second half kick first, as half_kick() makes it (the same
@@ -82,7 +81,6 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
           if (close_last_step) angmom[b] += h * torque[b];
           angmom[b] += h * torque[b];
           batch.push(b, angmom[b], inv_inertia[b], bodies.orientation[b]);
-          clumps = true;
         }
       }
       // The spheres follow in a pass of their own: fewer streams at a time for the prefetcher
@@ -95,8 +93,8 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
         if (ref) block_d2 = std::max(block_d2, norm2(sphere_pos[s] - ref[s]));
       }
       max_d2 = std::max(max_d2, block_d2);
-      if (!clumps) continue;
-      if (batch.n > 0) rotate_clump_batch(batch, dt);
+      if (batch.n == 0) continue;
+      rotate_clump_batch(batch, dt);
       for (int i = 0; i < batch.n; ++i) {
         const int b = batch.body[i];
         if (batch.large[i] != 0) {  // a turn past the series' range: the scalar reference
@@ -108,10 +106,8 @@ double kick_drift(BodyArrays& bodies, SphereArrays& spheres, double dt,
           bodies.orientation[b] = {batch.qw[i], batch.qx[i], batch.qy[i], batch.qz[i]};
           omega[b] = {batch.wx[i], batch.wy[i], batch.wz[i]};
         }
+        max_d2 = std::max(max_d2, place_body_spheres(bodies, spheres, reference, b));
       }
-      for (int b = b0; b < b1; ++b)
-        if (!fixed[b] && tmpl[b] >= 0)
-          max_d2 = std::max(max_d2, place_body_spheres(bodies, spheres, reference, b));
     }
   }
   return max_d2;

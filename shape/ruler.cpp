@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "shape/grey_region.hpp"
+
 namespace shape {
 
 void validate(const RulerSettings& s) {
@@ -513,27 +515,32 @@ std::vector<Candidate> examine_edge(const cv::Mat& grey, const Segment& seg,
 
 }  // namespace
 
-RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
-                      std::optional<PixelRect> region) {
-  validate(st);
-  if (st.pattern == RulerPattern::kBlocks) return find_block_bar(photo, st, region);
+GreyRegion grey_region(const Image& photo, std::optional<PixelRect> region, const char* who) {
   if (photo.width <= 0 || photo.height <= 0 || (photo.channels != 1 && photo.channels != 3))
-    throw std::invalid_argument("find_ruler: empty image or unsupported channel count");
+    throw std::invalid_argument(std::string(who) + ": empty image or unsupported channel count");
   const int type = photo.channels == 1 ? CV_8UC1 : CV_8UC3;
   cv::Mat src(photo.height, photo.width, type, const_cast<std::uint8_t*>(photo.data.data()));
-  cv::Mat grey8;
+  GreyRegion g;
   if (photo.channels == 3)
-    cv::cvtColor(src, grey8, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(src, g.grey8, cv::COLOR_BGR2GRAY);
   else
-    grey8 = src.clone();
-  Eigen::Vector2d offset(0, 0);
+    g.grey8 = src.clone();
   if (region && region->width > 0 && region->height > 0) {
     const cv::Rect r = cv::Rect(region->x, region->y, region->width, region->height) &
                        cv::Rect(0, 0, photo.width, photo.height);
-    if (r.area() == 0) throw std::invalid_argument("find_ruler: the region lies outside the photo");
-    grey8 = grey8(r).clone();
-    offset = {r.x, r.y};
+    if (r.area() == 0)
+      throw std::invalid_argument(std::string(who) + ": the region lies outside the photo");
+    g.grey8 = g.grey8(r).clone();
+    g.offset = {r.x, r.y};
   }
+  return g;
+}
+
+RulerMatch find_ruler(const Image& photo, const RulerSettings& st,
+                      std::optional<PixelRect> region) {
+  if (st.pattern == RulerPattern::kBlocks) return find_block_bar(photo, st, region);
+  validate(st);
+  const auto [grey8, offset] = grey_region(photo, region, "find_ruler");
   cv::Mat grey;
   grey8.convertTo(grey, CV_32F);
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "shape/grey_region.hpp"
 #include "shape/ruler.hpp"
 
 namespace shape {
@@ -141,24 +142,7 @@ Chain best_chain(const std::vector<Block>& b, const cv::Mat& grey8, int threshol
 RulerMatch find_block_bar(const Image& photo, const RulerSettings& st,
                           std::optional<PixelRect> region) {
   validate(st);
-  if (photo.width <= 0 || photo.height <= 0 || (photo.channels != 1 && photo.channels != 3))
-    throw std::invalid_argument("find_block_bar: empty image or unsupported channel count");
-  const int type = photo.channels == 1 ? CV_8UC1 : CV_8UC3;
-  cv::Mat src(photo.height, photo.width, type, const_cast<std::uint8_t*>(photo.data.data()));
-  cv::Mat grey8;
-  if (photo.channels == 3)
-    cv::cvtColor(src, grey8, cv::COLOR_BGR2GRAY);
-  else
-    grey8 = src.clone();
-  Eigen::Vector2d offset(0, 0);
-  if (region && region->width > 0 && region->height > 0) {
-    const cv::Rect r = cv::Rect(region->x, region->y, region->width, region->height) &
-                       cv::Rect(0, 0, photo.width, photo.height);
-    if (r.area() == 0)
-      throw std::invalid_argument("find_block_bar: the region lies outside the photo");
-    grey8 = grey8(r).clone();
-    offset = {r.x, r.y};
-  }
+  const auto [grey8, offset] = grey_region(photo, region, "find_block_bar");
   // Light blocks at a ladder of grey thresholds: the card's white is the brightest surface,
   // its bar the darkest, so some threshold separates them whatever the exposure.
   const double max_area = 0.02 * grey8.rows * grey8.cols;
@@ -202,7 +186,6 @@ RulerMatch find_block_bar(const Image& photo, const RulerSettings& st,
   m.mm_per_px_uncertainty = m.mm_per_px * m.period_uncertainty_px / m.period_px;
   m.n_periods = n_periods;
   m.phase_rms = phase_rms;
-  m.peak_ratio = 0;  // not a spectral detection
   const Block& first = best_blocks[best.members.front()];
   const Block& last = best_blocks[best.members.back()];
   const Eigen::Vector2d u = best.axis, v(-u.y(), u.x());
@@ -237,7 +220,6 @@ RulerMatch find_block_bar(const Image& photo, const RulerSettings& st,
   m.strip_px.row(1) = (b + lo).transpose();
   m.strip_px.row(2) = (b + hi).transpose();
   m.strip_px.row(3) = (a + hi).transpose();
-  m.n_edges_tried = 0;
   return m;
 }
 

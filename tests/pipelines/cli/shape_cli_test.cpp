@@ -55,6 +55,13 @@ void write_pgm(const fs::path& file, int w, int h, const std::vector<Blob>& blob
   out.write(reinterpret_cast<const char*>(px.data()), static_cast<std::streamsize>(px.size()));
 }
 
+/// A rendered ruler scene (shape/synthetic.hpp) as a PNG photo.
+void write_ruler_scene(const fs::path& file, const shape::RulerSceneSettings& rs) {
+  const std::vector<std::uint8_t> png = shape::encode_png(shape::make_ruler_scene(rs).photo);
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+}
+
 TEST(GangueShape, MarkerSetsTheScaleAndIsNotAParticle) {
   const fs::path dir =
       fs::temp_directory_path() / ("gangue_shape_cli_" + std::to_string(::getpid()));
@@ -150,9 +157,7 @@ TEST(GangueShape, RulerSetsTheScaleAndConflictsAreRefused) {
   fs::create_directories(dir);
   shape::RulerSceneSettings rs;
   rs.angle_deg = 15;
-  const std::vector<std::uint8_t> png = shape::encode_png(shape::make_ruler_scene(rs).photo);
-  std::ofstream(dir / "ruler.png", std::ios::binary)
-      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  write_ruler_scene(dir / "ruler.png", rs);
   const fs::path log = dir / "log.txt";
   const fs::path out = dir / "out";
   ASSERT_EQ(wait_for(spawn({GANGUE_BIN, "shape", (dir / "ruler.png").string(), "--ruler", "1",
@@ -191,9 +196,7 @@ TEST(GangueShape, CardArgumentsAreChecked) {
   fs::create_directories(dir);
   shape::RulerSceneSettings rs;
   rs.draw_ruler = false;
-  const std::vector<std::uint8_t> png = shape::encode_png(shape::make_ruler_scene(rs).photo);
-  std::ofstream(dir / "grains.png", std::ios::binary)
-      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  write_ruler_scene(dir / "grains.png", rs);
   const fs::path log = dir / "log.txt";
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"--card", "ten"}, std::vector<std::string>{"--card", "-10"},
