@@ -232,6 +232,14 @@ void System::set_wall_servo(int w, const ServoControl& servo) {
   walls_[w].servo = servo;
 }
 
+void System::set_wall_radius(int w, double radius) {
+  Wall changed = walls_.at(w);
+  changed.radius = radius;
+  validate(changed);
+  walls_[w].radius = radius;
+  if (initialized_) rebuild();
+}
+
 void System::set_wall_servo_target(int w, double target_force_N) {
   Wall& wall = walls_.at(w);
   if (!wall.servo.enabled)

@@ -156,6 +156,11 @@ class System {
   /// Moves wall w (a translation only, e.g. a platen); its velocity stays as set.
   void set_wall_position(int w, const Vec3& point) { walls_.at(w).point = point; }
   void set_wall_velocity(int w, const Vec3& v) { walls_.at(w).velocity = v; }
+  /// Sets the radius of wall w [m] (a platen disc widened to the drum's and back); the
+  /// neighbour and wall candidate lists are rebuilt at once (contact history kept), so a
+  /// wider disc reaches every sphere it may touch. \throws std::invalid_argument as
+  /// validate(Wall).
+  void set_wall_radius(int w, double radius);
   /// Sets or switches the force control of plane wall w (a platen that becomes a servo, a
   /// new target); the speed follows it from the end of the next step. Switched off, the
   /// wall keeps its last velocity. \throws std::invalid_argument as validate(Wall).

@@ -131,7 +131,14 @@ std::string compression_tables(const CompressSummary& s) {
   r << "\n**Bed after deposition**: height " << fmt(bed.height_mm) << " mm (highest top "
     << fmt(bed.top_max_mm) << " mm), porosity " << fmt(bed.porosity) << ", dry density "
     << fmt(bed.dry_density_kg_m3, 4) << " kg/m³, settled after " << fmt(bed.deposition_time_s)
-    << " s simulated.\n\n";
+    << " s simulated.";
+  if (const SummaryLevelling& v = bed.levelling; v.stress_kPa > 0)
+    r << " The top was **levelled** before loading: a platen of the drum's diameter carried "
+      << fmt(v.stress_kPa) << " kPa and was lifted off; the highest top then stood "
+      << fmt(v.top_max_before_mm - v.height_before_mm) << " mm above the mean surface ("
+      << fmt(v.height_before_mm) << " mm as deposited), after levelling "
+      << fmt(bed.top_max_mm - bed.height_mm) << " mm (the figures above are the levelled bed's).";
+  r << "\n\n";
   r << "**Loading**: " << load.stop_reason << "; final stress " << fmt(load.final_stress_MPa)
     << " MPa at strain " << fmt(load.final_strain) << ", final porosity "
     << fmt(load.final_porosity) << ", platen at " << fmt(load.rate_m_s)

@@ -8,10 +8,11 @@ namespace pipelines {
 namespace {
 
 const BinaryFileKind& checkpoint_kind() {
-  // 2: tracked paths, animation frames, wall velocities; 3: the identity's sample hash
+  // 2: tracked paths, animation frames, wall velocities; 3: the identity's sample hash;
+  // 4: the levelling of the top (BedState, RunCursor)
   static const BinaryFileKind kind{
       {'G', 'A', 'N', 'G', 'U', 'E', 'C', 'K'},
-      3,
+      4,
       {sizeof(dem::Vec3), sizeof(dem::Quat), sizeof(BedState), sizeof(CurvePoint),
        sizeof(dem::ContactRecord), sizeof(RunCursor), sizeof(long), sizeof(std::size_t),
        sizeof(TrajectorySample)},

@@ -34,6 +34,9 @@ struct RunCursor {
   int seat_rows = 0;     ///< rows since, while the seating is being confirmed
   double servo_trim =
       0;  ///< stress control: the servo target's integral trim (next_servo_trim) [-]
+  /// Deposition: the top has been levelled (compression.level_stress) and the bed is
+  /// settling again.
+  bool levelled = false;
 };
 
 struct CompressCheckpoint {

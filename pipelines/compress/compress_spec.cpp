@@ -48,6 +48,15 @@ void validate(const CompressSpec& s) {
     require(l.servo_relaxation > 0 && l.servo_relaxation <= 1, "compression.servo_relaxation",
             "expected a value in (0, 1]");
   }
+  {
+    const double first =
+        l.control == LoadControl::kStress ? l.program.front().stress : l.target_stress;
+    require(std::isfinite(l.level_stress) && l.level_stress >= 0 && l.level_stress < first,
+            "compression.level_stress",
+            "must be >= 0 (0 or absent = no levelling) and below the target stress");
+    require(std::isfinite(l.level_speed) && l.level_speed >= 0, "compression.level_speed",
+            "must be > 0 (0 or absent = compression.rate)");
+  }
   require(l.max_strain > 0 && l.max_strain < 1, "compression.max_strain",
           "expected a value in (0, 1)");
   require(l.record_strain > 0, "compression.record_strain", "must be > 0");
@@ -129,6 +138,8 @@ CompressSpec read_compress_spec(const Config& cfg) {
       cfg.number_or("compression.platen_diameter", Unit::kLength, l.platen_diameter);
   l.seating_stress = cfg.number_or("compression.seating_stress", Unit::kPressure, l.seating_stress);
   l.target_stress = cfg.number_or("compression.target_stress", Unit::kPressure, l.target_stress);
+  l.level_stress = cfg.number_or("compression.level_stress", Unit::kPressure, l.level_stress);
+  l.level_speed = cfg.number_or("compression.level_speed", Unit::kVelocity, l.level_speed);
   l.max_strain = cfg.number_or("compression.max_strain", Unit::kNone, l.max_strain);
   l.record_strain = cfg.number_or("compression.record_strain", Unit::kNone, l.record_strain);
   l.snapshot_strain = cfg.number_or("compression.snapshot_strain", Unit::kNone, l.snapshot_strain);

@@ -43,6 +43,13 @@ struct LoadingSpec {
   /// The platen "carries load" from the first curve row whose platen stress reaches this
   /// [Pa]: strain and the curve start there (the seating load of an oedometer test).
   double seating_stress = 5e3;
+  /// Levelling of the top before loading [Pa]; 0 = none. A platen of the drum's diameter
+  /// comes down from the highest grain at level_speed until its stress (force / drum area)
+  /// has reached this over 5 rows, is lifted off, and the bed settles again (the deposition
+  /// rule) and is measured after: the lab levels its sample before the test. Below the
+  /// target stress (the first program step's under stress control).
+  double level_stress = 0;
+  double level_speed = 0;        ///< the levelling platen's speed [m/s]; 0 = compression.rate
   double target_stress = 4.5e6;  ///< stop at this platen stress [Pa] (displacement control)
   double max_strain = 0.4;       ///< or at this strain [-]
   /// Strain between rows of stress_strain.csv [-]; under stress control rows are taken every

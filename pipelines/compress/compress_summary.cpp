@@ -147,7 +147,10 @@ CompressSummary make_compress_summary(const CompressSpec& spec, const Compressio
            run.bed.steps,
            run.bed.wall_seconds,
            run.bed.rms_speed,
-           run.bed_file};
+           run.bed_file,
+           {run.bed.level_stress * 1e-3, run.bed.level_height_before * 1e3,
+            run.bed.level_top_max_before * 1e3, run.bed.level_platen_z * 1e3, run.bed.level_steps,
+            run.bed.level_wall_seconds}};
   s.dem = {run.dt, run.rayleigh_time, run.dt / run.rayleigh_time, run.n_spheres, run.warnings};
 
   // Quasi-static checks over the loaded part (stress above 5 % of the final stress).
@@ -367,6 +370,18 @@ void head_to_json(const CompressSummary& s, json& j) {
               {"deposition_wall_s", b.deposition_wall_s},
               {"final_rms_speed_m_s", b.final_rms_speed_m_s}};
   if (!b.from_bed.empty()) j["bed"]["from_bed"] = b.from_bed;
+  if (const SummaryLevelling& v = b.levelling; v.stress_kPa > 0)
+    j["bed"]["levelling"] = {
+        {"rule",
+         "a platen of the drum's diameter came down from the highest top until its stress (force "
+         "/ drum area) held stress_kPa, was lifted off and the bed settled again; height_mm, "
+         "top_max_mm and porosity are the levelled bed's"},
+        {"stress_kPa", v.stress_kPa},
+        {"height_before_mm", v.height_before_mm},
+        {"top_max_before_mm", v.top_max_before_mm},
+        {"platen_mm", v.platen_mm},
+        {"steps", v.steps},
+        {"wall_s", v.wall_s}};
   j["dem"] = {{"dt_s", s.dem.dt_s},
               {"rayleigh_time_min_s", s.dem.rayleigh_time_min_s},
               {"dt_over_rayleigh", s.dem.dt_over_rayleigh},
@@ -596,7 +611,14 @@ void head_from_json(const json& j, CompressSummary& s) {
            b.at("deposition_steps").get<long>(),
            get_num(b, "deposition_wall_s"),
            get_num(b, "final_rms_speed_m_s"),
-           b.value("from_bed", "")};
+           b.value("from_bed", ""),
+           {}};
+  if (b.contains("levelling")) {
+    const json& v = b.at("levelling");
+    s.bed.levelling = {get_num(v, "stress_kPa"),        get_num(v, "height_before_mm"),
+                       get_num(v, "top_max_before_mm"), get_num(v, "platen_mm"),
+                       v.at("steps").get<long>(),       get_num(v, "wall_s")};
+  }
   const json& d = j.at("dem");
   s.dem = {get_num(d, "dt_s"), get_num(d, "rayleigh_time_min_s"), get_num(d, "dt_over_rayleigh"),
            d.at("spheres").get<long>(), d.at("warnings").get<std::vector<std::string>>()};
@@ -826,6 +848,14 @@ std::string summary_text(const CompressSummary& s, const std::filesystem::path& 
                 static_cast<std::size_t>(s.sample.particles), s.sample.spheres, s.sample.mass_kg,
                 s.bed.height_mm, s.bed.porosity, s.bed.dry_density_kg_m3);
   t << buf;
+  if (const SummaryLevelling& v = s.bed.levelling; v.stress_kPa > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "levelled at %.3g kPa: highest top %.1f -> %.1f mm above the mean surface "
+                  "(bed %.1f -> %.1f mm)\n",
+                  v.stress_kPa, v.top_max_before_mm - v.height_before_mm,
+                  s.bed.top_max_mm - s.bed.height_mm, v.height_before_mm, s.bed.height_mm);
+    t << buf;
+  }
   std::snprintf(buf, sizeof buf,
                 "loading: %s; inertial number max %.2g, kinetic/elastic max %.2g\n",
                 s.loading.stop_reason.c_str(), s.loading.quasi_static.inertial_number_max,

@@ -54,6 +54,15 @@ struct SummarySample {
   std::vector<SummaryCell> cells;
 };
 
+/// The levelling of the top before loading (compression.level_stress); stress_kPa 0: none.
+struct SummaryLevelling {
+  double stress_kPa = 0;
+  double height_before_mm = 0, top_max_before_mm = 0;  ///< the bed as deposited
+  double platen_mm = 0;  ///< the levelling platen's face when it carried the stress
+  long steps = 0;
+  double wall_s = 0;
+};
+
 struct SummaryBed {
   double height_mm = 0;
   std::string height_rule;
@@ -64,6 +73,7 @@ struct SummaryBed {
   /// The saved bed this run was loaded from (`gangue compress --from-bed`), "" if deposited
   /// here; then the deposition figures are those of the re-settling under this configuration.
   std::string from_bed;
+  SummaryLevelling levelling;  ///< summary.json `bed.levelling`, present if levelled
 };
 
 struct SummaryDem {

@@ -235,8 +235,77 @@ DepositedBed build_bed(const CompressSpec& spec, std::uint64_t seed, const Progr
   return DepositedBed{std::move(sys), std::move(run)};
 }
 
+/// Highest sphere top [m].
+double highest_top(const dem::System& sys, const std::vector<double>& radius) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (int s = 0; s < sys.n_spheres(); ++s)
+    top = std::max(top, sys.sphere_position()[s].z + radius[s]);
+  return top;
+}
+
+/// Levels the top of a settled bed (compression.level_stress), as a lab levels its sample:
+/// the platen, widened to the drum's diameter, comes down from the highest grain at
+/// level_speed (default the loading rate) until its stress (force / drum area, averaged
+/// over rows as the curve's) has reached level_stress in kSeatRows rows running; then it is
+/// lifted off at once (the elastic energy at a few kPa is negligible and the bed settles
+/// again after), parked where it was and given back its own diameter. No checkpoint is
+/// taken inside: a run interrupted here resumes from the last deposition check.
+void level_top(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say) {
+  dem::System& sys = bed.system;
+  CompressionRun& run = bed.run;
+  const LoadingSpec& L = spec.loading;
+  const auto t0 = Clock::now();
+  const long step0 = sys.step_count();
+  const int w = run.platen_wall;
+  const double v = L.level_speed > 0 ? L.level_speed : L.rate;
+  const double h_before =
+      bed_height_columns(sys.sphere_position(), run.sphere_radius, run.drum_radius);
+  const double top_before = highest_top(sys, run.sphere_radius);
+  const dem::Vec3 parked = sys.walls()[w].point;
+  const bool widen = run.platen_radius < run.drum_radius;
+  if (widen) sys.set_wall_radius(w, run.drum_radius);
+  sys.set_wall_position(w, {0, 0, top_before});
+  sys.set_wall_velocity(w, {0, 0, -v});
+  say(fmt("levelling: a %.0f mm platen down at %.3g m/s from the highest top (%.1f mm, %.1f mm "
+          "above the mean surface)",
+          2e3 * run.drum_radius, v, top_before * 1e3, (top_before - h_before) * 1e3) +
+      fmt(" until it carries %.3g kPa", L.level_stress * 1e-3));
+  const long row = std::max(1L, std::lround(L.record_strain * h_before / (v * sys.dt())));
+  int held = 0;
+  while (held < kSeatRows) {
+    double f = 0;
+    for (long k = 0; k < row; ++k) {
+      sys.step(1);
+      f += sys.wall_force(w).z;
+    }
+    held = f / row / run.area >= L.level_stress ? held + 1 : 0;
+    const double z = sys.walls()[w].point.z;
+    if (held == 0 && z < 0.5 * h_before)
+      throw std::runtime_error(
+          fmt("levelling: the platen is at %.1f mm, half the bed height %.1f mm, and has never "
+              "carried compression.level_stress = %.3g kPa; lower it",
+              z * 1e3, h_before * 1e3, L.level_stress * 1e-3));
+  }
+  BedState& b = run.bed;
+  b.level_stress = L.level_stress;
+  b.level_height_before = h_before;
+  b.level_top_max_before = top_before;
+  b.level_platen_z = sys.walls()[w].point.z;
+  b.level_end_time = sys.time();
+  b.level_steps = sys.step_count() - step0;
+  sys.set_wall_velocity(w, {0, 0, 0});
+  sys.set_wall_position(w, parked);
+  if (widen) sys.set_wall_radius(w, run.platen_radius);
+  b.level_wall_seconds = seconds_since(t0);
+  say(fmt(
+      "levelling: carried %.3g kPa with its face at %.1f mm after %.0f steps (%.0f s); "
+      "lifted off, the bed settles again",
+      L.level_stress * 1e-3, b.level_platen_z * 1e3, double(b.level_steps), b.level_wall_seconds));
+}
+
 /// Deposition under gravity from the system's current time until the rms speed is below
-/// settle_speed, then the bed statistics.
+/// settle_speed, the levelling of the top (compression.level_stress) and settling again,
+/// then the bed statistics. A bed already levelled (a saved one) is not levelled again.
 void settle(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say, Checkpointer& ck,
             RunCursor& cursor) {
   dem::System& sys = bed.system;
@@ -244,20 +313,34 @@ void settle(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& say, 
   const ParticleSet& ps = run.particles;
   const auto t_dep = Clock::now();
   double counted = 0;  // wall seconds of this session already added to the cursor
-  run.bed.rms_speed =
-      deposit_until_settled(sys, spec.deposition, ps.mass, "deposition", say, [&](double v) {
-        run.bed.rms_speed = v;
-        cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
-        counted = seconds_since(t_dep);
-        ck.at_boundary(sys, run, cursor, say);
-      });
+  auto between_checks = [&](double v) {
+    run.bed.rms_speed = v;
+    cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
+    counted = seconds_since(t_dep);
+    ck.at_boundary(sys, run, cursor, say);
+  };
+  if (!cursor.levelled) {
+    run.bed.rms_speed =
+        deposit_until_settled(sys, spec.deposition, ps.mass, "deposition", say, between_checks);
+    if (spec.loading.level_stress > 0 && run.bed.level_stress == 0) {
+      level_top(bed, spec, say);
+      cursor.levelled = true;
+    }
+  }
+  if (cursor.levelled) {
+    // The deposition rule again, its times counted from the lift-off.
+    DepositionSpec again = spec.deposition;
+    again.min_time = run.bed.level_end_time;
+    again.max_time = run.bed.level_end_time + spec.deposition.max_time;
+    run.bed.rms_speed =
+        deposit_until_settled(sys, again, ps.mass, "settling after levelling", say, between_checks);
+  }
   run.bed.time = sys.time();
   run.bed.steps = sys.step_count();
   cursor.deposition_wall_seconds += seconds_since(t_dep) - counted;
   run.bed.wall_seconds = cursor.deposition_wall_seconds;
   run.bed.height = bed_height_columns(sys.sphere_position(), run.sphere_radius, run.drum_radius);
-  for (int s = 0; s < sys.n_spheres(); ++s)
-    run.bed.top_max = std::max(run.bed.top_max, sys.sphere_position()[s].z + run.sphere_radius[s]);
+  run.bed.top_max = highest_top(sys, run.sphere_radius);
   run.bed.porosity = 1.0 - ps.volume / (run.area * run.bed.height);
   run.bed.dry_density = ps.mass / (run.area * run.bed.height);
   say(

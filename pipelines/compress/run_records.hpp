@@ -26,6 +26,15 @@ struct BedState {
   double top_max = 0;      ///< highest sphere top [m]
   double porosity = 0;     ///< 1 - solid volume / (drum area x height) [-]
   double dry_density = 0;  ///< particle mass / (drum area x height) [kg/m^3]
+  /// Levelling of the top before loading (compression.level_stress; all 0 if not levelled).
+  /// The fields above are those of the levelled bed, settled again.
+  double level_stress = 0;          ///< the full platen's stress when it was lifted off [Pa]
+  double level_height_before = 0;   ///< mean surface before levelling [m]
+  double level_top_max_before = 0;  ///< highest sphere top before levelling [m]
+  double level_platen_z = 0;        ///< the levelling platen's face then [m]
+  double level_end_time = 0;        ///< simulated time when it was lifted off [s]
+  long level_steps = 0;             ///< steps of the levelling platen's travel
+  double level_wall_seconds = 0;    ///< [s]
 };
 
 /// One row of stress_strain.csv; forces averaged over the steps since the previous row.
@@ -89,8 +98,8 @@ struct CompressionRun {
   double initial_height = 0;  ///< H0: the bed height after deposition (BedState::height) [m]
   /// The saved bed the run was loaded from (`gangue compress --from-bed`); "" if deposited.
   std::string bed_file;
-  double seating_z = 0;       ///< platen height when it first carried load [m]
-  double mean_size = 0;       ///< mean sieve size by number [m]
+  double seating_z = 0;  ///< platen height when it first carried load [m]
+  double mean_size = 0;  ///< mean sieve size by number [m]
   double dt = 0, rayleigh_time = 0;
   int n_spheres = 0;
   std::vector<double> sphere_radius;

@@ -173,6 +173,36 @@ TEST(DiscWall, ASphereDroppedOntoTheTopOfTheIndenterRestsThere) {
   }
 }
 
+TEST(DiscWall, AWidenedDiscReachesTheSphereBesideItsOldRim) {
+  // A sphere resting on the floor 10 mm outside a resting indenter's rim, its top 0.1 mm into
+  // the indenter's face height: untouched by the 30 mm disc, pressed down once the disc is
+  // widened to 50 mm (the lists are rebuilt at once), and free again at 30 mm.
+  Settings s;
+  s.gravity = {0, 0, 0};
+  System sys(s, testing::study_materials());
+  sys.add_wall(testing::floor_plane());
+  Wall w = indenter();
+  w.point = {0, 0, 2 * kR - 1e-4};
+  const int wi = sys.add_wall(w);
+  sys.add_sphere(kR, 0, {{0.04, 0, kR}, {}, {}, {}});
+  sys.initialize();
+  sys.step(10);
+  EXPECT_EQ(sys.wall_force(wi).z, 0.0);
+  sys.set_wall_radius(wi, 0.05);
+  sys.step(10);
+  EXPECT_GT(sys.wall_force(wi).z, 0.0);  // the sphere pushes the face up
+  sys.set_wall_radius(wi, 0.03);
+  sys.step(1);
+  EXPECT_EQ(sys.wall_force(wi).z, 0.0);
+  try {
+    sys.set_wall_radius(wi, -0.01);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sys.walls()[wi].radius, 0.03);  // unchanged by the refused value
+}
+
 TEST(DiscWall, ThicknessIsValidatedNamingTheField) {
   Wall w = indenter(-0.01);
   try {

@@ -15,6 +15,7 @@ add_executable(test_pipelines
   compress/render_script_test.cpp
   compress/checkpoint_test.cpp
   compress/saved_bed_test.cpp
+  compress/levelling_test.cpp
   cli/run_test.cpp
   cli/shape_cli_test.cpp
   cli/bad_input_test.cpp

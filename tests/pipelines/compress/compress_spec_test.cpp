@@ -136,6 +136,10 @@ TEST(CompressSpec, TheStudysIndenterAndTheLabsPlatenAreBothSamples) {
   EXPECT_DOUBLE_EQ(lab.loading.platen_diameter, lab.drum.diameter);
   expect_refused("compression.platen_diameter=\"130 mm\"", "compression.platen_diameter", "130 mm");
   expect_refused("compression.seating_stress=\"5 MPa\"", "compression.seating_stress", "5 MPa");
+  expect_refused("compression.level_stress=\"-1 kPa\"", "compression.level_stress", "-1 kPa");
+  expect_refused("compression.level_stress=\"5 MPa\"", "compression.level_stress", "5 MPa");
+  expect_refused("compression.level_stress=\"5 m/s\"", "compression.level_stress", "5 m/s");
+  expect_refused("compression.level_speed=\"-0.1 m/s\"", "compression.level_speed", "-0.1 m/s");
 }
 
 }  // namespace
