@@ -6,6 +6,8 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "dem/integrate.hpp"
@@ -323,6 +325,7 @@ void System::initialize() {
       {settings_.contact_law, settings_.rolling, dt_, settings_.gravity, settings_.pair_kernel},
       n_bodies(), n_walls());
   initialized_ = true;
+  reset_wall_force_sums();
   apply_wall_programs();
   place_spheres(bodies_, spheres_, neighbours_.positions_at_build());
   rebuild();
@@ -418,6 +421,7 @@ void System::step(int n) {
       kick_pending = true;
     else
       half_kick(bodies_, dt_);
+    observe_step(kick_pending);
     lap(pt.integrate);
     update_servo_walls();
     ++step_;
@@ -427,6 +431,38 @@ void System::step(int n) {
       check_contact_time_step();
     }
     lap(pt.other);
+  }
+}
+
+void System::reset_wall_force_sums() { wall_force_sum_.assign(walls_.size(), Vec3{}); }
+
+void System::watch_speeds(std::vector<int32_t> bodies, std::vector<double> start) {
+  for (int32_t b : bodies)
+    if (b < 0 || b >= n_bodies())
+      throw std::out_of_range("watch_speeds: body " + std::to_string(b) + " of " +
+                              std::to_string(n_bodies()));
+  if (start.empty()) start.assign(bodies.size(), 0.0);
+  if (start.size() != bodies.size())
+    throw std::invalid_argument("watch_speeds: " + std::to_string(start.size()) +
+                                " start speeds for " + std::to_string(bodies.size()) + " bodies");
+  watched_ = std::move(bodies);
+  watched_max_ = std::move(start);
+}
+
+void System::reset_watched_speeds() { watched_max_.assign(watched_.size(), 0.0); }
+
+void System::observe_step(bool kick_pending) {
+  const std::vector<Vec3>& f = forces_.wall_force();
+  for (std::size_t w = 0; w < wall_force_sum_.size(); ++w) wall_force_sum_[w] += f[w];
+  const double h = 0.5 * dt_;
+  for (std::size_t k = 0; k < watched_.size(); ++k) {
+    const int32_t b = watched_[k];
+    // A pending kick is made later as vel += (h / m) F (kick_drift); the same expression
+    // here gives the step-end velocity bitwise.
+    const Vec3 v = kick_pending && !bodies_.fixed[b]
+                       ? bodies_.velocity[b] + (h * bodies_.inv_mass[b]) * bodies_.force[b]
+                       : bodies_.velocity[b];
+    watched_max_[k] = std::max(watched_max_[k], norm(v));
   }
 }
 

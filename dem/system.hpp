@@ -152,6 +152,20 @@ class System {
   int n_templates() const { return static_cast<int>(templates_.size()); }
   /// Net force exerted BY the particles ON wall w in the last step [N].
   Vec3 wall_force(int w) const { return forces_.wall_force().at(w); }
+  /// Per wall, the sum of wall_force() over the steps since reset_wall_force_sums() (or
+  /// initialize()) [N x steps], added step by step in order: a caller that averages a
+  /// platen's force over many steps can make them in one step(n) call.
+  const std::vector<Vec3>& wall_force_sums() const { return wall_force_sum_; }
+  void reset_wall_force_sums();
+
+  /// Watches the speed of `bodies`: each one's largest |v| at the end of a step since this
+  /// call or reset_watched_speeds(), starting from `start` (one per body; empty = zeros)
+  /// [m/s]. Bitwise the speeds a caller reads after each of n step(1) calls, so a run can
+  /// make them in one step(n). \throws std::out_of_range (a body index), invalid_argument.
+  void watch_speeds(std::vector<int32_t> bodies, std::vector<double> start = {});
+  const std::vector<int32_t>& watched_bodies() const { return watched_; }
+  const std::vector<double>& watched_max_speeds() const { return watched_max_; }
+  void reset_watched_speeds();
 
   /// Moves wall w (a translation only, e.g. a platen); its velocity stays as set.
   void set_wall_position(int w, const Vec3& point) { walls_.at(w).point = point; }
@@ -211,6 +225,9 @@ class System {
   void check_contact_time_step();
   void update_servo_walls();
   void apply_wall_programs();
+  /// After a step's gather: the wall force sums and the watched speeds (pending: the
+  /// step's second half kick is still to be made, by the next kick_drift()).
+  void observe_step(bool kick_pending);
 
   Settings settings_;
   MaterialTable materials_;
@@ -222,6 +239,9 @@ class System {
   long step_ = 0;
   bool contact_dt_warned_ = false;
   PhaseTimes phase_times_;
+  std::vector<Vec3> wall_force_sum_;
+  std::vector<int32_t> watched_;
+  std::vector<double> watched_max_;
 
   BodyArrays bodies_;
   SphereArrays spheres_;  // offsets in the body's principal frame

@@ -52,23 +52,22 @@ StateSnapshot take_snapshot(const dem::System& sys, const std::string& label, lo
   return s;
 }
 
-/// Appends one sample of every tracked particle's path and restarts their running speed maxima.
-void sample_tracked(const dem::System& sys, CompressionRun& run, long step, double time,
-                    double strain) {
+/// Appends one sample of every tracked particle's path and restarts their running speed
+/// maxima (dem watches the tracked particles' speeds at every step end: watch_speeds()).
+void sample_tracked(dem::System& sys, CompressionRun& run, long step, double time, double strain) {
   const auto& pos = sys.body_position();
   const auto& omega = sys.body_angular_velocity();
+  const std::vector<double>& max_speed = sys.watched_max_speeds();
   for (std::size_t k = 0; k < run.tracked.size(); ++k) {
     const std::int32_t b = run.tracked[k];
-    run.trajectory.push_back({step, time, strain, b, pos[b], omega[b], run.tracked_max_speed[k]});
-    run.tracked_max_speed[k] = 0.0;
+    run.trajectory.push_back({step, time, strain, b, pos[b], omega[b], max_speed[k]});
   }
+  sys.reset_watched_speeds();
 }
 
-/// The running speed maximum of each tracked particle, after a step.
-void update_tracked_speed(const dem::System& sys, CompressionRun& run) {
-  const auto& vel = sys.body_velocity();
-  for (std::size_t k = 0; k < run.tracked.size(); ++k)
-    run.tracked_max_speed[k] = std::max(run.tracked_max_speed[k], dem::norm(vel[run.tracked[k]]));
+/// The tracked particles' running speed maxima into the run (for a checkpoint).
+void sync_tracked_speed(const dem::System& sys, CompressionRun& run) {
+  if (!run.tracked.empty()) run.tracked_max_speed = sys.watched_max_speeds();
 }
 
 /// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
@@ -273,12 +272,9 @@ void level_top(DepositedBed& bed, const CompressSpec& spec, const ProgressFn& sa
   const long row = std::max(1L, std::lround(L.record_strain * h_before / (v * sys.dt())));
   int held = 0;
   while (held < kSeatRows) {
-    double f = 0;
-    for (long k = 0; k < row; ++k) {
-      sys.step(1);
-      f += sys.wall_force(w).z;
-    }
-    held = f / row / run.area >= L.level_stress ? held + 1 : 0;
+    sys.reset_wall_force_sums();
+    sys.step(static_cast<int>(row));
+    held = sys.wall_force_sums()[w].z / row / run.area >= L.level_stress ? held + 1 : 0;
     const double z = sys.walls()[w].point.z;
     if (held == 0 && z < 0.5 * h_before)
       throw std::runtime_error(
@@ -443,10 +439,17 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
   auto strain_now = [&] {
     return cursor.seated ? (cursor.seating_z - sys.walls()[run.platen_wall].point.z) / h0 : 0.0;
   };
+  // A resumed run's tracked particles are watched again from their saved maxima.
+  if (!run.tracked.empty()) sys.watch_speeds(run.tracked, run.tracked_max_speed);
   while (true) {
-    double fp = 0, ff = 0;
+    // A row: record_every steps, in as few step(n) calls as the row allows (dem sums the
+    // wall forces and watches the tracked speeds at every step end, bitwise what one
+    // step(1) call at a time read): a call ends at each path sample, and the servo
+    // platen's target follows the program step by step.
+    sys.reset_wall_force_sums();
     z_row_start = sys.walls()[run.platen_wall].point.z;
-    for (long k = 0; k < record_every; ++k) {
+    for (long k = 0; k < record_every;) {
+      long n = record_every - k;
       if (stress_control && cursor.seated) {
         // The servo is switched on at the first seated step (or restored on with a
         // checkpoint); after that only its target follows the program.
@@ -456,16 +459,22 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
           sys.set_wall_servo_target(run.platen_wall, target * run.platen_area);
         else
           sys.set_wall_servo(run.platen_wall, servo_for(target));
+        n = 1;
       }
-      sys.step(1);
-      fp += sys.wall_force(run.platen_wall).z;
-      ff -= sys.wall_force(run.floor_wall).z;
+      const long since_sample =
+          run.tracked.empty()
+              ? 0
+              : (sys.step_count() - step0 - run.trajectory.front().step) % run.trajectory_interval;
+      if (!run.tracked.empty()) n = std::min(n, run.trajectory_interval - since_sample);
+      sys.step(static_cast<int>(n));
+      k += n;
       if (run.tracked.empty()) continue;
-      update_tracked_speed(sys, run);
       const long step = sys.step_count() - step0;
       if ((step - run.trajectory.front().step) % run.trajectory_interval == 0)
         sample_tracked(sys, run, step, sys.time() - time0, strain_now());
     }
+    const double fp = sys.wall_force_sums()[run.platen_wall].z;
+    const double ff = -sys.wall_force_sums()[run.floor_wall].z;
     if (!cursor.seated) {
       if (fp / record_every / run.platen_area < L.seating_stress) {
         // max_strain counts from seating; a platen halfway down the bed and still not
@@ -478,6 +487,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
                   z * 1e3, h0 * 1e3, L.seating_stress * 1e-3));
         cursor.loading_wall_seconds += seconds_since(t_load) - counted;
         counted = seconds_since(t_load);
+        sync_tracked_speed(sys, run);
         ck.at_boundary(sys, run, cursor, say);
         continue;
       }
@@ -491,8 +501,10 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
           take_snapshot(sys, "initial", p0.step, p0.time, 0, p0.stress, p0.platen_z));
       run.tracked = choose_tracked(sys.body_position(), spec.analysis.trajectory_particles, slab);
       run.trajectory.clear();
-      run.tracked_max_speed.assign(run.tracked.size(), 0.0);
-      update_tracked_speed(sys, run);
+      run.tracked_max_speed.clear();
+      for (const std::int32_t b : run.tracked)
+        run.tracked_max_speed.push_back(dem::norm(sys.body_velocity()[b]));
+      sys.watch_speeds(run.tracked, run.tracked_max_speed);
       sample_tracked(sys, run, p0.step, p0.time, 0.0);
       next_snapshot = L.snapshot_strain;
       next_user = 0;
@@ -516,6 +528,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
         run.tracked.clear();
         run.trajectory.clear();
         run.tracked_max_speed.clear();
+        sys.watch_speeds({});
         run.animation.clear();
         next_user = 0;
         if (stress_control) {  // back to the approach; the program starts again at seating
@@ -600,6 +613,7 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     }
     cursor.loading_wall_seconds += wall - counted;
     counted = wall;
+    sync_tracked_speed(sys, run);
     ck.at_boundary(sys, run, cursor, say);
   }
   cursor.loading_wall_seconds += seconds_since(t_load) - counted;

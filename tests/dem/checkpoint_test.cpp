@@ -110,6 +110,42 @@ TEST(Checkpoint, OneCallOfManyStepsIsBitwiseTheStepsOneByOne) {
   EXPECT_GT(whole.contacts().size(), 10u);  // the pile interacts
 }
 
+// The per-step observers of step(n) (wall force sums, watched speeds) give bitwise what a
+// caller gathers after each of n step(1) calls: the platen and floor forces summed in step
+// order, and each watched body's largest speed at the step ends (clumps and spheres).
+TEST(Checkpoint, StepObserversOfOneCallAreBitwiseThoseOfStepsOneByOne) {
+  const int n = 2500;
+  const std::vector<int32_t> watched = {0, 1, 7, 40, 119};
+  System whole = make_pile(6);
+  whole.reset_wall_force_sums();
+  whole.watch_speeds(watched, {0.0, 0.0, 0.0, 0.0, 0.25});
+  whole.step(n);
+  System single = make_pile(6);
+  std::vector<Vec3> sum(single.n_walls());
+  std::vector<double> max_speed = {0.0, 0.0, 0.0, 0.0, 0.25};
+  for (int k = 0; k < n; ++k) {
+    single.step(1);
+    for (int w = 0; w < single.n_walls(); ++w) sum[w] += single.wall_force(w);
+    for (std::size_t b = 0; b < watched.size(); ++b)
+      max_speed[b] = std::max(max_speed[b], norm(single.body_velocity()[watched[b]]));
+  }
+  for (int w = 0; w < whole.n_walls(); ++w) {
+    EXPECT_EQ(whole.wall_force_sums()[w].x, sum[w].x) << w;
+    EXPECT_EQ(whole.wall_force_sums()[w].z, sum[w].z) << w;
+  }
+  EXPECT_NE(sum[2].z, 0.0);  // the platen met the pile
+  ASSERT_EQ(whole.watched_max_speeds().size(), watched.size());
+  for (std::size_t b = 0; b < watched.size(); ++b)
+    EXPECT_EQ(whole.watched_max_speeds()[b], max_speed[b]) << watched[b];
+  EXPECT_GT(max_speed[0], 0.25);  // the drop speed, then the impacts: not the start value
+  whole.reset_wall_force_sums();
+  whole.reset_watched_speeds();
+  EXPECT_EQ(whole.wall_force_sums()[2].z, 0.0);
+  EXPECT_EQ(whole.watched_max_speeds()[1], 0.0);
+  EXPECT_THROW(whole.watch_speeds({0, 120}), std::out_of_range);
+  EXPECT_THROW(whole.watch_speeds({0, 1}, {0.0}), std::invalid_argument);
+}
+
 TEST(Checkpoint, RestoreRefusesAStateOfAnotherSystem) {
   System a = make_pile(3);
   System::RawState s = a.raw_state();
