@@ -65,11 +65,6 @@ void sample_tracked(dem::System& sys, CompressionRun& run, long step, double tim
   sys.reset_watched_speeds();
 }
 
-/// The tracked particles' running speed maxima into the run (for a checkpoint).
-void sync_tracked_speed(const dem::System& sys, CompressionRun& run) {
-  if (!run.tracked.empty()) run.tracked_max_speed = sys.watched_max_speeds();
-}
-
 /// Writes a checkpoint when one is due (step or wall-clock interval) or requested, and turns
 /// a stop request into RunInterrupted once the checkpoint is on disk.
 /// Everything a checkpoint (or a saved bed) holds of a run at a loop boundary.
@@ -85,7 +80,8 @@ CompressCheckpoint checkpoint_of(const dem::System& sys, const CompressionRun& r
   ck.snapshots = run.snapshots;
   ck.tracked = run.tracked;
   ck.trajectory = run.trajectory;
-  ck.tracked_max_speed = run.tracked_max_speed;
+  // While particles are tracked, dem holds their running speed maxima (watch_speeds()).
+  ck.tracked_max_speed = run.tracked.empty() ? run.tracked_max_speed : sys.watched_max_speeds();
   ck.animation = run.animation;
   ck.warnings = run.warnings;
   for (const std::string& w : sys.warnings())
@@ -461,17 +457,17 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
           sys.set_wall_servo(run.platen_wall, servo_for(target));
         n = 1;
       }
-      const long since_sample =
+      // Steps to the next path sample (the call ends there).
+      const long to_sample =
           run.tracked.empty()
               ? 0
-              : (sys.step_count() - step0 - run.trajectory.front().step) % run.trajectory_interval;
-      if (!run.tracked.empty()) n = std::min(n, run.trajectory_interval - since_sample);
+              : run.trajectory_interval - (sys.step_count() - step0 - run.trajectory.front().step) %
+                                              run.trajectory_interval;
+      if (!run.tracked.empty()) n = std::min(n, to_sample);
       sys.step(static_cast<int>(n));
       k += n;
-      if (run.tracked.empty()) continue;
-      const long step = sys.step_count() - step0;
-      if ((step - run.trajectory.front().step) % run.trajectory_interval == 0)
-        sample_tracked(sys, run, step, sys.time() - time0, strain_now());
+      if (!run.tracked.empty() && n == to_sample)
+        sample_tracked(sys, run, sys.step_count() - step0, sys.time() - time0, strain_now());
     }
     const double fp = sys.wall_force_sums()[run.platen_wall].z;
     const double ff = -sys.wall_force_sums()[run.floor_wall].z;
@@ -487,7 +483,6 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
                   z * 1e3, h0 * 1e3, L.seating_stress * 1e-3));
         cursor.loading_wall_seconds += seconds_since(t_load) - counted;
         counted = seconds_since(t_load);
-        sync_tracked_speed(sys, run);
         ck.at_boundary(sys, run, cursor, say);
         continue;
       }
@@ -613,7 +608,6 @@ CompressionRun load(DepositedBed bed, const CompressSpec& spec, const ProgressFn
     }
     cursor.loading_wall_seconds += wall - counted;
     counted = wall;
-    sync_tracked_speed(sys, run);
     ck.at_boundary(sys, run, cursor, say);
   }
   cursor.loading_wall_seconds += seconds_since(t_load) - counted;

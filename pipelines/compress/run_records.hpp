@@ -111,7 +111,9 @@ struct CompressionRun {
   std::vector<std::int32_t> tracked;
   std::vector<TrajectorySample> trajectory;  ///< by step, then in the order of `tracked`
   long trajectory_interval = 0;              ///< [steps]
-  /// Loop state: each tracked particle's largest speed since the last sample [m/s].
+  /// Loop state: each tracked particle's largest speed since the last sample [m/s], at
+  /// seating and as restored from a checkpoint; while the run steps, dem holds them
+  /// (dem::System::watch_speeds) and a checkpoint takes them from there.
   std::vector<double> tracked_max_speed;
   int platen_wall = 0, floor_wall = 0, drum_wall = 0;
   bool stress_controlled = false;  ///< compression.control = "stress" (a servo platen)
