@@ -2,8 +2,8 @@
 /// \file Contact forces of a step: the pair kernel over the neighbour list, the wall kernel,
 /// and the gather that sums every body's forces in a fixed order.
 ///
-/// Pair kernel: rows of the half list in parallel; each row's i side is summed in registers
-/// into a per-sphere total, its j side written to a slot of a per-body range (CSR by j's
+/// Pair kernel: rows of the half list in parallel, last to first; each row's i side is summed in
+/// registers into a per-sphere total, its j side written to a slot of a per-body range (CSR by j's
 /// body, pairs in ascending order), so no two threads write one value and no atomics are
 /// needed. Gather: per body, gravity, then its spheres' row totals, then its j-side slots,
 /// then its wall contacts, always in that order; wall totals are summed per block of bodies
