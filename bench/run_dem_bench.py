@@ -5,13 +5,15 @@ on the same start states in the same invocation, checks that the final states ag
 prints one table plus key=value lines (our throughput over theirs).
 
   python3 bench/run_dem_bench.py [--shared ../shared] [--bin build/bin/gangue_dem_bench]
-                                 [--quick] [--no-peers] [--scaling]
+                                 [--quick] [--no-peers] [--scaling] [--repeat N]
 
 --quick runs 1/10 of the steps (for a smoke test; ratios then carry more noise).
 --scaling adds the size-scaling case (gangue only, 2 threads): copies of the settled B1 bed,
 each in its own drum, side by side on one floor, to 1e4, 1e5 and 1e6 spheres (1, 10 and 100
 drums), 1,000 steps each; prints the throughput and bytes per sphere at each size and the
 spread of the throughput (max / min - 1; the target is <= 0.2).
+--repeat N runs every case N times, the codes taking turns, and keeps each row's fastest run
+(this host's two-thread speed changes over minutes; walls_<row>= gives every repeat).
 Each gangue run also prints where its stepping time went (phase table, ms per 1,000 steps).
 Peers come from the Debian packages liggghts, lammps, yade, openmpi-bin, time
 (scripts/setup.sh --bench installs them).
@@ -124,7 +126,11 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-peers", action="store_true")
     ap.add_argument("--scaling", action="store_true")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run every case N times, codes in turn; each row keeps its fastest")
     a = ap.parse_args()
+    if a.repeat < 1:
+        sys.exit("run_dem_bench: --repeat %d: must be >= 1" % a.repeat)
     peers_src = os.path.join(a.shared, "bench", "peers")
     if not os.path.isdir(peers_src):
         sys.exit("run_dem_bench: %s not found (the reference benchmark lives in shared/)" % peers_src)
@@ -141,66 +147,77 @@ def main():
                OMP_NUM_THREADS="1")
     rows = {}
 
+    walls = {}
+
     def add(key, r, code, threads, bench, note=""):
         r.update({"code": code, "threads": threads, "bench": bench, "note": note})
-        rows[key] = r
+        walls.setdefault(key, []).append(r["wall"])
+        if key not in rows or r["wall"] < rows[key]["wall"]:
+            rows[key] = r
         print("  %-22s %8.2f s  %.3g steps/s  Z=%.3f  zave=%.6f" % (key, r["wall"], r["rate"], r["Z"], r["zave"]),
               file=sys.stderr)
 
-    print("gangue ...", file=sys.stderr)
-    # ours_*: the default pair kernel (simulation.pair_kernel = "batch", SIMD; the row names
-    # the instruction set the run-time dispatch chose); scalar_*: the scalar reference law.
-    for t in (1, 2):
-        for kernel, prefix in (("batch", "ours"), ("scalar", "scalar")):
-            r = ours(a.bin, "b1", b1_in, b1_steps, t, 0, kernel)
-            add("%s_b1_%dt" % (prefix, t), r, "gangue", t, "B1", r["kernel"])
-            r = ours(a.bin, "b1", b1_in, b1_steps, t, 1, kernel)
-            add("%s_b1rf_%dt" % (prefix, t), r, "gangue", t, "B1+rf", r["kernel"])
-            r = ours(a.bin, "b2", b2_in, b2_steps, t, 0, kernel)
-            add("%s_b2_%dt" % (prefix, t), r, "gangue", t, "B2", r["kernel"])
+    # --repeat N: every case N times, the codes taking turns, and each row keeps its fastest
+    # run. This host switches between a fast and a slow mode for two threads over minutes
+    # (our B1 on 2 threads: 7.0 s in one run, 13.7 s in another an hour apart), and a ratio
+    # of two runs made in different modes measures the host, not the codes.
+    for rep in range(a.repeat):
+        if a.repeat > 1:
+            print("repeat %d of %d" % (rep + 1, a.repeat), file=sys.stderr)
+        print("gangue ...", file=sys.stderr)
+        # ours_*: the default pair kernel (simulation.pair_kernel = "batch", SIMD; the row names
+        # the instruction set the run-time dispatch chose); scalar_*: the scalar reference law.
+        for t in (1, 2):
+            for kernel, prefix in (("batch", "ours"), ("scalar", "scalar")):
+                r = ours(a.bin, "b1", b1_in, b1_steps, t, 0, kernel)
+                add("%s_b1_%dt" % (prefix, t), r, "gangue", t, "B1", r["kernel"])
+                r = ours(a.bin, "b1", b1_in, b1_steps, t, 1, kernel)
+                add("%s_b1rf_%dt" % (prefix, t), r, "gangue", t, "B1+rf", r["kernel"])
+                r = ours(a.bin, "b2", b2_in, b2_steps, t, 0, kernel)
+                add("%s_b2_%dt" % (prefix, t), r, "gangue", t, "B2", r["kernel"])
 
-    have = lambda exe: shutil.which(exe) is not None
-    if not a.no_peers and have("liggghts"):
-        print("LIGGGHTS ...", file=sys.stderr)
-        data = "inputs/b1s_lammps.data"
-        for rf in (0, 1):
-            cmd = ["liggghts", "-in", "liggghts/b1.in", "-var", "rf", str(rf), "-var", "nsteps",
-                   str(b1_steps), "-var", "data", data, "-log", "none"]
+        have = lambda exe: shutil.which(exe) is not None
+        if not a.no_peers and have("liggghts"):
+            print("LIGGGHTS ...", file=sys.stderr)
+            data = "inputs/b1s_lammps.data"
+            for rf in (0, 1):
+                cmd = ["liggghts", "-in", "liggghts/b1.in", "-var", "rf", str(rf), "-var", "nsteps",
+                       str(b1_steps), "-var", "data", data, "-log", "none"]
+                out, rss = run(cmd, cwd=peers, env=env)
+                r = parse_lammps(out, 10000)
+                r["rss"] = rss
+                add("lig_b1%s_1t" % ("rf" if rf else ""), r, "LIGGGHTS", 1, "B1+rf" if rf else "B1")
+                if have("mpirun"):
+                    out, rss = run_mpi2(cmd, peers, env)
+                    r = parse_lammps(out, 10000)
+                    r["rss"] = rss
+                    add("lig_b1%s_2t" % ("rf" if rf else ""), r, "LIGGGHTS", 2, "B1+rf" if rf else "B1", "2 MPI ranks")
+        if not a.no_peers and have("lmp"):
+            print("LAMMPS ...", file=sys.stderr)
+            cmd = ["lmp", "-in", "lammps/b2.in", "-var", "nsteps", str(b2_steps), "-var", "data",
+                   "inputs/b2s_lammps.data", "-log", "none"]
             out, rss = run(cmd, cwd=peers, env=env)
             r = parse_lammps(out, 10000)
             r["rss"] = rss
-            add("lig_b1%s_1t" % ("rf" if rf else ""), r, "LIGGGHTS", 1, "B1+rf" if rf else "B1")
+            add("lmp_b2_1t", r, "LAMMPS rigid/small", 1, "B2")
             if have("mpirun"):
                 out, rss = run_mpi2(cmd, peers, env)
                 r = parse_lammps(out, 10000)
                 r["rss"] = rss
-                add("lig_b1%s_2t" % ("rf" if rf else ""), r, "LIGGGHTS", 2, "B1+rf" if rf else "B1", "2 MPI ranks")
-    if not a.no_peers and have("lmp"):
-        print("LAMMPS ...", file=sys.stderr)
-        cmd = ["lmp", "-in", "lammps/b2.in", "-var", "nsteps", str(b2_steps), "-var", "data",
-               "inputs/b2s_lammps.data", "-log", "none"]
-        out, rss = run(cmd, cwd=peers, env=env)
-        r = parse_lammps(out, 10000)
-        r["rss"] = rss
-        add("lmp_b2_1t", r, "LAMMPS rigid/small", 1, "B2")
-        if have("mpirun"):
-            out, rss = run_mpi2(cmd, peers, env)
-            r = parse_lammps(out, 10000)
+                add("lmp_b2_2t", r, "LAMMPS rigid/small", 2, "B2", "2 MPI ranks")
+        if not a.no_peers and have("yade"):
+            print("YADE ...", file=sys.stderr)
+            yenv = dict(env, B1_FACET_SEGMENTS="720", B1_NSTEPS=str(yade_steps), B1_PARTICLES="inputs/b1s_particles.txt")
+            out, rss = run(["yade", "-n", "-x", "-j1", "yade/b1.py"], cwd=peers, env=yenv)
+            r = parse_yade(out, 10000)
             r["rss"] = rss
-            add("lmp_b2_2t", r, "LAMMPS rigid/small", 2, "B2", "2 MPI ranks")
-    if not a.no_peers and have("yade"):
-        print("YADE ...", file=sys.stderr)
-        yenv = dict(env, B1_FACET_SEGMENTS="720", B1_NSTEPS=str(yade_steps), B1_PARTICLES="inputs/b1s_particles.txt")
-        out, rss = run(["yade", "-n", "-x", "-j1", "yade/b1.py"], cwd=peers, env=yenv)
-        r = parse_yade(out, 10000)
-        r["rss"] = rss
-        add("yade_b1_1t", r, "YADE", 1, "B1", "720-facet drum")
-        yenv = dict(env, B1_FACET_SEGMENTS="96", B2_SPHERES="inputs/b2s_spheres.txt",
-                    B1_NSTEPS=str(b2_steps))
-        out, rss = run(["yade", "-n", "-x", "-j2", "yade/b1.py"], cwd=peers, env=yenv)
-        r = parse_yade(out, 10000)
-        r["rss"] = rss
-        add("yade_b2_2t", r, "YADE", 2, "B2", "96-facet drum")
+            add("yade_b1_1t", r, "YADE", 1, "B1", "720-facet drum")
+            yenv = dict(env, B1_FACET_SEGMENTS="96", B2_SPHERES="inputs/b2s_spheres.txt",
+                        B1_NSTEPS=str(b2_steps))
+            out, rss = run(["yade", "-n", "-x", "-j2", "yade/b1.py"], cwd=peers, env=yenv)
+            r = parse_yade(out, 10000)
+            r["rss"] = rss
+            add("yade_b2_2t", r, "YADE", 2, "B2", "96-facet drum")
     shutil.rmtree(work, ignore_errors=True)
 
     # Same physics before comparing times: bed height and contact number within a few per cent
@@ -289,6 +306,11 @@ def main():
         kv["scale_throughput_spread"] = max(rates) / min(rates) - 1.0
     for k, v in kv.items():
         print("%s=%.4g" % (k, v))
+    if a.repeat > 1:
+        # The spread of each row's repeats: the host's variation, which the fastest run removes.
+        print("repeat=%d" % a.repeat)
+        for k, w in walls.items():
+            print("walls_%s=%s" % (k, ",".join("%.2f" % x for x in w)))
 
 
 if __name__ == "__main__":
