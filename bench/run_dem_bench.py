@@ -8,9 +8,9 @@ prints one table plus key=value lines (our throughput over theirs).
                                  [--quick] [--no-peers] [--scaling] [--repeat N]
 
 --quick runs 1/10 of the steps (for a smoke test; ratios then carry more noise).
---scaling adds the size-scaling case (gangue only, 2 threads): copies of the settled B1 bed,
-each in its own drum, side by side on one floor, to 1e4, 1e5 and 1e6 spheres (1, 10 and 100
-drums), 1,000 steps each; prints the throughput and bytes per sphere at each size and the
+--scaling adds the size-scaling case (gangue only, 2 threads, batch kernel): copies of the
+settled B1 bed, each in its own drum, side by side on one floor, to 1e4, 1e5 and 1e6 spheres
+(1, 10 and 100 drums), 1,000 steps each; prints the throughput and bytes per sphere at each size and the
 spread of the throughput (max / min - 1; the target is <= 0.2).
 --repeat N runs every case N times, the codes taking turns, and keeps each row's fastest run
 (this host's two-thread speed changes over minutes; walls_<row>= gives every repeat).
@@ -72,7 +72,7 @@ PHASES = ("rebuild", "pairs", "gather", "integrate", "other")
 
 def scaling(binary, inp, spheres, steps, threads):
     out, rss = run([binary, "scale", inp, "--spheres", str(spheres), "--steps", str(steps),
-                    "--threads", str(threads)])
+                    "--threads", str(threads), "--kernel", "batch"])
     kv = dict(l.split("=", 1) for l in out.splitlines() if "=" in l)
     return {"spheres": int(kv["spheres"]), "rate": float(kv["sphere_steps_per_s"]),
             "bytes_per_sphere": float(kv["memory_bytes_per_sphere"]), "rss": rss,
@@ -288,9 +288,13 @@ def main():
         steps = 1000 // scale
         sizes = {"1e4": 10000, "1e5": 100000, "1e6": 1000000}
         srows = {}
-        for name, n in sizes.items():
-            print("scaling %s ..." % name, file=sys.stderr)
-            srows[name] = scaling(a.bin, b1_in_keep, n, steps, 2)
+        for rep in range(a.repeat):  # sizes in turn; each keeps its fastest run
+            for name, n in sizes.items():
+                print("scaling %s ..." % name, file=sys.stderr)
+                r = scaling(a.bin, b1_in_keep, n, steps, 2)
+                walls.setdefault("scale_%s" % name, []).append(r["wall"])
+                if name not in srows or r["wall"] < srows[name]["wall"]:
+                    srows[name] = r
         print("| size | spheres | steps | sphere-steps/s | Z (pp) | bytes/sphere | peak RSS MiB | "
               "pairs ms/kstep |")
         print("|---|---|---|---|---|---|---|---|")
