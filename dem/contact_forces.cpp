@@ -96,14 +96,12 @@ inline void end_contact(const PairKernelData& d, int k) {
   d.jside_torque[d.slot[k]] = {};
 }
 
-/// Both pair kernels walk the rows from the last sphere to the first. A row of i holds j > i,
-/// so its j side (the sphere's centre, radius, body, material and the body's velocities) was
-/// read a few rows before as the i side of row j and is still in cache, where walking
-/// upward makes it the first touch of j in the step: a miss to memory for every sphere
-/// once the bed outgrows the cache (10^6 spheres: the pair time -16 %). Each row's sums and
-/// each pair's outputs do not depend on the order the rows are walked in, so neither do the
-/// results (bitwise).
-[[maybe_unused]] constexpr bool kRowsDownward = true;
+// Rows downward: both pair kernels walk the rows from the last sphere to the first. A row of i
+// holds j > i, so its j side (the sphere's centre, radius, body, material and the body's
+// velocities) was read a few rows before as the i side of row j and is still in cache, where
+// walking upward makes it the first touch of j in the step: a miss to memory for every sphere once
+// the bed outgrows the cache (10^6 spheres: the pair time -16 %). Each row's sums and each pair's
+// outputs do not depend on the order the rows are walked in, so neither do the results (bitwise).
 
 /// Entries of a row sifted at a time by sift().
 inline constexpr int kSift = 64;
@@ -153,7 +151,7 @@ void pair_kernel(const PairKernelData& d, int n, const MaterialTable& materials,
   const uint8_t* __restrict single = d.single;
   const uint8_t* __restrict fixed = d.fixed;
   // Rows of the half list: each row's pairs are written only by the thread that owns i.
-  // Walked from the last row to the first (kRowsDownward).
+  // Walked from the last row to the first (rows downward, above).
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int r = 0; r < n; ++r) {
     const int i = n - 1 - r;
@@ -319,7 +317,7 @@ void pair_kernel_batched(const PairKernelData& d, int n, const MaterialTable& ma
       d.row_torque[i] = {};
     }
     int32_t touch[kSift];
-    for (int i = hi - 1; i >= lo; --i) {  // downward (kRowsDownward)
+    for (int i = hi - 1; i >= lo; --i) {  // rows downward (above)
       const Vec3 xi = x[i];
       const double ri = rad[i];
       const int bi = body[i];
