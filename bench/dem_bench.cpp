@@ -270,6 +270,23 @@ int main(int argc, char** argv) {
         pt.other * per_k);
     std::printf("memory_bytes_per_sphere=%.1f\npeak_rss_MiB=%.1f\n",
                 double(sys.memory_bytes()) / sys.n_spheres(), peak_rss_mib());
+    // How far apart in memory the two spheres of a touching pair are (|i - j| in sphere
+    // order): the pair kernel's j-side reads and writes hit the cache only when j was touched
+    // a few thousand rows before; the scaling case's cost per sphere follows these fractions.
+    if (which == "scale") {
+      const std::vector<dem::ContactRecord> cs = sys.contacts();
+      const long limits[] = {1024, 4096, 16384, 65536, 262144};
+      long n_pairs = 0, far[5] = {};
+      for (const dem::ContactRecord& c : cs) {
+        if (c.wall >= 0) continue;
+        ++n_pairs;
+        const long d = std::labs(static_cast<long>(c.sphere_i) - c.sphere_j);
+        for (int k = 0; k < 5; ++k) far[k] += d > limits[k];
+      }
+      for (int k = 0; k < 5; ++k)
+        std::printf("pairs_index_distance_gt_%ld=%.4f\n", limits[k],
+                    n_pairs ? double(far[k]) / n_pairs : 0.0);
+    }
     return 0;
   } catch (const std::exception& ex) {
     std::cerr << "gangue_dem_bench: error: " << ex.what() << "\n";
