@@ -5,6 +5,7 @@
 //   (every case also takes --kernel scalar|batch: the pair kernel, scalar by default)
 //   gangue_dem_bench b2 SPHERES.txt   [--steps 5000]  [--threads N]
 //   gangue_dem_bench scale PARTICLES.txt --spheres N [--steps 500] [--threads N]
+//                          [--order morton|drums]
 //
 // B1: 10,000 spheres (id x y z r) settled in a 120 mm steel cylinder; B2: 10,000 rigid
 // four-sphere clumps (clump_id sphere_id x y z r). Contact parameters of BENCHMARK.md section 1.
@@ -164,6 +165,10 @@ int main(int argc, char** argv) {
     int threads = 0;
     double rolling = 0.0;
     double inner_skin = dem::Settings{}.inner_skin_fraction;
+    // scale only: "morton" (one curve over the whole floor, the benchmark's order) or "drums"
+    // (each drum's spheres together, a curve inside each): a diagnostic that keeps the far
+    // pairs of a 10^4 bed at any size while every array still outgrows the caches.
+    std::string order = "morton";
     for (int a = 3; a + 1 < argc; a += 2) {
       const std::string k = argv[a];
       if (k == "--steps")
@@ -179,7 +184,11 @@ int main(int argc, char** argv) {
         n_target = std::atol(argv[a + 1]);
       else if (k == "--inner-skin")
         inner_skin = std::atof(argv[a + 1]);
-      else if (k == "--rolling")
+      else if (k == "--order") {
+        order = argv[a + 1];
+        if (order != "morton" && order != "drums")
+          throw std::invalid_argument("--order " + order + ": morton or drums");
+      } else if (k == "--rolling")
         rolling = std::atoi(argv[a + 1]) ? 0.05 : 0.0;
       else
         throw std::invalid_argument("unknown option " + k);
@@ -211,7 +220,18 @@ int main(int argc, char** argv) {
     if (!clumps) {
       std::vector<dem::Vec3> p;
       for (const Row& r : rows) p.push_back(r.x);
-      for (int i : spatial_order(p, 0.009)) sys.add_sphere(rows[i].r, 0, {rows[i].x, {}, {}, {}});
+      std::vector<int> idx;
+      if (which == "scale" && order == "drums") {
+        // drum_array() lays the copies out one after another, b1.size() rows each.
+        const std::size_t per = read_rows(input, false).size();
+        for (std::size_t c0 = 0; c0 < p.size(); c0 += per) {
+          const std::vector<dem::Vec3> part(p.begin() + c0, p.begin() + c0 + per);
+          for (int i : spatial_order(part, 0.009)) idx.push_back(static_cast<int>(c0) + i);
+        }
+      } else {
+        idx = spatial_order(p, 0.009);
+      }
+      for (int i : idx) sys.add_sphere(rows[i].r, 0, {rows[i].x, {}, {}, {}});
     } else {
       std::map<int, std::vector<Row>> by_clump;
       for (const Row& r : rows) by_clump[r.id].push_back(r);
