@@ -3,7 +3,30 @@
 #include <algorithm>
 #include <utility>
 
+#include "dem/parallel.hpp"
+
 namespace dem {
+namespace {
+
+/// Rows of the builds' chunks: each chunk fills a list of its own and the lists are joined
+/// in chunk order, so the result is that of one serial pass whatever the thread count and
+/// schedule. Dynamic chunks: a row's cost varies with its sphere's size (a 2 mm fine scans the
+/// cells of the largest sphere), and the rows of a polydisperse bed are not in size order.
+constexpr int kBuildChunk = 1024;
+
+/// Appends the chunks' lists to `out` in order and turns the per-row counts in
+/// start[1..n] into CSR offsets.
+void join_chunks(const std::vector<std::vector<int32_t>>& parts, std::vector<int32_t>& start,
+                 std::vector<int32_t>& out) {
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  out.clear();
+  out.reserve(total);
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+}
+
+}  // namespace
 
 void NeighbourList::build(const SphereArrays& spheres, const std::vector<Wall>& walls,
                           double max_radius) {
@@ -62,24 +85,35 @@ void NeighbourList::build_pairs(const SphereArrays& spheres, double max_radius) 
   cells_.build(pos, 2.0 * max_radius + skin_);
 
   // Candidate pairs i < j of different bodies within r_i + r_j + skin, CSR by i, j ascending.
+  // Rows in chunks over the threads (the cell list is read-only here), joined in order.
   std::vector<int32_t> new_start(n + 1, 0);
   std::vector<int32_t> new_j;
-  new_j.reserve(outer_j_.size() + n);
-  std::vector<int32_t> row;
-  for (int i = 0; i < n; ++i) {
-    row.clear();
-    const Vec3 pi = pos[i];
-    const double ri = rad[i];
-    const int bi = body[i];
-    cells_.for_each_near(i, [&](int j) {
-      if (j <= i || body[j] == bi) return;
-      const double cut = ri + rad[j] + skin_;
-      if (norm2(pos[j] - pi) < cut * cut) row.push_back(j);
-    });
-    std::sort(row.begin(), row.end());
-    new_j.insert(new_j.end(), row.begin(), row.end());
-    new_start[i + 1] = static_cast<int32_t>(new_j.size());
+  const int n_chunks = (n + kBuildChunk - 1) / kBuildChunk;
+  std::vector<std::vector<int32_t>> parts(static_cast<std::size_t>(n_chunks));
+#pragma omp parallel if (n >= kParallelMin)
+  {
+    std::vector<int32_t> row;
+#pragma omp for schedule(dynamic)
+    for (int c = 0; c < n_chunks; ++c) {
+      std::vector<int32_t>& part = parts[static_cast<std::size_t>(c)];
+      const int i_end = std::min(n, (c + 1) * kBuildChunk);
+      for (int i = c * kBuildChunk; i < i_end; ++i) {
+        row.clear();
+        const Vec3 pi = pos[i];
+        const double ri = rad[i];
+        const int bi = body[i];
+        cells_.for_each_near(i, [&](int j) {
+          if (j <= i || body[j] == bi) return;
+          const double cut = ri + rad[j] + skin_;
+          if (norm2(pos[j] - pi) < cut * cut) row.push_back(j);
+        });
+        std::sort(row.begin(), row.end());
+        part.insert(part.end(), row.begin(), row.end());
+        new_start[i + 1] = static_cast<int32_t>(row.size());
+      }
+    }
   }
+  join_chunks(parts, new_start, new_j);
   // The cell list is scratch: give its memory back until the next build.
   cells_.release();
 
@@ -107,13 +141,21 @@ void NeighbourList::build_wall_candidates(const SphereArrays& spheres,
     }
   }
   std::vector<int32_t> start(n + 1, 0), ids;
-  ids.reserve(wall_id_.size() + 16);
-  for (int s = 0; s < n; ++s) {
-    for (int w = 0; w < nw; ++w)
-      if (wall_gap(wide[w], spheres.position[s], spheres.radius[s] + skin_).overlap > 0.0)
-        ids.push_back(w);
-    start[s + 1] = static_cast<int32_t>(ids.size());
+  const int n_chunks = (n + kBuildChunk - 1) / kBuildChunk;
+  std::vector<std::vector<int32_t>> parts(static_cast<std::size_t>(n_chunks));
+#pragma omp parallel for schedule(dynamic) if (n >= kParallelMin)
+  for (int c = 0; c < n_chunks; ++c) {
+    std::vector<int32_t>& part = parts[static_cast<std::size_t>(c)];
+    const int s_end = std::min(n, (c + 1) * kBuildChunk);
+    for (int s = c * kBuildChunk; s < s_end; ++s) {
+      const std::size_t before = part.size();
+      for (int w = 0; w < nw; ++w)
+        if (wall_gap(wide[w], spheres.position[s], spheres.radius[s] + skin_).overlap > 0.0)
+          part.push_back(w);
+      start[s + 1] = static_cast<int32_t>(part.size() - before);
+    }
   }
+  join_chunks(parts, start, ids);
   std::vector<Vec3> spring(ids.size(), Vec3{});
   if (!wall_start_.empty()) {
     for (int s = 0; s < n; ++s) {
