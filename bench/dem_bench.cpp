@@ -213,6 +213,7 @@ int main(int argc, char** argv) {
     dem::System sys(s, benchmark_materials(rolling));
     const bool clumps = which == "b2";
     std::vector<Row> rows = read_rows(input, clumps);
+    const std::size_t per_drum = rows.size();  // scale: drum_array() lays copies one after another
     if (which == "scale")
       rows = drum_array(rows, n_target, sys);
     else
@@ -222,10 +223,8 @@ int main(int argc, char** argv) {
       for (const Row& r : rows) p.push_back(r.x);
       std::vector<int> idx;
       if (which == "scale" && order == "drums") {
-        // drum_array() lays the copies out one after another, b1.size() rows each.
-        const std::size_t per = read_rows(input, false).size();
-        for (std::size_t c0 = 0; c0 < p.size(); c0 += per) {
-          const std::vector<dem::Vec3> part(p.begin() + c0, p.begin() + c0 + per);
+        for (std::size_t c0 = 0; c0 < p.size(); c0 += per_drum) {
+          const std::vector<dem::Vec3> part(p.begin() + c0, p.begin() + c0 + per_drum);
           for (int i : spatial_order(part, 0.009)) idx.push_back(static_cast<int>(c0) + i);
         }
       } else {
@@ -292,7 +291,7 @@ int main(int argc, char** argv) {
                 double(sys.memory_bytes()) / sys.n_spheres(), peak_rss_mib());
     // How far apart in memory the two spheres of a touching pair are (|i - j| in sphere
     // order): the pair kernel's j-side reads and writes hit the cache only when j was touched
-    // a few thousand rows before; the scaling case's cost per sphere follows these fractions.
+    // a few thousand rows before (at 10^6 removing them buys ~8 %: bench/README.md).
     if (which == "scale") {
       const std::vector<dem::ContactRecord> cs = sys.contacts();
       const long limits[] = {1024, 4096, 16384, 65536, 262144};

@@ -14,10 +14,23 @@ namespace {
 /// cells of the largest sphere), and the rows of a polydisperse bed are not in size order.
 constexpr int kBuildChunk = 1024;
 
-/// Appends the chunks' lists to `out` in order and turns the per-row counts in
-/// start[1..n] into CSR offsets.
-void join_chunks(const std::vector<std::vector<int32_t>>& parts, std::vector<int32_t>& start,
-                 std::vector<int32_t>& out) {
+/// CSR lists of n rows: row_of(i, out) appends row i's entries to `out`. Rows in chunks over
+/// the threads, each chunk into its own list, joined in chunk order; start gets the offsets.
+template <class RowOf>
+void chunked_rows(int n, std::vector<int32_t>& start, std::vector<int32_t>& out, RowOf&& row_of) {
+  start.assign(static_cast<std::size_t>(n) + 1, 0);
+  const int n_chunks = (n + kBuildChunk - 1) / kBuildChunk;
+  std::vector<std::vector<int32_t>> parts(static_cast<std::size_t>(n_chunks));
+#pragma omp parallel for schedule(dynamic) if (n >= kParallelMin)
+  for (int c = 0; c < n_chunks; ++c) {
+    std::vector<int32_t>& part = parts[static_cast<std::size_t>(c)];
+    const int i_end = std::min(n, (c + 1) * kBuildChunk);
+    for (int i = c * kBuildChunk; i < i_end; ++i) {
+      const std::size_t before = part.size();
+      row_of(i, part);
+      start[i + 1] = static_cast<int32_t>(part.size() - before);
+    }
+  }
   std::size_t total = 0;
   for (const auto& p : parts) total += p.size();
   out.clear();
@@ -86,34 +99,19 @@ void NeighbourList::build_pairs(const SphereArrays& spheres, double max_radius) 
 
   // Candidate pairs i < j of different bodies within r_i + r_j + skin, CSR by i, j ascending.
   // Rows in chunks over the threads (the cell list is read-only here), joined in order.
-  std::vector<int32_t> new_start(n + 1, 0);
-  std::vector<int32_t> new_j;
-  const int n_chunks = (n + kBuildChunk - 1) / kBuildChunk;
-  std::vector<std::vector<int32_t>> parts(static_cast<std::size_t>(n_chunks));
-#pragma omp parallel if (n >= kParallelMin)
-  {
-    std::vector<int32_t> row;
-#pragma omp for schedule(dynamic)
-    for (int c = 0; c < n_chunks; ++c) {
-      std::vector<int32_t>& part = parts[static_cast<std::size_t>(c)];
-      const int i_end = std::min(n, (c + 1) * kBuildChunk);
-      for (int i = c * kBuildChunk; i < i_end; ++i) {
-        row.clear();
-        const Vec3 pi = pos[i];
-        const double ri = rad[i];
-        const int bi = body[i];
-        cells_.for_each_near(i, [&](int j) {
-          if (j <= i || body[j] == bi) return;
-          const double cut = ri + rad[j] + skin_;
-          if (norm2(pos[j] - pi) < cut * cut) row.push_back(j);
-        });
-        std::sort(row.begin(), row.end());
-        part.insert(part.end(), row.begin(), row.end());
-        new_start[i + 1] = static_cast<int32_t>(row.size());
-      }
-    }
-  }
-  join_chunks(parts, new_start, new_j);
+  std::vector<int32_t> new_start, new_j;
+  chunked_rows(n, new_start, new_j, [&](int i, std::vector<int32_t>& out) {
+    const std::size_t first = out.size();
+    const Vec3 pi = pos[i];
+    const double ri = rad[i];
+    const int bi = body[i];
+    cells_.for_each_near(i, [&](int j) {
+      if (j <= i || body[j] == bi) return;
+      const double cut = ri + rad[j] + skin_;
+      if (norm2(pos[j] - pi) < cut * cut) out.push_back(j);
+    });
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  });
   // The cell list is scratch: give its memory back until the next build.
   cells_.release();
 
@@ -140,22 +138,12 @@ void NeighbourList::build_wall_candidates(const SphereArrays& spheres,
       w.length += 2.0 * skin_;
     }
   }
-  std::vector<int32_t> start(n + 1, 0), ids;
-  const int n_chunks = (n + kBuildChunk - 1) / kBuildChunk;
-  std::vector<std::vector<int32_t>> parts(static_cast<std::size_t>(n_chunks));
-#pragma omp parallel for schedule(dynamic) if (n >= kParallelMin)
-  for (int c = 0; c < n_chunks; ++c) {
-    std::vector<int32_t>& part = parts[static_cast<std::size_t>(c)];
-    const int s_end = std::min(n, (c + 1) * kBuildChunk);
-    for (int s = c * kBuildChunk; s < s_end; ++s) {
-      const std::size_t before = part.size();
-      for (int w = 0; w < nw; ++w)
-        if (wall_gap(wide[w], spheres.position[s], spheres.radius[s] + skin_).overlap > 0.0)
-          part.push_back(w);
-      start[s + 1] = static_cast<int32_t>(part.size() - before);
-    }
-  }
-  join_chunks(parts, start, ids);
+  std::vector<int32_t> start, ids;
+  chunked_rows(n, start, ids, [&](int s, std::vector<int32_t>& out) {
+    for (int w = 0; w < nw; ++w)
+      if (wall_gap(wide[w], spheres.position[s], spheres.radius[s] + skin_).overlap > 0.0)
+        out.push_back(w);
+  });
   std::vector<Vec3> spring(ids.size(), Vec3{});
   if (!wall_start_.empty()) {
     for (int s = 0; s < n; ++s) {
